@@ -1,0 +1,35 @@
+"""What a case's derivation hands to the checks and the report."""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from .checks import CheckResult
+from .ledger import Ledger
+from .seed_notation import SeedForm
+
+__all__ = ["CaseResult", "computed_from_form"]
+
+
+@dataclass
+class CaseResult:
+    """Ledgers, seed-notation results, computed quantities and formula checks of one case."""
+
+    key: str
+    ledgers: list[Ledger] = field(default_factory=list)
+    forms: dict[str, SeedForm] = field(default_factory=dict)
+    computed: dict = field(default_factory=dict)
+    formula_checks: list[CheckResult] = field(default_factory=list)
+    expressions: dict = field(default_factory=dict)
+
+    def add_form(self, name: str, label: str, form: SeedForm) -> None:
+        """Record a factored result and the quantities the registry's ``source`` keys name."""
+        self.forms[label] = form
+        self.computed.update(computed_from_form(f"{self.key}.{name}", form))
+
+
+def computed_from_form(prefix: str, form: SeedForm) -> dict:
+    return {f"{prefix}.gain": form.gain, f"{prefix}.zeros": list(form.zeros),
+            f"{prefix}.poles": list(form.poles), f"{prefix}.zero_pairs": list(form.zero_pairs),
+            f"{prefix}.pole_pairs": list(form.pole_pairs),
+            f"{prefix}.zeros_at_origin": form.zeros_at_origin,
+            f"{prefix}.poles_at_origin": form.poles_at_origin}

@@ -1,0 +1,73 @@
+"""Writing build output: deterministic bytes, all-or-nothing replacement of ``report/``.
+
+Producers return artifacts as bytes (:class:`Artifact`); nothing touches the output
+directory until the whole build has succeeded, then :func:`publish` swaps a fully
+written staging directory into place.  A failed build leaves the old report untouched.
+"""
+from __future__ import annotations
+
+import io
+import os
+import shutil
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+
+__all__ = ["Artifact", "figure_artifacts", "csv_artifact", "publish", "write_atomic"]
+
+
+@dataclass(frozen=True)
+class Artifact:
+    """A file of the report: a path relative to ``report/`` and its bytes."""
+
+    name: str
+    data: bytes
+
+
+def figure_artifacts(fig, stem: str) -> list[Artifact]:
+    """A matplotlib figure as ``figures/<stem>.pdf`` and ``.svg`` with no timestamps.
+
+    The SVG hash salt and the absent dates make the bytes a function of the figure alone.
+    """
+    import matplotlib
+
+    out = []
+    with matplotlib.rc_context({"svg.hashsalt": stem, "svg.fonttype": "none", "pdf.compression": 6}):
+        for fmt, metadata in (("pdf", {"CreationDate": None, "ModDate": None, "Producer": None}),
+                              ("svg", {"Date": None})):
+            buf = io.BytesIO()
+            fig.savefig(buf, format=fmt, metadata=metadata)
+            out.append(Artifact(f"figures/{stem}.{fmt}", buf.getvalue()))
+    return out
+
+
+def csv_artifact(name: str, header: list[str], rows) -> Artifact:
+    """A CSV of numbers with full ``repr`` precision (round-trippable)."""
+    lines = [",".join(header)]
+    lines += [",".join(repr(float(v)) if not isinstance(v, str) else v for v in row) for row in rows]
+    return Artifact(name, ("\n".join(lines) + "\n").encode())
+
+
+def write_atomic(path: Path, data: bytes) -> None:
+    """Write one file so that readers see the old bytes or the new, never a mix."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            fh.write(data)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def publish(staging: Path, target: Path) -> None:
+    """Replace ``target`` by the completed ``staging`` directory (same parent)."""
+    staging, target = Path(staging), Path(target)
+    old = target.with_name(f".{target.name}.old")
+    shutil.rmtree(old, ignore_errors=True)
+    if target.exists():
+        os.rename(target, old)
+    os.rename(staging, target)
+    shutil.rmtree(old, ignore_errors=True)

@@ -1,0 +1,104 @@
+"""Cases 1-3: the symbolic results against independent numeric routes.
+
+Case 1's loop is checked against scipy's ZOH of G(s); Cases 2 and 3 against executing the
+seed's FORTRAN statements (typed here as Python, Table 9) frame by frame with floats.
+"""
+import math
+
+import numpy as np
+import pytest
+import scipy.signal
+import sympy as sp
+
+from derivations import case1, case2, case3
+from derivations.hand_equations import G_case2, G_case3
+from derivations.parameters import numeric, seed_parameters
+from derivations.seed_notation import coefficients
+from derivations.symbols import K, T, T_L, Z_dT, Z_w, a
+
+
+@pytest.fixture(scope="module")
+def results():
+    return {m.__name__.split(".")[-1]: m.derive() for m in (case1, case2, case3)}
+
+
+def _values():
+    v = {k.name: float(x) for k, x in seed_parameters().items()}
+    return v["K"], v["T_L"], v["T"], v["a"], v["Z_w"], v["Z_deltaT"]
+
+
+def _frames(case: int, n: int) -> np.ndarray:
+    """Open-loop impulse response of d/(d_c - d): the programs run frame by frame.
+
+    d_c = 1 in frame 0 and d is held at 0 (the loop opened).  Index k of the result is
+    the d available at the start of frame k (computed in frame k-1).  In Case 3 ENGINE
+    reads the DELTC that the control computer wrote at the start of the frame (Table 13).
+    """
+    RK, TL, DT, A, ZW, ZDT = _values()
+    E = EP = DELTC = DELT = DDDOT = DDOT = DDDOTP = DDOTP = D = 0.0
+    out = [0.0]
+    for k in range(n - 1):
+        DC = 1.0 if k == 0 else 0.0
+        deltc_in = DELTC  # written at frame start by the control computer (Case 3)
+        E = DC - 0.0
+        EDOTHT = (E - EP) / DT
+        EP = E
+        DELTC = RK * (TL * EDOTHT + E)
+        drive = DELTC if case == 2 else deltc_in
+        DELT = math.exp(-A * DT) * DELT + (1 - math.exp(-A * DT)) * drive
+        DDDOT = ZW * DDOT - ZDT * DELT
+        DDOT = DDOT + DT / 2 * (3 * DDDOT - DDDOTP)
+        DDDOTP = DDDOT
+        D = D + DT / 2 * (DDOT + DDOTP)
+        DDOTP = DDOT
+        out.append(D)
+    return np.array(out)
+
+
+@pytest.mark.parametrize("case, G", [(2, G_case2), (3, G_case3)])
+def test_open_loop_matches_frame_by_frame_execution(case, G):
+    num, den = coefficients(numeric(G()))
+    _, (h,) = scipy.signal.dimpulse((num, den, 1.0), n=60)
+    frames = _frames(case, 60)
+    assert np.max(np.abs(h.ravel() - frames)) <= 1e-12 * np.max(np.abs(frames))
+
+
+def test_open_loop_differs_between_cases_2_and_3():
+    # the check above must be able to fail: Case 3's timing is not Case 2's
+    assert np.max(np.abs(_frames(2, 30) - _frames(3, 30))) > 1e-6
+
+
+def test_case1_sensitivity_against_scipy_zoh(results):
+    from derivations.zoh import zoh_scipy
+
+    RK, TL, DT, A, ZW, ZDT = _values()
+    gm0 = zoh_scipy([A * -ZDT], np.polymul([1, A], [1, -ZW, 0]), DT)
+    g1 = (np.array([RK * (TL / DT + 1), -RK * TL / DT]), np.array([1.0, 0, 0]))
+    S = results["case1"].expressions["S"]
+    Sn, Sd = coefficients(S)
+    pts = np.exp(1j * np.linspace(0.1, 3.0, 9))
+    loop = np.polyval(*[g1[0], pts]) / np.polyval(g1[1], pts) * np.polyval(gm0[0], pts) / np.polyval(gm0[1], pts)
+    assert np.allclose(np.polyval(Sn, pts) / np.polyval(Sd, pts), 1 / (1 + loop), rtol=1e-10, atol=0)
+
+
+def test_closed_loops_are_stable_and_have_unit_dc_gain(results):
+    for key in ("case2", "case3"):
+        CL = results[key].expressions["closed_loop"]
+        num, den = coefficients(CL)
+        assert np.max(np.abs(np.roots(den))) < 1
+        # the integrators force unit steady-state gain: exactly, at z = 1
+        assert sp.simplify(CL.subs(sp.Symbol("z"), 1)) == 1
+
+
+def test_case3_has_one_more_frame_of_delay(results):
+    f2, f3 = results["case2"].forms["G(z)"], results["case3"].forms["G(z)"]
+    assert f3.poles_at_origin == f2.poles_at_origin + 1
+    assert f3.poles == pytest.approx(f2.poles)
+
+
+def test_every_derivation_step_is_verified(results):
+    for result in results.values():
+        for ledger in result.ledgers:
+            assert ledger.steps
+            assert {q.check for q in ledger.steps} <= {"given", "exact", "numeric", "cross-check"}
+            assert any(q.check != "given" for q in ledger.steps)

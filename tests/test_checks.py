@@ -1,0 +1,90 @@
+"""derivations.checks: reading printed values, the misreading list, and every pinned status.
+
+The statuses below are decisions: a change in the derivation or the registry that moves
+any of them fails here and must be made visibly.
+"""
+from decimal import Decimal
+
+import pytest
+
+from derivations import case1, case2, case3
+from derivations.checks import (REGISTRY_DIR, Published, check, check_all, load_registry,
+                                misreadings, parse_printed)
+from derivations.errors import InputError
+
+PINNED = {
+    "case1.K": "agrees",
+    "case1.gm0.gain": "transcription",      # 0.26498e-4 printed, 0.20498e-4 computed (6 for 0)
+    "case1.gm0.zero1": "disagrees",         # 0.26363 printed, 0.263618 computed
+    "case1.gm0.zero2": "disagrees",         # 3.6720 printed, 3.672072 computed
+    "case1.gm0.pole1": "agrees", "case1.gm0.pole2": "agrees", "case1.gm0.pole3": "agrees",
+    "case1.sens.zpow": "agrees",
+    "case1.sens.zero1": "agrees", "case1.sens.zero2": "agrees", "case1.sens.zero3": "agrees",
+    "case1.sens.pole1": "agrees",
+    "case1.sens.pair1": "transcription",    # b = 0.0073396 printed, 0.0073395 computed (5/6)
+    "case1.sens.pair2": "agrees",
+    "case1.plant.engine": "transcription", "case1.plant.airframe": "transcription",
+    "case1.gm0.partial_fractions": "transcription",  # (a + Z_w) printed, (a - Z_w) derived
+    **{f"case{c}.G.{q}": "agrees" for c in (2, 3) for q in
+       ("gain", "zero1", "zero2", "zero3", "pole1", "pole2", "pole3")},
+    "case2.G.pole4": "transcription", "case3.G.pole4": "transcription",  # (z - 0.0076133): sign lost
+    "case3.G.zpow": "agrees",
+    **{f"case{c}.CL.{q}": "agrees" for c in (2, 3) for q in ("gain", "zero1", "zero2", "zero3")},
+    "case2.CL.pole1": "disagrees",          # 0.95142 printed, 0.951411 computed
+    "case2.CL.pole2": "transcription",      # (z - 0.0075306): sign lost
+    "case2.CL.pair1": "agrees",
+    "case3.CL.pole1": "disagrees", "case3.CL.pole2": "disagrees", "case3.CL.pole3": "disagrees",
+    "case3.CL.pair1": "disagrees",
+}
+
+
+@pytest.fixture(scope="module")
+def results():
+    computed, formulas = {}, []
+    for module in (case1, case2, case3):
+        r = module.derive()
+        computed.update(r.computed)
+        formulas += r.formula_checks
+    return check_all(load_registry(REGISTRY_DIR / "cases_1_3.toml"), computed) + formulas
+
+
+def test_every_status_is_pinned(results):
+    assert {r.id: r.status for r in results} == PINNED
+
+
+def test_parse_printed_precision():
+    assert parse_printed("0.26498e-4", "number") == [(Decimal("0.000026498"), Decimal("5E-10"))]
+    assert parse_printed("(z + 3.6720)", "factor") == [(Decimal("-3.6720"), Decimal("0.00005"))]
+    (a, _), (b, hb) = parse_printed("[-0.99987; 0.99275]", "pair")
+    assert (a, b, hb) == (Decimal("-0.99987"), Decimal("0.99275"), Decimal("0.000005"))
+    with pytest.raises(ValueError, match="cannot read"):
+        parse_printed("(z - x)", "factor")
+
+
+def test_half_unit_boundary_is_strict():
+    e = Published("x", "w", "q", "0.95142", "number", "v")
+    assert check(e, {"v": 0.951415}).status == "agrees"
+    assert check(e, {"v": 0.9514149}).status == "disagrees"
+
+
+def test_misreadings_are_the_fixed_kinds():
+    kinds = {why.split(" (")[0].split(";")[0] for _, why in misreadings("(z - 0.0076133)")}
+    assert kinds == {"sign lost", "OCR digit confusion", "one digit dropped"}
+    assert ("(z + 0.0076133)", "sign lost") in misreadings("(z - 0.0076133)")
+
+
+def test_a_non_confusable_last_digit_is_not_excused():
+    # 2 and 1 are not OCR-confusable, so a one-unit difference stays a disagreement
+    e = Published("x", "w", "q", "(z - 0.95142)", "factor", "v")
+    assert check(e, {"v": [0.951411]}).status == "disagrees"
+
+
+def test_registry_errors_name_the_file_and_key(tmp_path):
+    bad = tmp_path / "bad.toml"
+    bad.write_text('[[value]]\nid = "x"\nwhere = "w"\nquantity = "q"\nprinted = "(z - y)"\n'
+                   'kind = "factor"\nsource = "s"\n')
+    with pytest.raises(InputError, match=r"bad.toml: value\[0\].printed: cannot read"):
+        load_registry(bad)
+    bad.write_text('[[value]]\nid = "x"\n')
+    with pytest.raises(InputError, match=r"bad.toml: value\[0\].where: missing"):
+        load_registry(bad)

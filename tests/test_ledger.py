@@ -1,0 +1,48 @@
+"""derivations.ledger: steps verify when recorded, and a wrong step stops the derivation."""
+import numpy as np
+import pytest
+import sympy as sp
+
+from derivations.errors import DerivationError
+from derivations.ledger import Ledger, identical
+from derivations.symbols import T, a, z
+
+
+def test_exact_step_verifies_and_records_kind():
+    ledger = Ledger("t")
+    e = ledger.given("premise", "Eq. 1", (z - 1) * (z + 1))
+    ledger.step("expand", "algebra", z**2 - 1, e)
+    assert [q.check for q in ledger.steps] == ["given", "exact"]
+
+
+def test_wrong_step_names_the_ledger_and_step():
+    ledger = Ledger("Case X")
+    e = ledger.given("premise", "Eq. 1", (z - 1) * (z + 1))
+    with pytest.raises(DerivationError, match=r"Case X: step 2 \(expand, algebra\) does not verify"):
+        ledger.step("expand", "algebra", z**2 + 1, e)
+
+
+def test_numeric_fallback_is_recorded_as_numeric(monkeypatch):
+    import derivations.ledger as ledger_module
+
+    monkeypatch.setattr(ledger_module, "_exactly_zero", lambda diff: False)  # exactness "out of reach"
+    check, evidence = identical(sp.gamma(a + 1) / sp.gamma(a), a)
+    assert check == "numeric" and "seeded random points" in evidence
+    assert identical(sp.gamma(a + 2) / sp.gamma(a), a) is None
+
+
+def test_numeric_check_detects_a_small_error():
+    assert identical(sp.exp(T) * sp.exp(-T) + sp.Float("1e-20") * sp.sin(T), 1) is None
+
+
+def test_cross_check_rejects_disagreement():
+    ledger = Ledger("t")
+    ledger.cross_check("ok", "x", 0, [1.0, 2.0], [1.0, 2.0 + 1e-14], 1e-12, "route")
+    with pytest.raises(DerivationError, match="route disagrees"):
+        ledger.cross_check("bad", "x", 0, np.array([1.0]), np.array([1.001]), 1e-6, "route")
+
+
+def test_equations_and_lists_compare_side_by_side():
+    assert identical(sp.Eq(z, a * (T + 1)), sp.Eq(z, a * T + a))
+    assert identical([z + 1, z], [1 + z, z])
+    assert identical([z + 1], [z + 1, z]) is None
