@@ -12,12 +12,11 @@ import sympy as sp
 from . import zoh
 from .case_results import CaseResult
 from .checks import check_formula
-from .formulation import control_ledger
 from .hand_equations import controller_G1
 from .ledger import Ledger
 from .loop_algebra import factor_values, frequency_values, sensitivity
 from .parameters import numeric, seed_parameters
-from .seed_notation import coefficients, seed_form
+from .seed_notation import coefficients
 from .symbols import T, Z_dT, Z_w, a, s, z
 
 __all__ = ["derive", "plant_G"]
@@ -86,7 +85,7 @@ def _gm0_ledger(result: CaseResult, G: sp.Expr) -> sp.Expr:
         ledger.cross_check(f"(GM_0)^T coefficients by the {route}", "Appendix; Eq. A-10", gm0_num,
                            [*coeffs[0], *coeffs[1]], [*reference[0], *reference[1]], 1e-10, route)
     result.ledgers.append(ledger)
-    result.add_form("gm0", "(GM_0)^T", seed_form(*coefficients(gm0_num)))
+    result.add_form("gm0", "(GM_0)^T", *coefficients(gm0_num))
     return gm0_num
 
 
@@ -95,8 +94,6 @@ def derive() -> CaseResult:
     result = CaseResult("case1")
     values = seed_parameters()
     result.computed["case1.K"] = float(values[sp.Symbol("K", positive=True)])
-    control = control_ledger()
-    result.ledgers.append(control)
     G = _plant_ledger(result)
     gm0 = _gm0_ledger(result, G)
     ledger = Ledger("[1 + G_1 (GM_0)^T]^{-1} (Eq. 15)", "Eq. 15; Case 1 text")
@@ -112,6 +109,6 @@ def derive() -> CaseResult:
     ledger.cross_check("frequency response: G_1 and scipy's (GM_0)^T combined pointwise", "Eq. 15", S,
                        1 / (1 + loop), frequency_values(S), 1e-10, "numpy + scipy.signal.cont2discrete")
     result.ledgers.append(ledger)
-    result.add_form("sens", "[1 + G_1^T (GM_0)^T]^{-1}", seed_form(*coefficients(S)))
+    result.add_form("sens", "[1 + G_1^T (GM_0)^T]^{-1}", *coefficients(S))
     result.expressions.update(G1=G1, GM0=gm0, S=S)
     return result

@@ -62,6 +62,8 @@ class CheckResult:
     computed: str
     status: str
     note: str
+    #: for formula checks, the (printed, derived) sympy objects, for the report to typeset
+    formulas: tuple | None = None
 
     def to_json(self) -> dict:
         return {k: getattr(self, k) for k in ("id", "where", "quantity", "published", "computed", "status", "note")}
@@ -199,8 +201,26 @@ def check(entry: Published, computed: dict) -> CheckResult:
             return CheckResult(**base, computed=_format(best_alt), status="transcription",
                                note="; ".join(filter(None, [note, entry.note])))
     note = f"differs by {float(units):.3g} units of the last printed digit"
+    polynomial = computed.get(f"{entry.source}:polynomial")
+    if entry.kind == "factor" and polynomial is not None:
+        needed = _coefficient_error(polynomial, float(best), float(parse_printed(entry.printed, "factor")[0][0]))
+        note += (f"; moving the root that far takes a relative error of {needed:.1e} in the polynomial's "
+                 f"coefficients (single precision on the PDP-10 is about 1.5e-08)")
     return CheckResult(**base, computed=_format(best), status="disagrees",
                        note="; ".join(filter(None, [note, entry.note])))
+
+
+def _coefficient_error(coeffs, root: float, printed: float) -> float:
+    """Relative coefficient perturbation that moves ``root`` to ``printed`` (first order).
+
+    |dr| ~ eps * sum |c_i| |r|^i / |p'(r)|: a measure of how ill-conditioned the root is,
+    shown beside a disagreement so a reader can judge whether 1980 arithmetic explains it.
+    """
+    import numpy as np
+
+    c = np.asarray(coeffs, dtype=float)
+    powers = np.abs(root) ** np.arange(len(c) - 1, -1, -1)
+    return abs(printed - root) * abs(np.polyval(np.polyder(c), root)) / float(np.sum(np.abs(c) * powers))
 
 
 def check_all(entries: list[Published], computed: dict) -> list[CheckResult]:
@@ -222,12 +242,13 @@ def check_formula(id: str, where: str, quantity: str, printed, derived,
     """
     from .ledger import identical  # the ledger's identity test, one definition of "equal"
 
-    base = dict(id=id, where=where, quantity=quantity, published=_sstr(printed), computed=_sstr(derived))
+    base = dict(id=id, where=where, quantity=quantity, published=_sstr(printed), computed=_sstr(derived),
+                formulas=(printed, derived))
     if identical(printed, derived, seed=id):
         return CheckResult(**base, status="agrees", note="")
     for expr, why in readings:
         if identical(expr, derived, seed=id):
-            return CheckResult(**base, status="transcription", note=f"identical if read as {_sstr(expr)} ({why})")
+            return CheckResult(**base, status="transcription", note=f"identical to the derived formula if read so: {why}")
     return CheckResult(**base, status="disagrees", note="the printed formula is not identical to the derived one")
 
 

@@ -53,7 +53,8 @@ def _case_section(result: CaseResult, title: str, cite: str, checks: list[CheckR
         "ledgers": [L.to_data() for L in result.ledgers],
         "forms": [{"label": Math(label.replace("^T", "^{T}")), "math": form.math()}
                   for label, form in result.forms.items()],
-        "checks": [c.to_json() for c in rows],
+        "checks": [_row(c) for c in rows if not c.formulas],
+        "formula_checks": [_row(c) for c in rows if c.formulas],
     })
 
 
@@ -65,6 +66,14 @@ def _parameters_section() -> Section:
         "ledger": ledger.to_data(),
         "intervals": [{"printed": p, "low": f"{lo:.6f}", "high": f"{hi:.6f}"} for p, lo, hi in rows],
     })
+
+
+def _row(check: CheckResult) -> dict:
+    """A check row for the templates: formulas typeset, numbers as printed."""
+    row = check.to_json()
+    if check.formulas:
+        row["published_math"], row["computed_math"] = (Math.of(f) for f in check.formulas)
+    return row
 
 
 def _summary(checks: list[CheckResult]) -> dict:
@@ -113,7 +122,9 @@ def seed_sections(progress: Callable[[str], None] = lambda m: None) -> tuple[lis
         checks += getattr(algorithmic_delay, "extra_checks", lambda: [])()
     sections += [_case_section(r, t, c, checks, i) for r, t, c, i in results]
     sections.append(Section("checks", "Published values against regenerated values", "all printed numbers", {
-        "summary": _summary(checks), "rows": [c.to_json() for c in checks]}))
+        "summary": _summary(checks), "rows": [_row(c) for c in checks if not c.formulas],
+        "formula_checks": [_row(c) for c in checks if c.formulas]}))
     sections.append(Section("errata", "Errata", "findings", {
-        "rows": [c.to_json() for c in checks if c.status != "agrees"]}))
+        "rows": [_row(c) for c in checks if c.status != "agrees" and not c.formulas],
+        "formula_checks": [_row(c) for c in checks if c.status != "agrees" and c.formulas]}))
     return sections, [Artifact("checks.json", json_bytes([c.to_json() for c in checks]))]

@@ -12,7 +12,7 @@ from .case_results import CaseResult
 from .ledger import Ledger
 from .loop_algebra import closed_loop, factor_values, frequency_values, series
 from .parameters import numeric, seed_parameters
-from .seed_notation import coefficients, seed_form
+from .seed_notation import coefficients
 from .symbols import z
 
 __all__ = ["derive_unity_loop"]
@@ -46,7 +46,7 @@ def derive_unity_loop(key: str, title: str, factors: list[tuple[str, sp.Expr]], 
     ledger.cross_check("frequency response of G/(1 + G), pointwise from the factors", cite, CL,
                        g / (1 + g), frequency_values(CL), 1e-12, "numpy, factor by factor")
     result.ledgers.append(ledger)
-    result.add_form("G", "G(z)", seed_form(*coefficients(G_num)))
-    result.add_form("CL", "G(z)/[1 + G(z)]", seed_form(*coefficients(CL)))
+    result.add_form("G", "G(z)", *coefficients(G_num))
+    result.add_form("CL", "G(z)/[1 + G(z)]", *coefficients(CL))
     result.expressions.update(G=G, G_numeric=G_num, closed_loop=CL)
     return result
