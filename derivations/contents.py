@@ -24,6 +24,7 @@ from .checks import REGISTRY_DIR, CheckResult, check_all, load_registry
 from .formulation import control_ledger
 from .output import Artifact
 from .parameters import infer_T_L, seed_parameters
+from .pole_zero_figure import pole_zero_artifacts
 from .printing import Math
 from .report import Section, json_bytes
 
@@ -46,9 +47,20 @@ def _optional(module: str) -> bool:
     return importlib.util.find_spec(f"derivations.{module}") is not None
 
 
-def _case_section(result: CaseResult, title: str, cite: str, checks: list[CheckResult], intro: str) -> Section:
+_CLOSED_LOOPS = {"case1": ("sens", "[1 + G_1^T (GM_0)^T]^{-1}"), "case2": ("CL", "G(z)/[1 + G(z)]"),
+                 "case3": ("CL", "G(z)/[1 + G(z)]")}
+
+
+def _case_section(result: CaseResult, title: str, cite: str, checks: list[CheckResult], intro: str,
+                  entries: list) -> Section:
     rows = [c for c in checks if c.id.startswith(result.key + ".")]
-    return Section(result.key, title, cite, template="case", data={
+    name, label = _CLOSED_LOOPS[result.key]
+    figure, artifacts = pole_zero_artifacts(
+        result.forms[label], entries, f"{result.key}.{name}",
+        f"{title.split(':')[0]}: poles and zeros of {label}, computed (blue) and as printed (red)",
+        f"{result.key}_pole_zero", short_title=f"{title.split(':')[0]}: {label}")
+    return Section(result.key, title, cite, template="case", artifacts=artifacts, data={
+        "figure": figure,
         "intro": intro,
         "ledgers": [L.to_data() for L in result.ledgers],
         "forms": [{"label": Math(label.replace("^T", "^{T}")), "math": form.math()}
@@ -120,7 +132,7 @@ def seed_sections(progress: Callable[[str], None] = lambda m: None) -> tuple[lis
     if _optional("algorithmic_delay"):
         from . import algorithmic_delay
         checks += getattr(algorithmic_delay, "extra_checks", lambda: [])()
-    sections += [_case_section(r, t, c, checks, i) for r, t, c, i in results]
+    sections += [_case_section(r, t, c, checks, i, entries) for r, t, c, i in results]
     sections.append(Section("checks", "Published values against regenerated values", "all printed numbers", {
         "summary": _summary(checks), "rows": [_row(c) for c in checks if not c.formulas],
         "formula_checks": [_row(c) for c in checks if c.formulas]}))

@@ -51,7 +51,29 @@ class Step:
 
     def math(self) -> list[Math]:
         items = self.result if isinstance(self.result, (list, tuple)) else [self.result]
-        return [Math.of(item) for item in items]
+        return [Math.of(_shown(item)) for item in items]
+
+
+_VARIABLES = {sp.Symbol("z"), sp.Symbol("s")}
+
+
+def _shown(obj):
+    """What a step displays: numeric results with 6 significant digits, the rest as derived.
+
+    Exact numeric results carry twenty-digit rationals and exact exponentials; the
+    verification uses them, a reader needs the numbers (a rational function of z is shown
+    with a monic denominator).
+    """
+    if isinstance(obj, sp.Equality):
+        return sp.Eq(_shown(obj.lhs), _shown(obj.rhs), evaluate=False)
+    if not isinstance(obj, sp.Expr) or isinstance(obj, (sp.Symbol, sp.core.function.AppliedUndef)) \
+            or not obj.free_symbols <= _VARIABLES \
+            or not obj.atoms(sp.exp, sp.Rational) - {sp.Integer(k) for k in range(-9, 10)} - {sp.S.Half}:
+        return obj
+    num, den = sp.fraction(sp.cancel(sp.together(obj)))
+    variables = sorted(den.free_symbols, key=str)
+    lead = sp.Poly(den, *variables).LC() if variables else den
+    return sp.N(sp.expand(num / lead), 6) / sp.N(sp.expand(den / lead), 6)
 
 
 def _parts(obj) -> list:
