@@ -74,7 +74,7 @@ def _parameters_section() -> Section:
     ledger, rows = infer_T_L(["0.95238", "0.952381"])
     values = seed_parameters()
     return Section("parameters", "Parameters of the central example", "Sec. III, Case 1; Fig. 6", {
-        "values": [{"symbol": Math.of(sym), "value": str(val)} for sym, val in values.items()],
+        "values": [{"symbol": Math.of(sym), "value": f"{float(val):.17g}"} for sym, val in values.items()],
         "ledger": ledger.to_data(),
         "intervals": [{"printed": p, "low": f"{lo:.6f}", "high": f"{hi:.6f}"} for p, lo, hi in rows],
     })

@@ -79,7 +79,7 @@ def _tex_finalize(value):
 
 def latex_environment() -> jinja2.Environment:
     """Jinja2 for LaTeX: ``((* *))`` blocks, ``((( )))`` variables, escaping by default."""
-    return jinja2.Environment(
+    env = jinja2.Environment(
         loader=jinja2.FileSystemLoader(TEMPLATES),
         block_start_string="((*", block_end_string="*))",
         variable_start_string="(((", variable_end_string=")))",
@@ -87,6 +87,10 @@ def latex_environment() -> jinja2.Environment:
         line_statement_prefix=None, trim_blocks=True, lstrip_blocks=True,
         autoescape=True, finalize=_tex_finalize, undefined=jinja2.StrictUndefined,
         keep_trailing_newline=True)
+    # long identifiers (case1.gm0.partial_fractions) may break after their dots
+    env.filters["breakable"] = lambda text: markupsafe.Markup(
+        escape_latex(text).replace(".", r".\allowbreak{}"))
+    return env
 
 
 def html_environment() -> jinja2.Environment:

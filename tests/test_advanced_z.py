@@ -1,0 +1,144 @@
+"""derivations.advanced_z: Eq. 9 by residues, its one formula on 0 <= Δ < 2, and simulation."""
+from functools import lru_cache
+
+import numpy as np
+import pytest
+import sympy as sp
+
+from derivations.advanced_z import (advanced_z, inverse_laplace, literal_advanced_z, numeric_impulse,
+                                    impulse_from_z, step_transform, t, z_sum, z_values)
+from derivations.integration_algorithms import from_recursion, integration_recursion, n, recursion, y
+from derivations.integration_ledgers import eq9_printed, eq10_printed
+from derivations.symbols import Delta, T, a, s, z
+from derivations.zoh import zoh_residues
+
+POINTS = [1.5, 1.5j, -1.2 + 0.9j, 2.0 - 0.5j]
+T_VALUE = 0.05
+
+
+def same(e1, e2) -> bool:
+    return sp.simplify(sp.cancel(sp.together(e1 - e2))) == 0
+
+
+def test_eq9_symbolic_in_T_and_Delta():
+    G = advanced_z(1 / s, Delta)
+    assert same(G, eq9_printed())
+    assert G.free_symbols == {T, Delta, z}
+
+
+@pytest.mark.parametrize("d", ["0", "1/4", "1/2", "3/4", "1", "5/4", "3/2", "7/4"])
+def test_eq9_is_one_formula_on_0_to_2(d):
+    d = sp.Rational(d)
+    # numeric Δ: whole frames by the one-sided shift (frames = floor Δ), the rest in the residues
+    assert same(advanced_z(1 / s, d), eq9_printed(d))
+    assert same(advanced_z(1 / s, d, frames=0), eq9_printed(d))
+
+
+def test_frames_do_not_change_the_transform():
+    for G in (1 / s, a / (s + a), 1 / s**2):
+        assert same(advanced_z(G, Delta, 0), advanced_z(G, Delta, 1))
+        assert same(advanced_z(G, Delta + 1, 2), advanced_z(G, Delta + 1, 0))
+
+
+def test_literal_transform_equals_eq9_only_up_to_one_frame():
+    assert same(literal_advanced_z(1 / s, sp.Rational(1, 2)), eq9_printed(sp.Rational(1, 2)))
+    assert same(literal_advanced_z(1 / s, 1), eq9_printed(1))
+    d = sp.Rational(3, 2)
+    # Δ = 1.5: the literal samples need x_{n+1}; Eq. 9 (second-order Adams) does not
+    assert same(literal_advanced_z(1 / s, d) - eq9_printed(d), (d - 1) * T * (z - 1))
+    assert sp.degree(sp.fraction(sp.cancel(literal_advanced_z(1 / s, d)))[0], z) == 2
+
+
+def test_delta_zero_is_the_zoh_transform():
+    for G in (a / (s + a), 1 / (s * (s + a)), (s + 2) / (s + 3)):
+        assert same(advanced_z(G, 0), zoh_residues(G))
+
+
+def test_modified_z_transform_of_first_order_lag():
+    # classical modified z-transform (m = Δ) of the held lag a/(s + a)
+    expected = 1 - sp.exp(-a * Delta * T) * (z - 1) / (z - sp.exp(-a * T))
+    assert same(advanced_z(a / (s + a), Delta), expected)
+
+
+def test_inverse_laplace_by_residues():
+    assert sp.simplify(inverse_laplace(1 / (s * (s + a))) - (1 - sp.exp(-a * t)) / a) == 0
+    assert inverse_laplace(1 / s**3) == t**2 / 2
+
+
+CASES = [(1 / s, {}), (1 / (s + a), {a: 1}), (1 / s**2, {}), ((s + 2) / (s + 3), {}),
+         (1 / (s**2 + sp.Rational(3, 5) * s + 1), {})]
+
+
+@lru_cache(maxsize=None)
+def _advanced(G):
+    return advanced_z(G, Delta)
+
+
+@pytest.mark.parametrize("G,values", CASES, ids=["1/s", "1/(s+1)", "1/s^2", "(s+2)/(s+3)", "2nd order"])
+@pytest.mark.parametrize("d", [0.0, 0.3, 1.0, 1.5])
+def test_simulation_agrees_with_residues(G, values, d):
+    Gz = _advanced(G)
+    subs = {**values, T: T_VALUE, Delta: d}
+    first, h = numeric_impulse(G, T_VALUE, d, 400, values)
+    direct = z_sum(h, first, POINTS)
+    reference = z_values(Gz, subs, POINTS)
+    assert np.max(np.abs(direct - reference) / np.abs(reference)) < 1e-9
+    # and the impulse-response sequences themselves, through G(z)'s difference equation
+    assert np.max(np.abs(impulse_from_z(Gz, subs, 60) - h[:60])) < 1e-9 * max(1.0, np.max(np.abs(h[:60])))
+
+
+def test_simulation_of_literal_samples():
+    first, h = numeric_impulse(1 / s, T_VALUE, 1.5, 400, literal=True)
+    assert first == -1 and h[0] == pytest.approx(0.5 * T_VALUE)
+    ref = z_values(literal_advanced_z(1 / s, Delta, 1), {T: T_VALUE, Delta: 1.5}, POINTS)
+    assert np.max(np.abs(z_sum(h, first, POINTS) - ref) / np.abs(ref)) < 1e-9
+
+
+def test_cross_check_can_fail():
+    # a slightly wrong advance ratio must be caught by the direct sum
+    first, h = numeric_impulse(1 / s, T_VALUE, 0.5, 400)
+    wrong = z_values(eq9_printed(), {T: T_VALUE, Delta: 0.51}, POINTS)
+    assert np.max(np.abs(z_sum(h, first, POINTS) - wrong) / np.abs(wrong)) > 1e-4
+
+
+def test_step_transform_is_the_advanced_step_sum():
+    S = step_transform(1 / s, Delta, 0)  # f(t) = t
+    direct = sum((k + 0.3) * T_VALUE * 1.5 ** (-k) for k in range(400))
+    assert complex(S.subs({T: T_VALUE, Delta: 0.3, z: 1.5})) == pytest.approx(direct, rel=1e-12)
+
+
+def test_eq10_recursion_read_from_coefficients():
+    rec = recursion(eq9_printed())
+    assert rec.a == (-1, 1)
+    assert sp.expand(rec.equation().rhs - eq10_printed().rhs) == 0
+    assert rec.equation().lhs == y[n + 1]
+    assert same(from_recursion(rec), eq9_printed())
+    # y_{n+1} = y_n + T[Δ x_{n+1} + (1 - Δ) x_n]: coefficients by index
+    assert sp.expand(rec.b[1] - T * Delta) == 0 and sp.expand(rec.b[0] - T * (1 - Delta)) == 0
+
+
+def test_recursion_impulse_equals_simulation():
+    rec = integration_recursion(1.5)
+    x_in = np.zeros(30)
+    x_in[0] = 1.0
+    out, prev_x, acc = [], 0.0, 0.0
+    b1, b0 = (float(c.subs(T, T_VALUE)) for c in (rec.b[1], rec.b[0]))
+    for xn in x_in:  # y_{n+1} = y_n + b1 x_{n+1} + b0 x_n, run forward
+        acc = acc + b1 * xn + b0 * prev_x
+        out.append(acc)
+        prev_x = xn
+    _, h = numeric_impulse(1 / s, T_VALUE, 1.5, 30)
+    assert np.allclose(out, h, atol=1e-14)
+
+
+def test_errors_name_the_operation_and_reason():
+    with pytest.raises(ValueError, match="advanced_z: .* improper"):
+        advanced_z(s**2 / (s + 1), Delta)
+    with pytest.raises(ValueError, match="need Δ >= frames"):
+        advanced_z(1 / s, sp.Rational(1, 2), frames=1)
+    with pytest.raises(ValueError, match="need Δ >= frames"):
+        advanced_z(1 / s, -1)
+    with pytest.raises(ValueError, match="recursion: .* improper"):
+        recursion(literal_advanced_z(1 / s, sp.Rational(3, 2)))
+    with pytest.raises(ValueError, match="impulse_from_z: .* improper"):
+        impulse_from_z(z**2 / (z - 1), {}, 5)
