@@ -20,25 +20,29 @@ normalized alike: ``denz`` monic of length M + 1 (M = order of the denominator o
 ``numz`` padded with leading zeros to the same length.  :func:`tf_eval`,
 :func:`tf_mismatch` and :func:`tf_condition` compare such results at points z.
 
-Precision caveat (both numeric routes): (GM0)^T in coefficient form is ill conditioned
-when the order is high and T small, because all poles e^{p T} crowd around z = 1; see
-:func:`tf_condition`.  The coefficients themselves come out of det(zI - Phi), whose
-accuracy is limited by the non-normality of the companion-type matrices.
+Precision (measured in tests/test_zoh.py against a 30-digit reference, orders 1..20):
+the appendix route's coefficients are good to ~1e-14 relative (denominator) and
+1e-16..1e-10 (numerator, limited by the cancellation that forms N_x, see
+:func:`numerator_a10`); scipy's numerator loses up to 1e-5 at order 20 because ss2tf
+subtracts two characteristic polynomials.  Coefficient form itself is ill conditioned
+when the order is high and T small: all poles e^{pT} crowd around z = 1, so H(z)
+evaluated from even correctly rounded coefficients is poor near z = 1 (see
+:func:`tf_condition`, kappa up to 1e18 at order 20).
 """
 from __future__ import annotations
 
 import math
+import warnings
 
 import numpy as np
-import scipy.linalg
 import scipy.signal
 import sympy as sp
 
 from .symbols import T as _T, s as _s, z as _z
 
 __all__ = ["zoh_residues", "zoh_partial_fractions", "zoh_appendix", "zoh_scipy",
-           "state_form_a4", "taylor_phi_gamma", "tf_coeffs", "tf_eval", "tf_mismatch",
-           "tf_condition"]
+           "state_form_a4", "taylor_phi_gamma", "numerator_a10", "tf_coeffs", "tf_eval",
+           "tf_mismatch", "tf_condition"]
 
 
 # --------------------------------------------------------------------------- symbolic
@@ -67,7 +71,8 @@ def _poles(den: sp.Expr, s: sp.Symbol) -> dict:
 
 
 def _split(G, s, T):
-    """Validate G(s) (rational, proper) and return F = G/s as (numerator, {pole: order})."""
+    """Validate G(s) (rational, proper); return T, numerator, {pole: order} and leading
+    coefficient of the denominator of F = G/s, so that F = num/(lc prod (s - p)^m)."""
     G = sp.sympify(G)
     T = _check_symbolic_T(T)
     num, den = sp.fraction(sp.cancel(sp.together(G)))
@@ -75,27 +80,45 @@ def _split(G, s, T):
         pn, pd = sp.Poly(num, s), sp.Poly(den, s)
     except sp.PolynomialError as exc:
         raise ValueError(f"G(s) must be a rational function of {s}: {G}") from exc
+    if pd.is_zero:
+        raise ValueError("denominator of G(s) is zero")
     if pn.is_zero:
-        return T, sp.Integer(0), {}, den
+        return T, sp.Integer(0), {}, sp.Integer(1)
     if pn.degree() > pd.degree():
         raise ValueError(f"G(s) is not proper (numerator degree {pn.degree()} > "
                          f"denominator degree {pd.degree()}); a ZOH needs a proper G(s)")
     # F(s) = G(s)/s is strictly proper, so the residue sum is its z-transform.
-    return T, num, _poles(den * s, s), den * s
+    return T, num, _poles(den * s, s), pd.LC()
 
 
 def _pole_terms(G, s, z, T):
-    """Per pole p of F = G/s: (p, order, (1 - 1/z) * Res_{s=p}[F(s) z/(z - e^{sT})])."""
-    T, num, poles, den = _split(G, s, T)
-    F = num / den
-    kernel = z / (z - sp.exp(s * T))
-    terms = []
+    """Per pole p of F = G/s: (p, m, r, P, w) with (1 - 1/z) Res_{s=p}[F(s) z/(z - e^{sT})]
+    = P(z, w)/(z - w)^m, w standing for e^{pT}; r is the residue of F at a simple pole.
+
+    The kernel's derivatives are taken in u = e^{sT} (d/ds = T u d/du), so that every
+    intermediate is rational in z and w; ``cancel`` with e^{pT} as generators (complex
+    poles) is orders of magnitude slower.
+    """
+    T, num, poles, lc = _split(G, s, T)
+    u = sp.Dummy("u")
+    out = []
     for p, m in poles.items():
-        # Res of order m: (1/(m-1)!) d^{m-1}/ds^{m-1} [(s - p)^m F(s) kernel(s)] at s = p
-        regular = sp.cancel(F * (s - p) ** m)
-        res = sp.diff(regular * kernel, s, m - 1).subs(s, p) / sp.factorial(m - 1)
-        terms.append((p, m, regular.subs(s, p) if m == 1 else None, (1 - 1 / z) * res))
-    return terms
+        # (s - p)^m F(s), regular at p, from the known factorization (no gcd needed)
+        regular = num / (lc * sp.Mul(*[(s - q) ** k for q, k in poles.items() if q != p]))
+        taylor = [regular.subs(s, p)]
+        d = regular
+        for k in range(1, m):
+            d = sp.diff(d, s)
+            taylor.append(d.subs(s, p) / sp.factorial(k))
+        kernel = [z / (z - u)]
+        for _ in range(1, m):
+            kernel.append(T * u * sp.diff(kernel[-1], u))
+        # Res of order m: sum_k f_k K^{(m-1-k)}(p)/(m-1-k)!, f_k Taylor coefficients
+        res = sum(taylor[k] * kernel[m - 1 - k] / sp.factorial(m - 1 - k) for k in range(m))
+        w = sp.Integer(1) if p == 0 else sp.Dummy("w")
+        P = sp.cancel(sp.together((1 - 1 / z) * res.subs(u, w) * (z - w) ** m))
+        out.append((p, m, taylor[0] if m == 1 else None, P, w))
+    return T, out
 
 
 def zoh_residues(G, s: sp.Symbol = _s, z: sp.Symbol = _z, T=_T) -> sp.Expr:
@@ -116,15 +139,30 @@ def zoh_residues(G, s: sp.Symbol = _s, z: sp.Symbol = _z, T=_T) -> sp.Expr:
     Returns
     -------
     sympy.Expr
-        ``cancel``-ed rational function of z (coefficients contain e^{pT}).
+        N(z)/(c D(z)): N collected in powers of z, c free of z, D = (z - 1)^k
+        prod (z - e^{pT})^m over the poles of G (k integrators; the factor 1 - z^{-1}
+        cancels one power of z - 1).  Common factors of G itself are not cancelled.
+        Complex pole pairs give complex-looking coefficients whose values are real.
 
     Raises
     ------
     ValueError
         G not rational in s, not proper, poles not in closed form, or T <= 0.
     """
-    terms = _pole_terms(G, s, z, T)
-    return sp.cancel(sp.together(sp.Add(*[term for *_, term in terms])))
+    T, terms = _pole_terms(G, s, z, T)
+    if not terms:
+        return sp.Integer(0)
+    # D = prod of the factors; the s = 0 term P_0/(z - 1)^{m0} has P_0 divisible by z - 1
+    factors = {p: (z - 1) ** (m - 1) if p == 0 else (z - w) ** m for p, m, _, _, w in terms}
+    N = 0
+    for p, m, _, P, w in terms:
+        P = sp.cancel(P / (z - 1)) if p == 0 else P
+        N += P * sp.Mul(*[f for q, f in factors.items() if q != p])
+    subs = {w: sp.exp(p * T) for p, _, _, _, w in terms if p != 0}
+    N, scale = sp.fraction(sp.cancel(N))  # scale: the residues' denominators, free of z, w
+    N = sp.collect(sp.expand(N.subs(subs)), z)
+    D = sp.Mul(*factors.values()).subs(subs)
+    return N / (sp.factor(scale) * D)
 
 
 def zoh_partial_fractions(G, s: sp.Symbol = _s, z: sp.Symbol = _z, T=_T) -> list:
@@ -132,21 +170,21 @@ def zoh_partial_fractions(G, s: sp.Symbol = _s, z: sp.Symbol = _z, T=_T) -> list
 
     A simple pole p != 0 of G(s)/s with residue r gives r (z - 1)/(z - e^{pT}); the
     pole at s = 0 (of order 1 + number of integrators) gives a constant plus terms
-    c_k/(z - 1)^k; other repeated poles give their ``cancel``-ed contribution.  The
-    sum of the list equals :func:`zoh_residues`.
+    c_k/(z - 1)^k; other repeated poles give P(z)/(z - e^{pT})^m.  The sum of the
+    list equals :func:`zoh_residues`.
     """
-    T = sp.sympify(T)
+    T, terms = _pole_terms(G, s, z, T)
     out = []
-    for p, m, r, term in sorted(_pole_terms(G, s, z, T), key=lambda q: (q[0] != 0, str(q[0]))):
+    for p, m, r, P, w in sorted(terms, key=lambda q: (q[0] != 0, sp.default_sort_key(q[0]))):
         if p == 0:
-            # keep the report's order: constant first, then c/(z-1), c/(z-1)^2, ...
-            parts = sp.Add.make_args(sp.apart(sp.cancel(term), z))
-            parts = sorted(parts, key=lambda q: sp.Poly(sp.fraction(sp.together(q))[1], z).degree())
+            # the report's order: constant first, then c/(z-1), c/(z-1)^2, ...
+            parts = sp.Add.make_args(sp.apart(sp.cancel(P / (z - 1) ** m), z))
+            parts = sorted(parts, key=lambda q: sp.degree(sp.fraction(sp.together(q))[1], z))
             out.extend(sp.factor(q) for q in parts)
         elif m == 1:
             out.append(sp.factor(r) * (z - 1) / (z - sp.exp(p * T)))
         else:
-            out.append(sp.factor(sp.cancel(term)))
+            out.append(sp.factor(P).subs(w, sp.exp(p * T)) / (z - sp.exp(p * T)) ** m)
     return out
 
 
@@ -157,8 +195,12 @@ def tf_coeffs(H: sp.Expr, z: sp.Symbol = _z, dps: int = 30) -> tuple[np.ndarray,
     monic, and ``numz`` padded to the length of ``denz``.  Used to put
     :func:`zoh_residues` (with numbers for the parameters) beside the numeric routes.
     """
-    num, den = sp.fraction(sp.cancel(sp.together(H)))
-    pn, pd = sp.Poly(num, z), sp.Poly(den, z)
+    try:  # zoh_residues' N/D as it is: a gcd over exp generators can take minutes
+        num, den = sp.fraction(H)
+        pn, pd = sp.Poly(num, z), sp.Poly(den, z)
+    except sp.PolynomialError:
+        num, den = sp.fraction(sp.cancel(sp.together(H)))
+        pn, pd = sp.Poly(num, z), sp.Poly(den, z)
     if pn.free_symbols - {z} or pd.free_symbols - {z}:
         raise ValueError(f"H has free symbols other than {z}: {sorted(map(str, H.free_symbols))}")
     lead = sp.N(pd.LC(), dps)
@@ -215,13 +257,12 @@ def state_form_a4(num, den) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
     A, B = _normalize(num, den)
     M = B.size - 1
     F = np.zeros((M, M))
-    F[:, 0] = -B[1:]
+    if M:
+        F[:, 0] = -B[1:]
     F[np.arange(M - 1), np.arange(1, M)] = 1.0
     AM = A[0]
     G = A[1:] - B[1:] * AM
-    C = np.zeros(M)
-    if M:
-        C[0] = 1.0
+    C = np.eye(M)[0] if M else np.zeros(0)
     return F, G, C, float(AM)
 
 
@@ -240,28 +281,37 @@ def taylor_phi_gamma(B, T, *, rtol: float = np.finfo(float).eps, max_terms: int 
     ||E_n|| <= rtol ||Phi_n|| and ||E_n T/(n+1)|| <= rtol ||Psi_n|| (two, so that a
     single accidentally small term of a non-normal F does not end the sum).
 
-    Scaling caveat: the sum has intermediate terms of size up to about e^{||FT||} while
-    Phi may be O(1) (stable poles); the rounding error is about eps sum_n ||E_n|| and the
-    number of terms grows like ||FT||.  ``squarings=k`` evaluates the series at T/2^k and
-    squares k times (Phi(2h) = Phi(h)^2, Psi(2h) = Psi(h)(I + Phi(h))); ``None`` picks k
-    so that ||FT/2^k||_1 <= 1/2.  The default 0 is the report's plain algorithm.
+    Scaling caveat: for large ||FT|| the terms grow to about e^{||FT||}/sqrt(||FT||)
+    before they decay, so the series needs more than ||FT|| terms and, when Phi is small
+    (stable poles), cancels: the relative rounding error is about eps times
+    ``growth`` = sum_n ||E_n|| / ||Phi|| (e.g. 1e17 for FT = -40).  A
+    ``RuntimeWarning`` is issued when eps * growth > 1e-8, a ``ValueError`` raised when
+    it exceeds 1e-3.
+
+    ``squarings=k`` evaluates the series at T/2^k and squares k times
+    (Phi(2h) = Phi(h)^2, Psi(2h) = Psi(h)(I + Phi(h))); ``None`` picks k so that
+    ||FT/2^k||_1 <= 1/2.  The default 0 is the report's plain algorithm, kept because
+    for the companion-type F of A-4 the 1-norm is dominated by |B_0| T (up to 1e14 at
+    order 20, while growth stays below 1e3 for |pT| <= 1): ``None`` then squares up
+    to 22 times and was measured 1e-11 accurate where the plain sum gave 1e-15.
 
     Returns
     -------
     Phi, Psi : ndarray
-    n_terms : int
-        Number of series terms summed (per squaring level).
+    info : dict
+        ``n_terms`` (series terms summed), ``growth`` (as above), ``squarings``.
 
     Raises
     ------
     ValueError
-        ``max_terms`` terms did not meet the criterion (the message gives ||FT||_1).
+        ``max_terms`` terms did not meet the criterion, the terms overflowed, or the
+        sum cancelled to fewer than about three correct digits.
     """
     B = np.asarray(B, dtype=float)
     M = B.size - 1
     T = _check_T(T)
     if M == 0:
-        return np.zeros((0, 0)), np.zeros((0, 0)), 0
+        return np.zeros((0, 0)), np.zeros((0, 0)), {"n_terms": 0, "growth": 1.0, "squarings": 0}
     col = -B[1:]  # first column of F: -B_{M-1}, ..., -B_0
     normFT = T * max(np.abs(col).sum(), 1.0 if M > 1 else 0.0)
     if squarings is None:
@@ -269,44 +319,104 @@ def taylor_phi_gamma(B, T, *, rtol: float = np.finfo(float).eps, max_terms: int 
     if squarings < 0:
         raise ValueError(f"squarings must be >= 0 or None, got {squarings}")
     h = T / 2.0 ** squarings
+    hint = (f"||F T||_1 = {normFT:.3g}; use squarings=None (scaling and squaring) "
+            "or zoh_scipy")
 
     E = np.eye(M)
     Phi, Psi = E.copy(), E * h
-    small = 0
-    for n in range(max_terms):
-        nxt = np.empty_like(E)
-        nxt[:, 0] = E @ col          # A-13: f^{n+1}_{i,1} = sum_j f^n_{i,j} (-B_{M-j})
-        nxt[:, 1:] = E[:, :-1]       # A-14: f^{n+1}_{i,j+1} = f^n_{i,j}
-        E = nxt * (h / (n + 1))
-        Phi += E
-        Psi += E * (h / (n + 2))
-        e1 = np.abs(E).sum(axis=0).max()
-        converged = (e1 <= rtol * np.abs(Phi).sum(axis=0).max()
-                     and e1 * h / (n + 2) <= rtol * np.abs(Psi).sum(axis=0).max())
-        small = small + 1 if converged else 0
-        if small == 2:
-            break
-    else:
-        raise ValueError(
-            f"Taylor series A-11/A-12 did not converge to rtol={rtol:.1e} in {max_terms} "
-            f"terms (||F T||_1 = {normFT:.3g}); increase max_terms, use squarings=None, "
-            "or use zoh_scipy")
+    total, small = 1.0, 0
+    with np.errstate(over="ignore", invalid="ignore"):
+        for n in range(max_terms):
+            nxt = np.empty_like(E)
+            nxt[:, 0] = E @ col          # A-13: f^{n+1}_{i,1} = sum_j f^n_{i,j} (-B_{M-j})
+            nxt[:, 1:] = E[:, :-1]       # A-14: f^{n+1}_{i,j+1} = f^n_{i,j}
+            E = nxt * (h / (n + 1))
+            Phi += E
+            Psi += E * (h / (n + 2))
+            e1 = np.abs(E).sum(axis=0).max()
+            if not np.isfinite(e1) or not np.all(np.isfinite(Phi)):
+                raise ValueError(f"Taylor series A-11/A-12 overflowed at term {n + 1} ({hint})")
+            total += e1
+            converged = (e1 <= rtol * np.abs(Phi).sum(axis=0).max()
+                         and e1 * h / (n + 2) <= rtol * np.abs(Psi).sum(axis=0).max())
+            small = small + 1 if converged else 0
+            if small == 2:
+                break
+        else:
+            raise ValueError(f"Taylor series A-11/A-12 did not converge to rtol={rtol:.1e} "
+                             f"in {max_terms} terms ({hint})")
+    growth = total / np.abs(Phi).sum(axis=0).max()
+    lost = np.finfo(float).eps * growth
+    message = (f"Taylor series A-11/A-12 cancels: terms {growth:.1e} times the sum, "
+               f"about {lost:.0e} relative error ({hint})")
+    if lost > 1e-3:
+        raise ValueError(message)
+    if lost > 1e-8:
+        warnings.warn(message, RuntimeWarning, stacklevel=2)
     for _ in range(squarings):
         Psi = Psi + Psi @ Phi
         Phi = Phi @ Phi
-    return Phi, Psi, n + 2
+    return Phi, Psi, {"n_terms": n + 2, "growth": growth, "squarings": squarings}
+
+
+def numerator_a10(Phi, Gamma, AM: float = 0.0, method: str = "auto"):
+    """G(z) = (A_M Delta + N_x)/Delta from A-9/A-10 for the A-4 output y = x_1 + A_M x.
+
+    Delta = det(zI - Phi) (:func:`numpy.poly`, from the eigenvalues of Phi) and
+    N_x = C adj(zI - Phi) Gamma, C = (1, 0, ..., 0), by one of
+
+    ``"charpoly"``
+        the matrix determinant lemma N_x = det(zI - Phi + Gamma C) - Delta, which is
+        what :func:`scipy.signal.ss2tf` does.  It subtracts two monic polynomials of
+        size ||Delta|| to get N_x of size ~ ||Gamma||, so it loses the factor
+        ||Delta||/||N_x|| (up to 1e7 for small T and relative degree 3).
+    ``"markov"``
+        adj(zI - Phi) = sum_k z^{M-1-k} R_k with R_0 = I, R_k = Phi R_{k-1} + d_k I
+        (Faddeev-LeVerrier), so the coefficients of N_x are n_k = sum_{j<=k} d_j h_{k-j}
+        with the Markov parameters h_i = C Phi^i Gamma: no difference of large
+        polynomials, but terms of size |d_j| (|Phi|^i |Gamma|)_1.
+    ``"auto"``
+        whichever of the two has the smaller a-posteriori rounding estimate.
+
+    Returns
+    -------
+    numz, denz : ndarray
+        ``denz`` = Delta (monic), ``numz`` = A_M Delta + N_x, both of length M + 1.
+    cancellation : float
+        The chosen method's estimate (size of the rounded terms)/||numz||: the
+        relative error of ``numz`` is about M eps times this (measured, see the tests).
+    """
+    M = Phi.shape[0]
+    delta = np.poly(Phi)
+    nc = np.poly(Phi - np.outer(Gamma, np.eye(M)[0])) - delta
+    nc[0] = 0.0  # both polynomials are monic: the difference is exactly zero there
+    h, hb = np.empty(M), np.empty(M)
+    v, vb = np.array(Gamma, dtype=float), np.abs(Gamma)
+    for i in range(M):
+        h[i], hb[i] = v[0], vb[0]
+        v, vb = Phi @ v, np.abs(Phi) @ vb
+    nm = np.concatenate([[0.0], np.convolve(delta, h)[:M]])
+    dnorm = np.linalg.norm(delta)
+    scale = {"charpoly": dnorm, "markov": np.linalg.norm(np.convolve(np.abs(delta), hb)[:M])}
+    if method == "auto":
+        method = min(scale, key=scale.get)
+    if method not in scale:
+        raise ValueError(f"numerator method must be 'auto', 'charpoly' or 'markov', got {method!r}")
+    numz = AM * delta + (nc if method == "charpoly" else nm)
+    size = np.linalg.norm(numz)
+    cancellation = (scale[method] + abs(AM) * dnorm) / size if size else 1.0
+    return numz, delta, max(cancellation, 1.0)
 
 
 def zoh_appendix(num, den, T, *, rtol: float = np.finfo(float).eps, max_terms: int = 500,
-                 squarings: int | None = 0) -> tuple[np.ndarray, np.ndarray]:
+                 squarings: int | None = 0, numerator: str = "auto",
+                 full_output: bool = False):
     """(GM0)^T by the report's Appendix algorithm (Eqs. A-1 to A-14).
 
     G(s) in the form A-2 -> state form A-4 (:func:`state_form_a4`) -> Phi, Gamma of the
     ZOH discretization A-5..A-7 by the Taylor series A-11..A-14
-    (:func:`taylor_phi_gamma`) -> G(z) = (A_M Delta + N_x)/Delta (A-9, A-10), with
-    Delta = det(zI - Phi) and N_x = det(zI - Phi + Gamma C) - Delta the numerator of
-    (Y - A_M X)/X (matrix determinant lemma; both characteristic polynomials by
-    :func:`numpy.poly`).
+    (:func:`taylor_phi_gamma`) -> G(z) = (A_M Delta + N_x)/Delta, A-9/A-10
+    (:func:`numerator_a10`).
 
     Parameters
     ----------
@@ -316,6 +426,11 @@ def zoh_appendix(num, den, T, *, rtol: float = np.finfo(float).eps, max_terms: i
         Frame time, > 0.
     rtol, max_terms, squarings
         Series control, see :func:`taylor_phi_gamma`.
+    numerator : {"auto", "charpoly", "markov"}
+        How N_x of A-10 is formed, see :func:`numerator_a10`.
+    full_output : bool
+        Also return a dict: ``n_terms``, ``growth``, ``squarings`` (see
+        :func:`taylor_phi_gamma`) and ``cancellation`` (see :func:`numerator_a10`).
 
     Returns
     -------
@@ -325,14 +440,16 @@ def zoh_appendix(num, den, T, *, rtol: float = np.finfo(float).eps, max_terms: i
     T = _check_T(T)
     F, G, C, AM = state_form_a4(num, den)
     if F.size == 0:
-        return np.array([AM]), np.ones(1)
+        out = np.array([AM]), np.ones(1)
+        info = {"n_terms": 0, "growth": 1.0, "squarings": 0, "cancellation": 1.0}
+        return (*out, info) if full_output else out
     _, B = _normalize(num, den)
-    Phi, Psi, _ = taylor_phi_gamma(B, T, rtol=rtol, max_terms=max_terms, squarings=squarings)
-    Gamma = Psi @ G
-    delta = np.poly(Phi)
-    Nx = np.poly(Phi - np.outer(Gamma, C)) - delta
-    Nx[0] = 0.0  # both polynomials are monic: the difference is exactly zero there
-    return AM * delta + Nx, delta
+    Phi, Psi, info = taylor_phi_gamma(B, T, rtol=rtol, max_terms=max_terms,
+                                      squarings=squarings)
+    numz, denz, cancellation = numerator_a10(Phi, Psi @ G, AM, numerator)
+    if full_output:
+        return numz, denz, {**info, "cancellation": cancellation}
+    return numz, denz
 
 
 def zoh_scipy(num, den, T) -> tuple[np.ndarray, np.ndarray]:
@@ -344,9 +461,10 @@ def zoh_scipy(num, den, T) -> tuple[np.ndarray, np.ndarray]:
     A, B = _normalize(num, den)
     if B.size == 1:
         return A.copy(), np.ones(1)
-    # pass the numerator unpadded: scipy warns on leading zeros ("BadCoefficients")
-    numz, denz, _ = scipy.signal.cont2discrete((np.trim_zeros(A, "f") if A.any() else A[-1:], B),
-                                               T, method="zoh")
+    with warnings.catch_warnings():
+        # scipy's normalize warns on the leading zeros that ss2tf itself produces
+        warnings.simplefilter("ignore", scipy.signal.BadCoefficients)
+        numz, denz, _ = scipy.signal.cont2discrete((A, B), T, method="zoh")
     numz, denz = np.ravel(numz), np.ravel(denz)
     numz = np.concatenate([np.zeros(denz.size - numz.size), numz])
     return numz / denz[0], denz / denz[0]
