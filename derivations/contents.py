@@ -15,10 +15,9 @@ Published vs regenerated, errata       :mod:`derivations.checks`
 """
 from __future__ import annotations
 
-import importlib.util
 from typing import Callable
 
-from . import case1, case2, case3
+from . import algorithmic_delay, case1, case2, case3, translation_report
 from .case_results import CaseResult
 from .checks import REGISTRY_DIR, CheckResult, check_all, load_registry
 from .formulation import control_ledger
@@ -41,10 +40,6 @@ META = {
                 "printed precision. Disagreements are listed as errata, never tuned away.",
 }
 STATUS_ORDER = ("agrees", "transcription", "disagrees")
-
-
-def _optional(module: str) -> bool:
-    return importlib.util.find_spec(f"derivations.{module}") is not None
 
 
 _CLOSED_LOOPS = {"case1": ("sens", "[1 + G_1^T (GM_0)^T]^{-1}"), "case2": ("CL", "G(z)/[1 + G(z)]"),
@@ -98,20 +93,14 @@ def seed_sections(progress: Callable[[str], None] = lambda m: None) -> tuple[lis
     sections: list[Section] = []
     computed: dict = {}
     extra_checks: list[CheckResult] = []
-    registries = []
-    if _optional("algorithmic_delay"):
-        progress("deriving Section II.A.3 (algorithmic delay)")
-        from . import algorithmic_delay
-        sections.append(algorithmic_delay.section())
-        computed.update(algorithmic_delay.computed_values())
-        registries.append(REGISTRY_DIR / "table2.toml")
+    progress("deriving Section II.A.3 (algorithmic delay)")
+    sections.append(algorithmic_delay.section())
+    computed.update(algorithmic_delay.computed_values())
     progress("deriving Section II.D (formulation)")
     sections.append(Section("formulation", "II.D Formulation of analysis cases", "Table 6; Fig. 10; rules (a)-(d)",
                             {"ledger": control_ledger().to_data()}))
-    if _optional("translation_report"):
-        progress("translating the seed's FORTRAN (Sec. II.D, Tables 10, 11, 13, 14)")
-        from . import translation_report
-        sections.append(translation_report.seed_translation_section())
+    progress("translating the seed's FORTRAN (Sec. II.D, Tables 10, 11, 13, 14)")
+    sections.append(translation_report.seed_translation_section())
     sections.append(_parameters_section())
     results = []
     for module, title, cite, intro in (
@@ -126,12 +115,8 @@ def seed_sections(progress: Callable[[str], None] = lambda m: None) -> tuple[lis
         results.append((result, title, cite, intro))
         computed.update(result.computed)
         extra_checks += result.formula_checks
-    registries.insert(0, REGISTRY_DIR / "cases_1_3.toml")
-    entries = [e for path in registries for e in load_registry(path)]
-    checks = check_all(entries, computed) + extra_checks
-    if _optional("algorithmic_delay"):
-        from . import algorithmic_delay
-        checks += getattr(algorithmic_delay, "extra_checks", lambda: [])()
+    entries = [e for name in ("cases_1_3.toml", "table2.toml") for e in load_registry(REGISTRY_DIR / name)]
+    checks = check_all(entries, computed) + extra_checks + algorithmic_delay.extra_checks()
     sections += [_case_section(r, t, c, checks, i, entries) for r, t, c, i in results]
     sections.append(Section("checks", "Published values against regenerated values", "all printed numbers", {
         "summary": _summary(checks), "rows": [_row(c) for c in checks if not c.formulas],
