@@ -150,8 +150,8 @@ class Ledger:
         return result
 
     def given(self, action: str, cite: str, result):
-        """Record a premise taken from the report; it is marked ``given``, not derived."""
-        return self._add(action, cite, result, "given", "premise from the report")
+        """Record a premise (a report equation, a program line); it is marked ``given``, not derived."""
+        return self._add(action, cite, result, "given", "premise: stated, not derived")
 
     def step(self, action: str, cite: str, result, expected):
         """Record ``result`` and verify that it equals ``expected`` (an independent form).

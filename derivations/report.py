@@ -130,12 +130,34 @@ def _compile_pdf(tex: str, artifacts: list[Artifact]) -> bytes:
             ["latexmk", "-pdf", "-no-shell-escape", "-interaction=nonstopmode", "-halt-on-error",
              "-file-line-error", "report.tex"],
             cwd=scratch, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        if run.returncode == 0:
+            run = _settle(scratch, env)
         if run.returncode != 0:
             kept = Path(tempfile.mkdtemp(prefix="delay-report-failed-")) / "report.log"
             if (scratch / "report.log").exists():
                 shutil.copy(scratch / "report.log", kept)
             raise ReportBuildError(f"LaTeX failed: {_first_error(scratch / 'report.log')} (log: {kept})")
         return (scratch / "report.pdf").read_bytes()
+
+
+def _settle(scratch: Path, env: dict, passes: int = 4):
+    """Rerun pdflatex until the .aux and .toc stop changing.
+
+    latexmk decides on reruns partly from file times, and a fast machine sometimes stops
+    one pass early with a stale table of contents; a fixed point makes the bytes a
+    function of the source alone.
+    """
+    def state():
+        return [(scratch / f"report.{ext}").read_bytes() for ext in ("aux", "toc") if (scratch / f"report.{ext}").exists()]
+    run = None
+    for _ in range(passes):
+        before = state()
+        run = subprocess.run(["pdflatex", "-no-shell-escape", "-interaction=nonstopmode", "-halt-on-error",
+                              "-file-line-error", "report.tex"],
+                             cwd=scratch, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        if run.returncode != 0 or state() == before:
+            break
+    return run
 
 
 def build_report(sections: list[Section], meta: dict, out_dir: Path, extra: list[Artifact],
