@@ -9,11 +9,10 @@ from __future__ import annotations
 import io
 import os
 import shutil
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
-__all__ = ["Artifact", "figure_artifacts", "csv_artifact", "publish", "write_atomic"]
+__all__ = ["Artifact", "figure_artifacts", "csv_artifact", "publish"]
 
 
 @dataclass(frozen=True)
@@ -46,20 +45,6 @@ def csv_artifact(name: str, header: list[str], rows) -> Artifact:
     lines = [",".join(header)]
     lines += [",".join(repr(float(v)) if not isinstance(v, str) else v for v in row) for row in rows]
     return Artifact(name, ("\n".join(lines) + "\n").encode())
-
-
-def write_atomic(path: Path, data: bytes) -> None:
-    """Write one file so that readers see the old bytes or the new, never a mix."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
 
 
 def publish(staging: Path, target: Path) -> None:
