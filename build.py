@@ -32,16 +32,16 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--out", type=Path, default=ROOT / "report", help="output directory (default: report/)")
     args = parser.parse_args(argv)
 
-    from derivations.errors import DerivationError, InputError
-    from derivations.report import ReportBuildError, build_report
+    from derivations.core.errors import DerivationError, InputError
+    from derivations.report.render import ReportBuildError, build_report
 
     say = _progress(time.monotonic())
     try:
         if args.config:
-            from derivations.user_report import user_sections
+            from derivations.report.user import user_sections
             sections, extra, meta = user_sections(args.config, say)
         else:
-            from derivations.contents import META, seed_sections
+            from derivations.seed.contents import META, seed_sections
             sections, extra = seed_sections(say)
             meta = META
         written = build_report(sections, meta, args.out, extra, progress=say)

@@ -1,4 +1,4 @@
-"""Time the three (GM0)^T routes of derivations.zoh in one run and print ratios.
+"""Time the three (GM0)^T routes of derivations.transforms.zoh in one run and print ratios.
 
     python benchmarks/zoh_routes.py [--repeat N]
 
@@ -26,7 +26,7 @@ import sympy as sp  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from derivations.zoh import tf_coeffs, zoh_appendix, zoh_residues, zoh_scipy  # noqa: E402
+from derivations.transforms.zoh import tf_coeffs, zoh_appendix, zoh_residues, zoh_scipy  # noqa: E402
 
 T = sp.Rational(1, 20)
 s = sp.Symbol("s")

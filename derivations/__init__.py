@@ -5,6 +5,6 @@ The pipeline, in the order of the module names:
 program text (``program_text``) -> difference equations -> z-domain ->
 loop algebra (``loop_algebra``) -> responses -> checks (``checks``) -> report (``report``).
 
-Every derivation is a :class:`derivations.ledger.Ledger` of mechanically verified steps.
+Every derivation is a :class:`derivations.core.ledger.Ledger` of mechanically verified steps.
 """
 __all__: list[str] = []

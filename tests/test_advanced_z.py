@@ -1,16 +1,16 @@
-"""derivations.advanced_z: Eq. 9 by residues, its one formula on 0 <= Δ < 2, and simulation."""
+"""derivations.transforms.advanced_z: Eq. 9 by residues, its one formula on 0 <= Δ < 2, and simulation."""
 from functools import lru_cache
 
 import numpy as np
 import pytest
 import sympy as sp
 
-from derivations.advanced_z import (advanced_z, inverse_laplace, literal_advanced_z, numeric_impulse,
+from derivations.transforms.advanced_z import (advanced_z, inverse_laplace, literal_advanced_z, numeric_impulse,
                                     impulse_from_z, step_transform, t, z_sum, z_values)
-from derivations.integration_algorithms import from_recursion, integration_recursion, n, recursion, y
-from derivations.integration_ledgers import eq9_printed, eq10_printed
-from derivations.symbols import Delta, T, a, s, z
-from derivations.zoh import zoh_residues
+from derivations.responses.integration import from_recursion, integration_recursion, n, recursion, y
+from derivations.seed.integration_ledgers import eq9_printed, eq10_printed
+from derivations.core.symbols import Delta, T, a, s, z
+from derivations.transforms.zoh import zoh_residues
 
 POINTS = [1.5, 1.5j, -1.2 + 0.9j, 2.0 - 0.5j]
 T_VALUE = 0.05

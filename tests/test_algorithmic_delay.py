@@ -9,18 +9,18 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from derivations import algorithmic_delay as ad
-from derivations.checks import check_all, load_registry
-from derivations.integration_algorithms import (DELTA_EQ13, TABLE1_PRINTED, common_name, fortran_statement,
+from derivations.seed import algorithmic_delay as ad
+from derivations.checks.registry import check_all, load_registry
+from derivations.responses.integration import (DELTA_EQ13, TABLE1_PRINTED, common_name, fortran_statement,
                                                 integration_recursion, recursion, table1_rows)
-from derivations.integration_figures import fig2_data, fig3_data
-from derivations.integration_ledgers import all_ledgers, eq12_printed, eq13_ledger
-from derivations.integration_response import (AMPLITUDE_DB, CASES, PHASE_DEG, THETA_MAX, band, first_limit,
+from derivations.seed.integration_figures import fig2_data, fig3_data
+from derivations.seed.integration_ledgers import all_ledgers, eq12_printed, eq13_ledger
+from derivations.responses.integration_response import (AMPLITUDE_DB, CASES, PHASE_DEG, THETA_MAX, band, first_limit,
                                               normalized_response, single_ratio, double_ratio, table2_limits)
-from derivations.integration_table2 import (REGISTRY, computed_values, extra_checks, latex_safe, load_glyphs,
+from derivations.seed.table2 import (REGISTRY, computed_values, extra_checks, latex_safe, load_glyphs,
                                             load_marks, table2_checks)
-from derivations.report import render
-from derivations.symbols import Delta, T, omega, z
+from derivations.report.render import render
+from derivations.core.symbols import Delta, T, omega, z
 
 PINNED = {
     "eq13.delta": "agrees",

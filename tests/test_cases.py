@@ -10,11 +10,13 @@ import pytest
 import scipy.signal
 import sympy as sp
 
-from derivations import case1, case2, case3
-from derivations.hand_equations import G_case2, G_case3
-from derivations.parameters import numeric, seed_parameters
-from derivations.seed_notation import coefficients
-from derivations.symbols import K, T, T_L, Z_dT, Z_w, a
+from derivations.seed import case1
+from derivations.seed import case2
+from derivations.seed import case3
+from derivations.seed.hand_equations import G_case2, G_case3
+from derivations.seed.parameters import numeric, seed_parameters
+from derivations.core.notation import coefficients
+from derivations.core.symbols import K, T, T_L, Z_dT, Z_w, a
 
 
 @pytest.fixture(scope="module")
@@ -69,7 +71,7 @@ def test_open_loop_differs_between_cases_2_and_3():
 
 
 def test_case1_sensitivity_against_scipy_zoh(results):
-    from derivations.zoh import zoh_scipy
+    from derivations.transforms.zoh import zoh_scipy
 
     RK, TL, DT, A, ZW, ZDT = _values()
     gm0 = zoh_scipy([A * -ZDT], np.polymul([1, A], [1, -ZW, 0]), DT)

@@ -1,4 +1,4 @@
-"""derivations.checks: reading printed values, the misreading list, and every pinned status.
+"""derivations.checks.registry: reading printed values, the misreading list, and every pinned status.
 
 The statuses below are decisions: a change in the derivation or the registry that moves
 any of them fails here and must be made visibly.
@@ -7,10 +7,13 @@ from decimal import Decimal
 
 import pytest
 
-from derivations import case1, case2, case3
-from derivations.checks import (REGISTRY_DIR, Published, check, check_all, load_registry,
+from derivations.seed import case1
+from derivations.seed import case2
+from derivations.seed import case3
+from derivations.seed.sources import REGISTRY_DIR
+from derivations.checks.registry import (Published, check, check_all, load_registry,
                                 misreadings, parse_printed)
-from derivations.errors import InputError
+from derivations.core.errors import InputError
 
 PINNED = {
     "case1.K": "agrees",

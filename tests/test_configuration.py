@@ -5,10 +5,11 @@ import textwrap
 import pytest
 import sympy as sp
 
-from derivations import symbols as S
-from derivations.configuration import BUILTIN, builtin_configuration, load_configuration
-from derivations.errors import InputError
-from derivations.translator import translate
+from derivations.core import symbols as S
+from derivations.program.config import load_configuration
+from derivations.seed.sources import BUILTIN, builtin_configuration
+from derivations.core.errors import InputError
+from derivations.loops.translate import translate
 
 CONTROL = """\
       SUBROUTINE CONTROL

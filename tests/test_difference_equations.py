@@ -4,11 +4,11 @@ import textwrap
 import pytest
 import sympy as sp
 
-from derivations.configuration import load_configuration
-from derivations.errors import InputError
-from derivations.signals import n
-from derivations.symbols import K, T, T_L, Z_dT, Z_w, a
-from derivations.translator import translate
+from derivations.program.config import load_configuration
+from derivations.core.errors import InputError
+from derivations.difference.signals import n
+from derivations.core.symbols import K, T, T_L, Z_dT, Z_w, a
+from derivations.loops.translate import translate
 from translation_cache import translated
 
 

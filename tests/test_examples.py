@@ -3,10 +3,10 @@ from pathlib import Path
 
 import sympy as sp
 
-from derivations.configuration import load_configuration
-from derivations.symbols import T, s, z
-from derivations.translator import translate
-from derivations.zoh import zoh_residues
+from derivations.program.config import load_configuration
+from derivations.core.symbols import T, s, z
+from derivations.loops.translate import translate
+from derivations.transforms.zoh import zoh_residues
 
 EXAMPLE = Path(__file__).resolve().parent.parent / "examples" / "pi_euler" / "system.toml"
 

@@ -1,11 +1,11 @@
-"""derivations.ledger: steps verify when recorded, and a wrong step stops the derivation."""
+"""derivations.core.ledger: steps verify when recorded, and a wrong step stops the derivation."""
 import numpy as np
 import pytest
 import sympy as sp
 
-from derivations.errors import DerivationError
-from derivations.ledger import Ledger, identical
-from derivations.symbols import T, a, z
+from derivations.core.errors import DerivationError
+from derivations.core.ledger import Ledger, identical
+from derivations.core.symbols import T, a, z
 
 
 def test_exact_step_verifies_and_records_kind():
@@ -23,7 +23,7 @@ def test_wrong_step_names_the_ledger_and_step():
 
 
 def test_numeric_fallback_is_recorded_as_numeric(monkeypatch):
-    import derivations.ledger as ledger_module
+    import derivations.core.ledger as ledger_module
 
     monkeypatch.setattr(ledger_module, "_exactly_zero", lambda diff: False)  # exactness "out of reach"
     check, evidence = identical(sp.gamma(a + 1) / sp.gamma(a), a)

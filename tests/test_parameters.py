@@ -1,10 +1,10 @@
-"""derivations.parameters: the stated values, and T_L inferred from printed zeros."""
+"""derivations.seed.parameters: the stated values, and T_L inferred from printed zeros."""
 import math
 
 import sympy as sp
 
-from derivations.parameters import infer_T_L, seed_parameters
-from derivations.symbols import K, T, T_L
+from derivations.seed.parameters import infer_T_L, seed_parameters
+from derivations.core.symbols import K, T, T_L
 
 
 def test_K_is_the_unrounded_value():

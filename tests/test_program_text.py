@@ -2,8 +2,9 @@
 import pytest
 import sympy as sp
 
-from derivations.errors import InputError
-from derivations.program_text import (PROGRAMS_DIR, FortranName, load_program, parse_expression,
+from derivations.core.errors import InputError
+from derivations.seed.sources import PROGRAMS_DIR
+from derivations.program.fortran import (FortranName, load_program, parse_expression,
                                       parse_program)
 
 F = FortranName

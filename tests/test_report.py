@@ -6,8 +6,8 @@ from pathlib import Path
 import pytest
 
 import build
-from derivations.printing import Math, escape_latex
-from derivations.report import ReportBuildError, Section, html_environment, latex_environment
+from derivations.core.printing import Math, escape_latex
+from derivations.report.render import ReportBuildError, Section, html_environment, latex_environment
 
 
 @pytest.fixture(scope="module")
@@ -71,7 +71,7 @@ def test_failed_build_leaves_the_report_untouched(tmp_path, monkeypatch, capsys)
     out = tmp_path / "report"
     out.mkdir()
     (out / "report.html").write_text("old")
-    import derivations.report as report
+    import derivations.report.render as report
 
     def fail(tex, artifacts):
         raise ReportBuildError("LaTeX failed: ! Undefined control sequence.")
@@ -84,7 +84,7 @@ def test_failed_build_leaves_the_report_untouched(tmp_path, monkeypatch, capsys)
 
 
 def test_without_latexmk_html_is_written_and_one_line_says_why(tmp_path, monkeypatch, capsys):
-    import derivations.report as report
+    import derivations.report.render as report
 
     monkeypatch.setattr(report.shutil, "which", lambda name: None)
     out = tmp_path / "report"

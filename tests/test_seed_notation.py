@@ -1,8 +1,8 @@
-"""derivations.seed_notation: the report's [a; b]_z shorthand and factored forms."""
+"""derivations.core.notation: the report's [a; b]_z shorthand and factored forms."""
 import numpy as np
 import pytest
 
-from derivations.seed_notation import pair_of_root, seed_form
+from derivations.core.notation import pair_of_root, seed_form
 
 
 def test_pair_reproduces_the_quadratic():

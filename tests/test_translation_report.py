@@ -4,10 +4,12 @@ import textwrap
 
 import pytest
 
-from derivations.configuration import BUILTIN, load_configuration
-from derivations.printing import Math
-from derivations.report import Section, build_report, render
-from derivations.translation_report import build_sections, seed_comparison, translation_section
+from derivations.program.config import load_configuration
+from derivations.seed.sources import BUILTIN
+from derivations.core.printing import Math
+from derivations.report.render import Section, build_report, render
+from derivations.report.translation import build_sections, translation_section
+from derivations.seed.translation import seed_comparison
 from translation_cache import translated
 
 META = {"title": "t", "subtitle": "s", "abstract": "a"}

@@ -1,10 +1,10 @@
-"""The translator against the seed's hand derivation (derivations.hand_equations): exactly."""
+"""The translator against the seed's hand derivation (derivations.seed.hand_equations): exactly."""
 import pytest
 import sympy as sp
 
-from derivations import hand_equations as hand
-from derivations.symbols import T, Z_dT, Z_w, a, s, z
-from derivations.zoh import zoh_residues
+from derivations.seed import hand_equations as hand
+from derivations.core.symbols import T, Z_dT, Z_w, a, s, z
+from derivations.transforms.zoh import zoh_residues
 from translation_cache import translated
 
 

@@ -14,10 +14,10 @@ import pytest
 import sympy as sp
 from hypothesis import HealthCheck, given, settings, strategies as st
 
-from derivations.configuration import load_configuration
-from derivations.program_text import FortranName
-from derivations.translator import translate
-from derivations.z_domain import impulse_coefficients
+from derivations.program.config import load_configuration
+from derivations.program.fortran import FortranName
+from derivations.loops.translate import translate
+from derivations.transforms.numeric import impulse_coefficients
 
 FRAMES = 25
 COEFFICIENTS = ["1", "-1", "0.5", "-0.5", "0.25", "0.75", "G", "-G", "DT"]

@@ -3,10 +3,13 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from derivations.ledger import Ledger
-from derivations.signals import n
-from derivations.symbols import K, T, T_L, Z_dT, Z_w, a, z
-from derivations.z_domain import impulse_coefficients, presented, solve_linear, to_z
+from derivations.core.ledger import Ledger
+from derivations.difference.signals import n
+from derivations.core.symbols import K, T, T_L, Z_dT, Z_w, a, z
+from derivations.core.algebra import presented
+from derivations.loops.solve import solve_linear
+from derivations.transforms.numeric import impulse_coefficients
+from derivations.transforms.z_domain import to_z
 from translation_cache import translated
 
 

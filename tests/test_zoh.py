@@ -1,4 +1,4 @@
-"""(GM0)^T by three routes (derivations.zoh), checked against each other and against an
+"""(GM0)^T by three routes (derivations.transforms.zoh), checked against each other and against an
 independent 30-digit reference.
 
 Tolerances are derived, not picked.  The only free constant is C_SAFE = 10, applied to
@@ -14,7 +14,7 @@ and a tenth of the tolerances:
 * scipy route: C_SAFE M eps times the sensitivity of the characteristic polynomials
   that ss2tf subtracts to their matrix (charpoly_sensitivity), over ||numz|| and ||denz||;
 * frequency responses from coefficients: the coefficient tolerances times the evaluation
-  condition number kappa(z) of derivations.zoh.tf_condition, plus 2 M eps for Horner.
+  condition number kappa(z) of derivations.transforms.zoh.tf_condition, plus 2 M eps for Horner.
 """
 from __future__ import annotations
 
@@ -28,8 +28,8 @@ import scipy.linalg
 import scipy.signal
 import sympy as sp
 
-from derivations.symbols import T, Z_dT, Z_w, a, s, z
-from derivations.zoh import (numerator_a10, state_form_a4, taylor_phi_gamma, tf_coeffs,
+from derivations.core.symbols import T, Z_dT, Z_w, a, s, z
+from derivations.transforms.zoh import (numerator_a10, state_form_a4, taylor_phi_gamma, tf_coeffs,
                              tf_condition, tf_eval, tf_mismatch, zoh_appendix,
                              zoh_partial_fractions, zoh_residues, zoh_scipy)
 
@@ -84,7 +84,7 @@ class Reference:
 def mp_reference(num, den, T, dps: int = DPS) -> Reference:
     """(GM0)^T of num/den (floats or Fractions, exactly) in ``dps``-digit arithmetic.
 
-    Built here, independently of derivations.zoh: the A-4 matrices in mpmath, Phi and
+    Built here, independently of derivations.transforms.zoh: the A-4 matrices in mpmath, Phi and
     Gamma as blocks of expm([[F, G], [0, 0]] T) (A-6, A-7; mpmath's own expm), then
     Delta(z_k) = det(z_k I - Phi) and N(z_k) = Delta(z_k)(A_M + [(z_k I - Phi)^{-1} Gamma]_1)
     at M + 1 points of the unit circle, coefficients by the inverse DFT.

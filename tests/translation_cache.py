@@ -4,11 +4,11 @@
 """
 import functools
 
-from derivations.configuration import builtin_configuration
-from derivations.translator import translate
+from derivations.seed.sources import builtin_configuration
+from derivations.loops.translate import translate
 
 
 @functools.lru_cache(maxsize=None)
 def translated(name: str):
-    """The :class:`~derivations.translator.Translation` of built-in ``name`` (case1..case3)."""
+    """The :class:`~derivations.loops.translate.Translation` of built-in ``name`` (case1..case3)."""
     return translate(builtin_configuration(name))

@@ -6,5 +6,5 @@ cd "$(dirname "$0")/.."
 export DEBIAN_FRONTEND=noninteractive
 apt-get update -qq
 apt-get install -y -qq --no-install-recommends \
-    latexmk texlive-latex-base texlive-latex-recommended texlive-fonts-recommended poppler-utils >/dev/null
+    latexmk texlive-latex-base texlive-latex-recommended texlive-fonts-recommended lmodern poppler-utils >/dev/null
 python -m pip install -q -e '.[test]'

@@ -1,0 +1,92 @@
+"""Exact algebra shared by every stage: rational functions with transcendental atoms.
+
+The transfer functions of a simulator are rational in z with coefficients in e^{-aT},
+sqrt(2) ...; :func:`generic_atoms` holds those atoms as symbols so that sympy's polynomial
+arithmetic stays exact and fast, :func:`canonical` reduces a function to one cancelled
+fraction that way, and :func:`presented` is the one form in which the report shows it.
+"""
+from __future__ import annotations
+
+import functools
+
+import sympy as sp
+
+__all__ = ["generic_atoms", "canonical", "presented", "LONG"]
+
+
+def generic_atoms(exprs):
+    """Replace non-rational atoms (e^{aT}, sqrt(2) ...) by dummy symbols.
+
+    With them the coefficients live in a field of rational functions over the integers,
+    where sympy's polynomial matrices solve and reduce quickly and exactly; the identities
+    proved there hold for every value of the atoms, so in particular for theirs.  An
+    exponential is split by the terms of its exponent and each term's sign is taken out
+    (e^{-aT + Z_w T} -> q_1^{-1} q_2), so that e^{-aT} and e^{aT} share one symbol.
+    Returns ``(forward, backward)``: atom -> expression in the dummies, dummy -> atom.
+    """
+    atoms = set()
+    for e in exprs:
+        e = sp.sympify(e)
+        atoms |= e.atoms(sp.Function) | e.atoms(sp.NumberSymbol)
+        atoms |= {q for q in e.atoms(sp.Pow) if not q.exp.is_Integer}
+    backward, by_atom = {}, {}
+
+    def dummy(atom):
+        if atom not in by_atom:
+            by_atom[atom] = sp.Dummy(f"c{len(by_atom)}")
+            backward[by_atom[atom]] = atom
+        return by_atom[atom]
+
+    forward = {}
+    for atom in sorted(atoms, key=sp.default_sort_key):
+        if isinstance(atom, sp.exp):
+            value = sp.Integer(1)
+            for term in sp.Add.make_args(sp.expand(atom.args[0])):
+                if term.could_extract_minus_sign():
+                    value /= dummy(sp.exp(-term))
+                else:
+                    value *= dummy(sp.exp(term))
+            forward[atom] = value
+        else:
+            forward[atom] = dummy(atom)
+    return forward, backward
+
+
+def canonical(expr) -> sp.Expr:
+    """``expr`` as one cancelled fraction, reduced with its non-rational atoms held as symbols."""
+    return _canonical(sp.sympify(expr))
+
+
+@functools.lru_cache(maxsize=1024)
+def _canonical(expr):
+    forward, backward = generic_atoms([expr])
+    return sp.cancel(sp.together(expr.xreplace(forward))).xreplace(backward)
+
+
+@functools.lru_cache(maxsize=1024)
+def _shown(c):
+    """The factored form of a cancelled fraction and whether it is short enough to print."""
+    f = sp.factor(c)
+    return f, len(sp.latex(f)) <= LONG
+
+
+#: Longer formulas (LaTeX characters, cancelled) are shown as N(z)/D(z) with N and D
+#: written out, so that the printed sums can break across lines.
+LONG = 420
+
+
+def presented(label, expr) -> list[sp.Eq]:
+    """``label = expr`` as the report shows it: factored, or as N(z)/D(z) when that is long.
+
+    A long rational function is shown as ``label = N(z)/D(z)``, ``N(z) = ...``,
+    ``D(z) = ...`` from its cancelled form, so that the printed sums can break across
+    lines.  The form depends only on the function, so two equal expressions are
+    presented alike and a ledger step can compare them.
+    """
+    c = canonical(expr)
+    f, short = _shown(c)
+    if short:
+        return [sp.Eq(label, f, evaluate=False)]
+    num, den = sp.fraction(c)
+    N, D = sp.Symbol("N(z)"), sp.Symbol("D(z)")
+    return [sp.Eq(label, N / D, evaluate=False), sp.Eq(N, num, evaluate=False), sp.Eq(D, den, evaluate=False)]

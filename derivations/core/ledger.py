@@ -1,0 +1,190 @@
+"""Derivation ledgers: every algebra step recorded with its citation and verified.
+
+A :class:`Ledger` is a sequence of :class:`Step` s.  Each step says what was done,
+cites the report's equation, table or rule, and holds the resulting sympy object.
+A step is verified the moment it is recorded:
+
+``exact``
+    ``result - expected`` reduces to zero (``expand``, ``cancel``, then ``simplify``).
+``numeric``
+    exactness out of reach: the difference is evaluated at seeded random points with
+    50-digit arithmetic and must vanish to 1e-30 relative.
+``cross-check``
+    a numeric route (e.g. scipy) agrees with the symbolic result to a stated tolerance.
+``given``
+    a premise taken from the report (a program line, an equation of motion): recorded,
+    not derived, and marked as such.
+
+A step that does not verify raises :class:`~derivations.core.errors.DerivationError` naming
+the ledger and the step, which stops the build.
+"""
+from __future__ import annotations
+
+import random
+import zlib
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import sympy as sp
+
+from .errors import DerivationError
+from .printing import Math
+
+__all__ = ["Ledger", "Step", "identical"]
+
+_POINTS = 6
+_DIGITS = 50
+_RTOL = sp.Float("1e-30", _DIGITS)
+
+
+@dataclass(frozen=True)
+class Step:
+    """One recorded step of a derivation."""
+
+    index: int
+    action: str
+    cite: str
+    result: Any
+    check: str
+    evidence: str
+
+    def math(self) -> list[Math]:
+        items = self.result if isinstance(self.result, (list, tuple)) else [self.result]
+        return [Math.of(_shown(item)) for item in items]
+
+
+_VARIABLES = {sp.Symbol("z"), sp.Symbol("s")}
+
+
+def _shown(obj):
+    """What a step displays: numeric results with 6 significant digits, the rest as derived.
+
+    Exact numeric results carry twenty-digit rationals and exact exponentials; the
+    verification uses them, a reader needs the numbers (a rational function of z is shown
+    with a monic denominator).
+    """
+    if isinstance(obj, sp.Equality):
+        return sp.Eq(_shown(obj.lhs), _shown(obj.rhs), evaluate=False)
+    if not isinstance(obj, sp.Expr) or isinstance(obj, (sp.Symbol, sp.core.function.AppliedUndef)) \
+            or not obj.free_symbols <= _VARIABLES \
+            or not obj.atoms(sp.exp, sp.Rational) - {sp.Integer(k) for k in range(-9, 10)} - {sp.S.Half}:
+        return obj
+    num, den = sp.fraction(sp.cancel(sp.together(obj)))
+    variables = sorted(den.free_symbols, key=str)
+    lead = sp.Poly(den, *variables).LC() if variables else den
+    return sp.N(sp.expand(num / lead), 6) / sp.N(sp.expand(den / lead), 6)
+
+
+def _parts(obj) -> list:
+    """Flatten equations, matrices and sequences into comparable scalar expressions."""
+    if isinstance(obj, (list, tuple)):
+        return [q for item in obj for q in _parts(item)]
+    if isinstance(obj, sp.Equality):
+        return [obj.lhs, obj.rhs]
+    if isinstance(obj, sp.MatrixBase):
+        return list(obj)
+    return [sp.sympify(obj)]
+
+
+def _exactly_zero(diff: sp.Expr) -> bool:
+    if diff == 0:
+        return True
+    for reduce in (sp.expand, lambda e: sp.cancel(sp.together(e)), sp.simplify):
+        if reduce(diff) == 0:
+            return True
+    return False
+
+
+def _sample(sym: sp.Symbol, rng: random.Random):
+    if sym.is_integer:
+        return rng.randint(1, 7)
+    if sym.is_positive:
+        return sp.Rational(rng.randint(100, 2000), 1000)
+    if sym.is_real:
+        return sp.Rational(rng.randint(-2000, 2000), 1000)
+    return sp.Rational(rng.randint(-1500, 1500), 1000) + sp.I * sp.Rational(rng.randint(-1500, 1500), 1000)
+
+
+def _numerically_zero(diff: sp.Expr, scale: sp.Expr, seed: str) -> tuple[bool, str]:
+    rng = random.Random(zlib.crc32(seed.encode()))
+    symbols = sorted(diff.free_symbols | scale.free_symbols, key=lambda q: q.name)
+    worst = sp.Float(0)
+    for _ in range(_POINTS):
+        point = {q: _sample(q, rng) for q in symbols}
+        d = abs(sp.N(diff.subs(point), _DIGITS))
+        m = max(abs(sp.N(scale.subs(point), _DIGITS)), sp.Float(1))
+        if not d.is_finite:
+            return False, "not finite at a sample point"
+        worst = max(worst, d / m)
+    return bool(worst <= _RTOL), f"max rel. difference {float(worst):.1e} at {_POINTS} seeded random points"
+
+
+def identical(result, expected, seed: str = "identical") -> tuple[str, str] | None:
+    """Compare two sympy objects; return ``(check, evidence)`` or ``None`` if they differ."""
+    got, want = _parts(result), _parts(expected)
+    if len(got) != len(want):
+        return None
+    diffs = [sp.sympify(g) - sp.sympify(w) for g, w in zip(got, want)]
+    if all(_exactly_zero(d) for d in diffs):
+        return "exact", "result - expected reduces to 0"
+    evidence = []
+    for k, (d, w) in enumerate(zip(diffs, want)):
+        ok, text = _numerically_zero(d, sp.sympify(w), f"{seed}/{k}")
+        if not ok:
+            return None
+        evidence.append(text)
+    return "numeric", evidence[0] if len(evidence) == 1 else "; ".join(sorted(set(evidence)))
+
+
+@dataclass
+class Ledger:
+    """A derivation as data: a title, the report's place it regenerates, and its steps."""
+
+    title: str
+    cite: str = ""
+    steps: list[Step] = field(default_factory=list)
+
+    def _add(self, action, cite, result, check, evidence):
+        self.steps.append(Step(len(self.steps) + 1, action, cite, result, check, evidence))
+        return result
+
+    def given(self, action: str, cite: str, result):
+        """Record a premise (a report equation, a program line); it is marked ``given``, not derived."""
+        return self._add(action, cite, result, "given", "premise: stated, not derived")
+
+    def step(self, action: str, cite: str, result, expected):
+        """Record ``result`` and verify that it equals ``expected`` (an independent form).
+
+        ``expected`` is what the previous steps imply (e.g. the earlier expression with the
+        substitution applied); ``result`` is the new form (factored, collected, solved...).
+        """
+        verdict = identical(result, expected, seed=f"{self.title}/{len(self.steps) + 1}/{action}")
+        if verdict is None:
+            raise DerivationError(
+                f"{self.title}: step {len(self.steps) + 1} ({action}, {cite}) does not verify: "
+                f"{sp.sstr(result)[:200]} != {sp.sstr(expected)[:200]}")
+        return self._add(action, cite, result, *verdict)
+
+    def cross_check(self, action: str, cite: str, result, value, reference, rtol: float, route: str):
+        """Record a numeric route's agreement: ``value`` vs ``reference`` to ``rtol``."""
+        value, reference = np.asarray(value, dtype=complex), np.asarray(reference, dtype=complex)
+        scale = np.maximum(np.abs(reference), np.finfo(float).tiny)
+        rel = float(np.max(np.abs(value - reference) / scale)) if value.size else 0.0
+        if not (value.shape == reference.shape and rel <= rtol):
+            raise DerivationError(
+                f"{self.title}: step {len(self.steps) + 1} ({action}, {cite}): {route} disagrees, "
+                f"max rel. difference {rel:.2e} > {rtol:.0e}")
+        return self._add(action, cite, result, "cross-check", f"{route}: max rel. difference {rel:.1e} (<= {rtol:.0e})")
+
+    @property
+    def result(self):
+        return self.steps[-1].result
+
+    def to_data(self) -> dict:
+        """The ledger as plain data for the templates (formulas as :class:`Math`)."""
+        return {
+            "title": self.title, "cite": self.cite,
+            "steps": [{"index": q.index, "action": q.action, "cite": q.cite, "check": q.check,
+                       "evidence": q.evidence, "math": q.math()} for q in self.steps],
+        }

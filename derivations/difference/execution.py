@@ -1,0 +1,177 @@
+"""Frame-by-frame execution of the programs with floats: the translator's independent route.
+
+Nothing here uses the difference equations or the z-domain.  Each computer keeps its own
+memory (all variables start at 0.0) and, every frame, does what the seed's idealized
+timing says (Sec. II.D, Fig. 11): at frame start it reads its inputs -- outside data,
+the values other computers wrote at that frame start (computed in their previous frame),
+the plant output sampled (ADC) -- then executes its subroutines statement by statement.
+A read declared ``frame = "same"`` waits for the writer's computation in this frame.
+The plant is a state-space realization of G(s) (scipy ``tf2ss``) advanced over each
+frame with the matrix exponential, its input held (DAC, zero-order hold) at the value
+the writer wrote at frame start.
+
+The recorded sequence of a variable is its value at each frame start, x_n, the sequence
+whose z-transform the translation computes.
+"""
+from __future__ import annotations
+
+import numpy as np
+import scipy.linalg
+import scipy.signal
+import sympy as sp
+
+from ..program.config import Computer, Configuration, Cut
+from ..program.fortran import FortranName
+
+__all__ = ["execute", "execute_computer", "parameter_floats"]
+
+
+def parameter_floats(cfg: Configuration) -> dict[str, float]:
+    """The parameters' values as floats, by FORTRAN name."""
+    return {name: float(sp.N(p.value, 30)) for name, p in cfg.parameters.items()}
+
+
+class _Machine:
+    """One computer: memory, compiled statements, one frame at a time."""
+
+    def __init__(self, cfg: Configuration, computer: Computer, floats: dict[str, float]):
+        self.computer = computer
+        self.memory = {name: 0.0 for name in computer.computed}
+        self.program = []
+        for sub in computer.calls:
+            for asg in sub.assignments:
+                reads = [q for q in asg.reads if q not in floats]
+                expr = asg.value.xreplace({FortranName(k): sp.Float(v, 30) for k, v in floats.items()})
+                func = sp.lambdify([FortranName(q) for q in reads], expr, modules="math", dummify=True)
+                self.program.append((sub.name, asg.target, reads, func))
+
+    def frame(self, inputs: dict[str, float], cut: Cut | None = None, cut_now=0.0, cut_next=0.0):
+        """Execute one frame; ``inputs`` are this frame's latched reads."""
+        assigned = set()
+        for sub, target, reads, func in self.program:
+            args = []
+            for name in reads:
+                if cut is not None and sub == cut.reader and name == cut.variable:
+                    args.append(cut_next if name in assigned else cut_now)
+                elif name in inputs:
+                    args.append(inputs[name])
+                else:
+                    args.append(self.memory[name])
+            self.memory[target] = float(func(*args))
+            assigned.add(target)
+
+
+def execute_computer(cfg: Configuration, computer: Computer, inputs: dict[str, np.ndarray],
+                     frames: int) -> dict[str, np.ndarray]:
+    """Run one computer alone, its reads driven by ``inputs`` (name -> sequence; missing: 0).
+
+    A read declared ``frame = "same"`` takes ``inputs[name][n + 1]`` (the writer's value of
+    this frame), any other read ``inputs[name][n]``.
+    """
+    floats = parameter_floats(cfg)
+    machine = _Machine(cfg, computer, floats)
+    out = {name: np.zeros(frames) for name in machine.memory}
+    for k in range(frames):
+        for name, value in machine.memory.items():
+            out[name][k] = value
+        latched = {}
+        for var, rd in computer.reads.items():
+            seq = inputs.get(var)
+            j = k + 1 if rd.same_frame else k
+            latched[var] = float(seq[j]) if seq is not None and j < len(seq) else 0.0
+        machine.frame(latched)
+    return out
+
+
+def _order(cfg: Configuration) -> list[str]:
+    """Computers in an order where same-frame writers run before their readers."""
+    done: list[str] = []
+
+    def visit(name, stack):
+        if name in done:
+            return
+        if name in stack:
+            raise ValueError(f"algebraic loop through {name}")
+        for rd in cfg.computers[name].reads.values():
+            if rd.same_frame:
+                visit(rd.source, stack + [name])
+        done.append(name)
+
+    for name in cfg.computers:
+        visit(name, [])
+    return done
+
+
+class _Plant:
+    """A continuous path G(s) behind a zero-order hold, sampled at frame starts."""
+
+    def __init__(self, path, T: float):
+        A, B, C, D = scipy.signal.tf2ss(path.numerator, path.denominator)
+        m = A.shape[0]
+        block = np.zeros((m + 1, m + 1))
+        block[:m, :m], block[:m, m:] = A, B
+        E = scipy.linalg.expm(block * T)
+        self.Ad, self.Bd, self.C = E[:m, :m], E[:m, m:], C
+        self.x = np.zeros((m, 1))
+
+    def sample(self) -> float:
+        return float((self.C @ self.x)[0, 0])
+
+    def hold(self, u: float):
+        self.x = self.Ad @ self.x + self.Bd * u
+
+
+def execute(cfg: Configuration, frames: int, drive: dict[str, np.ndarray] | None = None,
+            cut: Cut | None = None, cut_drive: np.ndarray | None = None) -> dict[tuple[str, str], np.ndarray]:
+    """Run the whole configuration for ``frames`` frames.
+
+    Parameters
+    ----------
+    drive : outside input name -> sequence (missing inputs are 0).
+    cut, cut_drive : optionally, the reads at ``cut`` see ``cut_drive`` instead
+        (index n if read before the variable is assigned in the frame, n+1 after).
+
+    Returns
+    -------
+    dict
+        ``(computer, name)`` -> values at frame starts; plant outputs as ``("plant", name)``.
+    """
+    drive = drive or {}
+    floats = parameter_floats(cfg)
+    T = floats[next(iter(cfg.computers.values())).frame_time]
+    machines = {name: _Machine(cfg, c, floats) for name, c in cfg.computers.items()}
+    plants = {p.output: (p, _Plant(p, T)) for p in cfg.plant}
+    cut_drive = np.zeros(frames + 1) if cut_drive is None else np.concatenate([cut_drive, np.zeros(2)])
+    out = {(c, name): np.zeros(frames) for c, m in machines.items() for name in m.memory}
+    out.update({("plant", y): np.zeros(frames) for y in plants})
+    order = _order(cfg)
+
+    def outside(var, k):
+        seq = drive.get(var)
+        return float(seq[k]) if seq is not None and k < len(seq) else 0.0
+
+    for k in range(frames):
+        start = {c: dict(m.memory) for c, m in machines.items()}   # frame start: last frame's values
+        samples = {y: plant.sample() for y, (_, plant) in plants.items()}  # ADC at frame start
+        for (c, name), seq in out.items():
+            seq[k] = samples[name] if c == "plant" else start[c][name]
+        for c in order:
+            latched = {}
+            for var, rd in cfg.computers[c].reads.items():
+                if rd.source == "outside":
+                    latched[var] = outside(var, k)
+                elif rd.source == "plant":
+                    latched[var] = samples[var]
+                elif rd.same_frame:
+                    latched[var] = machines[rd.source].memory[var]
+                else:
+                    latched[var] = start[rd.source][var]
+            m = machines[c]
+            m.frame(latched, cut, cut_drive[k], cut_drive[k + 1])
+        for y, (path, plant) in plants.items():
+            if cut is not None and cut.reader == "plant" and cut.variable == path.input:
+                u = cut_drive[k]
+            else:
+                u = start[cfg.writer(path.input).name][path.input]   # DAC: written at frame start
+            plant.hold(u)
+    return out

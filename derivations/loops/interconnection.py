@@ -1,0 +1,145 @@
+"""Interconnection: processors joined by samplers and holds, then the wanted ratios (Fig. 12).
+
+Section II.D, steps 3 and 4: each processor's z-domain transfer relations (solved per
+processor, "one-computer-at-a-time") get an I/O description -- a sampler on each input
+(ADC) and a sample-and-zero-order-hold on each output (DAC) -- and the block diagram is
+manipulated into the ratios wanted.  Between two synchronous computers the hold is
+sampled at the instants it changes, so (M_0)^T = 1 and the reader's index-n value is the
+writer's (Fig. 19's note); a continuous plant enters as (GM_0)^T = (1 - z^{-1}) Z{G(s)/s}
+(Eq. 15, by residues in :func:`derivations.transforms.zoh.zoh_residues`).
+"""
+from __future__ import annotations
+
+import sympy as sp
+
+from ..program.config import Configuration, Cut, PlantPath, Wanted
+from ..difference.rules import ComputerEquations
+from ..core.errors import DerivationError, InputError
+from ..core.ledger import Ledger
+from .algebra import frequency_values, unit_circle_points
+from ..difference.signals import SignalTable
+from ..core.symbols import s, z
+from ..core.algebra import presented
+from ..transforms.z_domain import z_equations
+from .solve import linear_part, solve_linear
+
+__all__ = ["processor_relations", "plant_symbol", "plant_discrete", "connect", "ratio", "HOLD_SAMPLED"]
+
+#: The symbol printed for a hold sampled at its own instants.
+HOLD_SAMPLED = sp.Symbol("(M_0)^T")
+
+
+def processor_relations(ledger: Ledger, ce: ComputerEquations, show: list[sp.Symbol], cite: str) -> dict:
+    """One processor's computed signals in terms of its inputs (Sec. II.D, step 2)."""
+    zs = z_equations(ce)
+    unknowns = [q.symbol for q in ce.unknowns]
+    inputs = [q.symbol for q in ce.inputs]
+    lin = [linear_part(q.equation, unknowns + inputs) for q in zs]
+    return solve_linear(ledger, lin, unknowns, [q for q in show if q in unknowns],
+                        f"{ce.computer.name}: solve its z-domain equations (linear parts) for its signals "
+                        f"in terms of its inputs", cite)
+
+
+def plant_symbol(cfg: Configuration, path: PlantPath) -> sp.Symbol:
+    """The symbol that stands for a plant path's (GM_0)^T in the loop algebra (Eq. 15)."""
+    if len(cfg.plant) == 1:
+        return sp.Symbol("{(GM_0)^T}")
+    return sp.Symbol("{(G_{%d}M_0)^T}" % (cfg.plant.index(path) + 1))
+
+
+def plant_discrete(ledger: Ledger, path: PlantPath, T: sp.Symbol, values: dict, cite: str,
+                   symbol: sp.Symbol) -> sp.Expr:
+    """(GM_0)^T of a plant path by residues, cross-checked with scipy's ZOH discretization.
+
+    The ledger shows it in partial fractions (the layout of the seed's Case 1 result).
+    """
+    from ..transforms.zoh import tf_eval, zoh_partial_fractions, zoh_residues, zoh_scipy
+
+    ledger.given(f"continuous plant from {path.input} to {path.output}: {path.title}", cite,
+                 sp.Eq(sp.Symbol("G(s)"), sp.factor(path.G), evaluate=False))
+    H = zoh_residues(path.G, s, z, T)
+    ledger.step("zero-order hold and sampler: (GM_0)^T = (1 - z^{-1}) Z{G(s)/s}, residues at the poles "
+                "of G(s)/s, in partial fractions", "Eq. 15; Fig. 12",
+                sp.Eq(symbol, sp.Add(*zoh_partial_fractions(path.G, s, z, T), evaluate=False), evaluate=False),
+                sp.Eq(symbol, H, evaluate=False))
+    points = unit_circle_points()
+    numz, denz = zoh_scipy(path.numerator, path.denominator, float(sp.N(sp.sympify(T).subs(values))))
+    at_values = sp.cancel(H.subs(values))
+    ledger.cross_check("(GM_0)^T at the parameter values on the unit circle", "Eq. 15",
+                       sp.Eq(symbol, at_values, evaluate=False), frequency_values(at_values, points),
+                       tf_eval(numz, denz, points), 1e-9, "scipy.signal.cont2discrete (zoh)")
+    return H
+
+
+def connect(ledger: Ledger, cfg: Configuration, signals: SignalTable, relations: dict[str, dict],
+            boundary: dict[str, list[sp.Symbol]], cut: Cut | None, T: sp.Symbol, values: dict,
+            cite: str) -> tuple[dict, dict]:
+    """Join the processors (and the plant) and solve for the boundary signals.
+
+    ``relations[computer]`` is :func:`processor_relations`' solution; ``boundary[computer]``
+    the signals that leave it (writes, wanted outputs).  Returns the solution -- every
+    boundary signal and plant output in terms of the outside inputs, the cut signal and
+    the symbols (GM_0)^T -- and the map from those symbols to their expressions in z.
+    """
+    from ..transforms.zoh import zoh_residues
+
+    links = [(c, rd) for c in cfg.computers.values() for rd in c.reads.values()
+             if rd.source in cfg.computers]
+    if links:
+        ledger.step("between synchronous computers a hold is sampled at the instants it changes: the "
+                    "reader's index-n value is the writer's", "Fig. 12; Fig. 19 note",
+                    sp.Eq(HOLD_SAMPLED, 1, evaluate=False),
+                    sp.Eq(HOLD_SAMPLED, zoh_residues(sp.Integer(1), s, z, T), evaluate=False))
+    equations, unknowns, plants = [], [], {}
+    for c, syms in boundary.items():
+        for q in syms:
+            equations.append(sp.Eq(q, relations[c][q], evaluate=False))
+            unknowns.append(q)
+    for path in cfg.plant:
+        P = plant_symbol(cfg, path)
+        plants[P] = plant_discrete(ledger, path, T, values, cite, P)
+        if cut is not None and cut.reader == "plant" and cut.variable == path.input:
+            u = signals.cut(cut).symbol
+        else:
+            u = signals.computed(cfg.writer(path.input).name, path.input).symbol
+        y = signals.plant(path.output).symbol
+        equations.append(sp.Eq(y, P * u, evaluate=False))
+        unknowns.append(y)
+    if not links and not cfg.plant:
+        return {q.lhs: q.rhs for q in equations}, plants
+    return solve_linear(ledger, equations, unknowns, unknowns,
+                        "interconnection: solve the processors' relations and the plant together", cite), plants
+
+
+def ratio(ledger: Ledger, cfg: Configuration, wanted: Wanted, solution: dict, signals: SignalTable,
+          cite: str) -> sp.Expr:
+    """The wanted transfer function from the loop's solution (linear in the inputs).
+
+    Without a cut: output/input.  With a cut at the input's variable: output/cut signal.
+    Otherwise output/(input - cut signal), checked: the output must depend on the
+    difference alone (the seed's G(z) = d/(d_c - d)).
+    """
+    out = signals.output(wanted.output).symbol
+    if out not in solution:
+        raise InputError(cfg.where(f"{wanted.key}.output"), f"{wanted.output} is not a signal of this loop")
+    expr = solution[out]
+    name = sp.Symbol("{%s}" % wanted.latex)
+    if wanted.cut is None:
+        H = sp.diff(expr, signals.outside(wanted.input).symbol)
+    elif wanted.input == wanted.cut.variable:
+        H = sp.diff(expr, signals.cut(wanted.cut).symbol)
+    else:
+        u, v = signals.outside(wanted.input).symbol, signals.cut(wanted.cut).symbol
+        H = sp.diff(expr, u)
+        try:
+            ledger.step(f"{wanted.name}: {wanted.output} depends on {wanted.input} and the cut signal "
+                        "only through their difference", cite, presented(name, sp.factor(H)),
+                        presented(name, -sp.diff(expr, v)))
+        except DerivationError:
+            raise InputError(cfg.where(f"{wanted.key}.cut"),
+                             f"{wanted.output} is not a function of {wanted.input} - {wanted.cut.variable} "
+                             f"alone: give input = \"{wanted.cut.variable}\" for the ratio to the cut "
+                             "signal") from None
+    H = sp.cancel(sp.together(H))
+    ledger.step(f"{wanted.name}: {wanted.title}", cite, presented(name, sp.factor(H)), presented(name, H))
+    return sp.factor(H)

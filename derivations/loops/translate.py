@@ -1,0 +1,312 @@
+"""The program translator: FORTRAN and frame timing -> difference equations -> z-domain -> G(z).
+
+:func:`translate` applies Section II.D mechanically to a configuration
+(:mod:`derivations.program.config`):
+
+1. per processor, rules (a)-(d) give the difference equations
+   (:mod:`derivations.difference.rules`; Tables 10, 13), cross-checked against a
+   frame-by-frame execution of the statements (:mod:`derivations.difference.execution`);
+2. the index labels give the z-domain equations (:mod:`derivations.transforms.z_domain`; Tables
+   11, 14), cross-checked against the difference equations iterated;
+3. per loop (closed, or opened at a wanted transfer function's cut), each processor's
+   equations are solved for its signals in terms of its inputs, then the processors and
+   the plant are joined by samplers and holds (:mod:`derivations.loops.interconnection`;
+   Fig. 12) and the wanted ratios taken; each is cross-checked against the impulse
+   response of the executed programs, and each closed loop against the open loop
+   closed by hand (Eq. 15; Fig. 16).
+
+Every step is a :class:`~derivations.core.ledger.Ledger` step.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import sympy as sp
+
+from ..program.config import Computer, Configuration, Cut
+from ..difference.rules import ComputerEquations, difference_equations, iterate
+from ..core.errors import InputError
+from ..difference.execution import execute, execute_computer
+from .interconnection import connect, processor_relations, ratio
+from ..core.ledger import Ledger
+from ..difference.signals import SignalTable
+from ..core.algebra import canonical, presented
+from ..transforms.numeric import impulse_coefficients
+from ..transforms.z_domain import ZEquation, z_equations
+from .solve import linear_part, solve_numeric
+
+__all__ = ["Translation", "ComputerTranslation", "LoopTranslation", "translate", "FRAMES"]
+
+#: Frames compared between the translation and the executed programs.
+FRAMES = 40
+_RTOL = 1e-9
+
+
+@dataclass
+class ComputerTranslation:
+    """One processor: its difference and z-domain equations and their ledger."""
+
+    computer: Computer
+    equations: ComputerEquations
+    z_equations: list[ZEquation]
+    ledger: Ledger
+
+
+@dataclass
+class LoopTranslation:
+    """One loop (closed, or opened at ``cut``): its ledger and solution."""
+
+    cut: Cut | None
+    ledger: Ledger
+    solution: dict
+
+
+@dataclass
+class Translation:
+    """The translated configuration (see :func:`translate`)."""
+
+    configuration: Configuration
+    signals: SignalTable
+    computers: list[ComputerTranslation]
+    loops: list[LoopTranslation]
+    transfer_functions: dict[str, sp.Expr]
+    #: the same in terms of the plant's (GM_0)^T where there is a plant (Eq. 15's form)
+    compact: dict[str, sp.Expr]
+    #: each plant path's symbol (GM_0)^T -> its expression in z
+    plant_symbols: dict[sp.Symbol, sp.Expr]
+
+    @property
+    def ledgers(self) -> list[Ledger]:
+        return [c.ledger for c in self.computers] + [q.ledger for q in self.loops]
+
+    @property
+    def difference_equations(self) -> dict[str, list[sp.Eq]]:
+        """Per computer, the difference equations (indexed names), in frame order."""
+        return {c.computer.name: [q.equation for q in c.equations.equations] for c in self.computers}
+
+    @property
+    def z_domain_equations(self) -> dict[str, list[sp.Eq]]:
+        """Per computer, the z-domain equations, in frame order."""
+        return {c.computer.name: [q.equation for q in c.z_equations] for c in self.computers}
+
+    @property
+    def sources(self) -> dict[str, str]:
+        """Program file name -> text."""
+        return {p.name: p.text for p in self.configuration.programs}
+
+
+def _peak_relative(pairs, floor: float = 1.0):
+    """Concatenate (value, reference) responses, offset so that the ledger's relative
+    difference is taken against each response's peak (impulse responses cross zero), or
+    against the unit impulse itself where the response is smaller (an exact zero in one
+    route may be a rounding residue in the other)."""
+    values, refs = [], []
+    for v, r in pairs:
+        peak = max(float(np.max(np.abs(r))) if len(r) else 0.0, float(np.max(np.abs(v))) if len(v) else 0.0, floor)
+        values.append(np.asarray(v) / peak + 2.0)
+        refs.append(np.asarray(r) / peak + 2.0)
+    return (np.concatenate(values), np.concatenate(refs)) if values else (np.zeros(0), np.zeros(0))
+
+
+def _table(cfg: Configuration, key: str) -> str:
+    return cfg.tables.get(key, "") or cfg.cite
+
+
+def _cite(*parts: str) -> str:
+    return "; ".join(dict.fromkeys(q for q in parts if q))
+
+
+def _computer(cfg: Configuration, signals: SignalTable, computer: Computer) -> ComputerTranslation:
+    ce = difference_equations(cfg, computer, signals)
+    zs = z_equations(ce)
+    ledger = Ledger(f"{computer.name}: program to difference and z-domain equations",
+                    _cite("Sec. II.D", _table(cfg, "difference"), _table(cfg, "z_domain")))
+    ledger.given(f"the program instructions of one frame, in the order called ({', '.join(s.name for s in computer.calls)})",
+                 _table(cfg, "program") or "program text", [q.equation() for q in computer.assignments])
+    # the impulse comes at frame 1, so that a same-frame read (index n+1) sees it too
+    impulse = np.zeros(FRAMES + 1)
+    impulse[1] = 1.0
+    runs = [None] + list(ce.inputs)
+    pairs, baseline = [], None
+    for sig in runs:
+        drive = {} if sig is None else {sig: impulse}
+        by_eq = iterate(ce, drive, FRAMES, cfg.values)
+        by_run = execute_computer(cfg, computer, {} if sig is None else {sig.name: impulse}, FRAMES)
+        pairs += [(by_eq[q.signal], by_run[q.signal.name]) for q in ce.equations]
+        if sig is None:
+            baseline = by_eq
+    largest = max([1.0] + [float(np.max(np.abs(r))) for _, r in pairs])
+    value, reference = _peak_relative(pairs, largest)
+    ledger.cross_check("difference equations by rules (a)-(d): inputs to the frame and values computed in "
+                       "the previous frame are index n, the frame's computations n+1",
+                       _cite("Sec. II.D rules (a)-(d)", _table(cfg, "difference")),
+                       [q.equation for q in ce.equations], value, reference, _RTOL,
+                       f"the FORTRAN statements executed frame by frame ({FRAMES} frames; no input, and an "
+                       "impulse at frame 1 on each input; differences relative to the largest response, at least 1)")
+    unknowns = [q.symbol for q in ce.unknowns]
+    inputs = [q.symbol for q in ce.inputs]
+    lin = [linear_part(q.equation, unknowns + inputs) for q in zs]
+    pairs = []
+    if inputs:
+        solved = solve_numeric([sp.Eq(q.lhs.subs(cfg.values), q.rhs.subs(cfg.values), evaluate=False) for q in lin],
+                               unknowns)
+        for sig in ce.inputs:
+            response = iterate(ce, {sig: impulse}, FRAMES, cfg.values)
+            for q, x in zip(ce.equations, solved):
+                h = impulse_coefficients(sp.diff(x, sig.symbol), FRAMES - 1)
+                pairs.append((np.concatenate([[0.0], h]), response[q.signal] - baseline[q.signal]))
+    largest = max([1.0] + [float(np.max(np.abs(r))) for _, r in pairs])
+    value, reference = _peak_relative(pairs, largest)
+    ledger.cross_check("z-domain equations by the index labels: n+1 -> z, n -> z^0 (zero initial values)",
+                       _cite("Sec. II.D step 2", _table(cfg, "z_domain")), [q.equation for q in zs], value, reference,
+                       _RTOL, "the difference equations iterated from rest; the z-domain equations solved at the "
+                       "parameter values and expanded in powers of 1/z (relative to the largest response, "
+                       "at least 1)")
+    changed = [(q, l) for q, l in zip(zs, lin) if sp.simplify(q.equation.rhs - l.rhs) != 0]
+    if changed:
+        ledger.step("keep the linear parts: terms free of signals (the frame clock's +T) set an operating point, "
+                    "not a signal path", "superposition",
+                    [l for _, l in changed],
+                    [sp.Eq(q.equation.lhs, q.equation.rhs - sp.Poly(q.equation.rhs, *(unknowns + inputs))
+                           .coeff_monomial(1), evaluate=False) for q, _ in changed])
+    return ComputerTranslation(computer, ce, zs, ledger)
+
+
+def _loop_title(cut: Cut | None) -> str:
+    return "the closed loop" if cut is None else f"the loop opened at {cut.describe()}"
+
+
+def _cut_equations(cfg, signals, ledger, base: ComputerTranslation, cut: Cut, key: str) -> ComputerEquations:
+    ce = difference_equations(cfg, base.computer, signals, cut)
+    if not ce.cut_used:
+        raise InputError(cfg.where(f"{key}.cut"), f"subroutine {cut.reader} does not read {cut.variable}")
+    read = base.computer.reads.get(cut.variable)
+    original = (signals.read(base.computer.name, cut.variable) if read is not None
+                else signals.computed(base.computer.name, cut.variable)).symbol
+    new = signals.cut(cut).symbol
+    changed = [(old, q) for old, q in zip(base.z_equations, z_equations(ce)) if q.source.assignment.subroutine == cut.reader
+               and old.equation.rhs.has(original)]
+    ledger.step(f"open the loop: in {cut.reader} the reads of {cut.variable} see an independent signal",
+                "Sec. II.D step 4", [q.equation for _, q in changed],
+                [sp.Eq(old.equation.lhs, old.equation.rhs.xreplace({original: new}), evaluate=False)
+                 for old, _ in changed])
+    return ce
+
+
+def _check_against_execution(cfg, ledger, wanted, H, explicit, signals, cite):
+    impulse = np.zeros(FRAMES)
+    impulse[0] = 1.0
+    rest = np.zeros(FRAMES)
+    if wanted.cut is None:
+        run, base = (execute(cfg, FRAMES, {wanted.input: u}) for u in (impulse, rest))
+    elif wanted.input == wanted.cut.variable:
+        run, base = (execute(cfg, FRAMES, {}, wanted.cut, u) for u in (impulse, rest))
+    else:
+        run, base = (execute(cfg, FRAMES, {wanted.input: u}, wanted.cut, rest) for u in (impulse, rest))
+    out = signals.output(wanted.output)
+    # the response to the impulse less the response to no input (constants set an operating point)
+    reference = run[(out.owner, out.name)] - base[(out.owner, out.name)]
+    value = impulse_coefficients(explicit.subs(cfg.values), FRAMES)
+    # rounding in the executed programs scales with their largest signal, not with the output's
+    largest = max([1.0] + [float(np.max(np.abs(q - base[k]))) for k, q in run.items()])
+    v, r = _peak_relative([(value, reference)], largest)
+    ledger.cross_check(f"{wanted.name}: impulse response at the parameter values", cite, presented(sp.Symbol("{%s}" % wanted.latex), H),
+                       v, r, _RTOL, f"the programs executed frame by frame under the timing ({FRAMES} frames"
+                       f"{', the plant by its matrix exponential' if cfg.plant else ''}; less the response to no input; "
+                       "relative to the largest signal, at least 1)")
+
+
+def _closing_check(cfg, loops: dict, signals, cite):
+    """A closed-loop ratio equals the opened loop closed by hand (Eq. 15, Fig. 16)."""
+    if None not in loops:
+        return
+    closed = loops[None]
+    for w in cfg.transfer.values():
+        if w.cut is not None or w.name not in closed["H"]:
+            continue
+        for cut, loop in loops.items():
+            if cut is None:
+                continue
+            owner = cfg.subroutine_owner(cut.reader) if cut.reader != "plant" else None
+            if owner is not None:
+                read = owner.reads.get(cut.variable)
+                v_sig = (signals.read(owner.name, cut.variable) if read is not None
+                         else signals.computed(owner.name, cut.variable))
+            else:
+                v_sig = signals.computed(cfg.writer(cut.variable).name, cut.variable)
+            y = signals.output(w.output).symbol
+            if y not in loop["solution"] or v_sig.symbol not in loop["solution"]:
+                continue
+            u, c = signals.outside(w.input).symbol, signals.cut(cut).symbol
+            Y, V = loop["solution"][y], loop["solution"][v_sig.symbol]
+            Yu, Yc, Vu, Vc = sp.diff(Y, u), sp.diff(Y, c), sp.diff(V, u), sp.diff(V, c)
+            closed["ledger"].step(f"{w.name}: the same ratio from {_loop_title(cut)}, closed by hand: "
+                                  "y/u = Y_u + Y_c V_u/(1 - V_c)", "Eq. 15; Fig. 16 ([1 + G]^{-1} G)",
+                                  presented(sp.Symbol("{%s}" % w.latex), closed["H"][w.name]),
+                                  presented(sp.Symbol("{%s}" % w.latex), canonical(Yu + Yc * Vu / (1 - Vc))))
+            break
+
+
+def translate(cfg: Configuration) -> "Translation":
+    """Translate a configuration's programs and timing into its transfer functions.
+
+    Returns
+    -------
+    Translation
+        ``difference_equations`` and ``z_domain_equations`` per computer,
+        ``transfer_functions`` (name -> sympy expression in z and the report's
+        symbols), ``ledgers`` and ``sources``.
+
+    Raises
+    ------
+    InputError
+        A program or configuration error (``file:line: ...``, ``config.toml: key: ...``).
+    """
+    signals = SignalTable(cfg)
+    T = cfg.frame_time
+    computers = [_computer(cfg, signals, c) for c in cfg.computers.values()]
+    by_name = {c.computer.name: c for c in computers}
+    cuts: list = []
+    for w in cfg.transfer.values():
+        if w.cut not in cuts:
+            cuts.append(w.cut)
+    loops, tfs, compact, data, all_plants = [], {}, {}, {}, {}
+    for cut in cuts:
+        cite = cfg.cite or "Sec. II.D"
+        ledger = Ledger(f"{cfg.title}: {_loop_title(cut)}", _cite("Sec. II.D steps 2-4", cfg.cite))
+        wanted = [w for w in cfg.transfer.values() if w.cut == cut]
+        ces = {}
+        for name, base in by_name.items():
+            if cut is not None and cut.reader != "plant" and any(s.name == cut.reader for s in base.computer.calls):
+                ces[name] = _cut_equations(cfg, signals, ledger, base, cut, wanted[0].key)
+            else:
+                ces[name] = base.equations
+        boundary = {}
+        for name, c in cfg.computers.items():
+            syms = [signals.computed(name, v).symbol for v in c.writes]
+            for w in wanted:
+                out = signals.output(w.output)
+                if out.kind == "computed" and out.owner == name and out.symbol not in syms:
+                    syms.append(out.symbol)
+            boundary[name] = syms
+        try:
+            relations = {name: processor_relations(ledger, ces[name], boundary[name], cite) for name in ces}
+            solution, plants = connect(ledger, cfg, signals, relations, boundary, cut, T, cfg.values, cite)
+        except (ValueError, ZeroDivisionError) as exc:
+            if isinstance(exc, InputError):
+                raise
+            raise InputError(cfg.where("computer"), f"the z-domain equations of {_loop_title(cut)} have no "
+                                                    f"unique solution ({exc})") from None
+        H = {}
+        for w in wanted:
+            H[w.name] = ratio(ledger, cfg, w, solution, signals, cite)
+            explicit = canonical(H[w.name].xreplace(plants)) if plants else H[w.name]
+            _check_against_execution(cfg, ledger, w, H[w.name], explicit, signals, cite)
+            tfs[w.name], compact[w.name] = explicit, H[w.name]
+        all_plants.update(plants)
+        data[cut] = {"ledger": ledger, "solution": solution, "H": H}
+        loops.append(LoopTranslation(cut, ledger, solution))
+    _closing_check(cfg, data, signals, cfg.cite or "Sec. II.D")
+    return Translation(cfg, signals, computers, loops, {w: tfs[w] for w in cfg.transfer},
+                       {w: compact[w] for w in cfg.transfer}, all_plants)

@@ -1,0 +1,688 @@
+"""Simulator configurations: computers, timing, programs, plant and wanted transfer functions.
+
+A configuration is the "essential system description" of Section II.D, step 1 (Table 6):
+the program instructions, the digital processor timing and, where there is one, the
+continuous plant.  It is a TOML file; the seed's Cases 1-3 are the built-ins
+``derivations/configs/case1.toml`` ... ``case3.toml``.  Every error names the file and
+the key: ``case3.toml: computer.SIM.calls: subroutine ENGNE is in none of the programs``.
+
+Layout (every key but those marked optional is required)::
+
+    title = "Case 3: ..."                  # the report's heading for this configuration
+    cite = "Sec. III, Case 3; Table 12"    # optional: where the seed describes it
+    description = "..."                    # optional: a paragraph for the report
+    tables = { program = "Table 12", difference = "Table 13", z_domain = "Table 14" }  # optional
+
+    [parameters]          # FORTRAN name = report symbol and exact value
+    RK = { symbol = "K", value = "0.3**2*SQRT(2.)" }   # value: a number or a FORTRAN constant expression
+    DT = { symbol = "T", value = 0.05 }
+
+    [names]               # optional: FORTRAN variable = its name in the report (LaTeX)
+    DELTC = '\\delta_{T_c}'
+
+    [computer.FCC]        # one table per computer, in frame order
+    title = "Flight control computer"      # optional
+    frame_time = "DT"                      # a parameter; all computers share it (synchronous)
+    programs = ["../programs/control.f"]   # relative to this file
+    calls = ["CONTROL"]                    # subroutines called each frame, in order
+    reads = { DC = "outside", D = "SIM" }  # read at frame start: "outside", "plant" or a computer
+    writes = ["DELTC"]                     # written at frame start: last frame's values
+
+    [[plant]]             # optional: continuous paths, DAC (zero-order hold) in, ADC out
+    input = "DELTC"                        # written by a computer
+    output = "D"                           # read by a computer from "plant"
+    numerator = ["-A*ZDT"]                 # G(s): coefficients, highest power of s first,
+    denominator = [[1, "A"], [1, 0], [1, "-ZW"]]   # or a list of such factors (multiplied)
+
+    [transfer.G]          # the transfer functions wanted
+    title = "open loop"                    # optional
+    latex = 'G(z)'                         # optional
+    output = "D"
+    input = "DC"
+    cut = { reader = "CONTROL", variable = "D" }   # optional: open the loop there
+
+    [[note]]              # optional: a comparison with the printed tables, for the report
+    where = "Table 14, row 6"
+    variable = "DELTC"                     # optional: show this variable's derived equation,
+    form = "z_domain"                      # "z_domain" (default) or "difference"
+    printed = 'z\\delta_{T} = K(T_{L} z\\dot{e} + ze)'
+    text = "subscript c lost (transcription)"
+
+A parameter's ``symbol`` is one of the report's (K, T_L, T, a, Z_w, Z_deltaT, Delta:
+:mod:`derivations.core.symbols`) or a new name (created real; ``positive = true`` makes it
+positive).  Names in ``[names]`` may use letters, digits, sub- and superscripts, braces
+and a short list of LaTeX commands (Greek letters, accents, ``\\mathrm`` ...), nothing
+that could reach outside the formula.
+
+The seed's idealized timing (Sec. II.D, Fig. 11) is the default: a computer reads its
+inputs at frame start and writes, just after, the values computed in its previous frame,
+so a value read from another computer is that computer's index-n value.  A read may
+instead be ``{ from = "FCC", frame = "same" }``: the reader waits for the writer's
+computation in this frame (index n+1); a cycle of such reads is an algebraic loop and is
+refused.
+
+A wanted transfer function without ``cut`` is the closed-loop ratio output/input.  With a
+cut, the reads of ``variable`` in ``reader`` (a subroutine, or ``"plant"``) see an
+independent signal instead; if ``input`` is that variable the ratio is output/cut signal
+(e.g. Case 1's (GM_0)^T), otherwise output/(input - cut signal), the seed's open loop
+G(z) = d/(d_c - d), and the translator checks that the output depends on the difference
+alone.
+"""
+from __future__ import annotations
+
+import re
+import tomllib
+from dataclasses import dataclass, field
+from decimal import Decimal
+from pathlib import Path
+
+import sympy as sp
+
+from ..core.errors import InputError
+from .fortran import FortranName, ProgramFile, Subroutine, load_program, parse_expression
+from ..core import symbols as _symbols
+
+__all__ = ["Configuration", "Computer", "Read", "Parameter", "PlantPath", "Cut", "Wanted",
+           "load_configuration", "REPORT_SYMBOLS"]
+
+
+#: Report symbols a parameter may name (derivations.core.symbols); others are created real.
+REPORT_SYMBOLS = {"K": _symbols.K, "T_L": _symbols.T_L, "T": _symbols.T, "a": _symbols.a,
+                  "Z_w": _symbols.Z_w, "Z_deltaT": _symbols.Z_dT, "Z_dT": _symbols.Z_dT,
+                  "Delta": _symbols.Delta}
+_RESERVED = {"s", "z", "n", "p"}
+_SYMBOL_NAME = re.compile(r"^[A-Za-z][A-Za-z0-9]*(_[A-Za-z0-9]+)?$")
+_IDENT = re.compile(r"^[A-Za-z][A-Za-z0-9_]*$")
+_FORTRAN_NAME = re.compile(r"^[A-Za-z][A-Za-z0-9_]*$")
+# LaTeX a name may use: letters, digits, sub/superscripts, braces and these commands only,
+# so that a configuration cannot break (or reach outside) the report's LaTeX.
+_LATEX_COMMANDS = {
+    "alpha", "beta", "gamma", "delta", "epsilon", "varepsilon", "zeta", "eta", "theta", "vartheta",
+    "iota", "kappa", "lambda", "mu", "nu", "xi", "pi", "rho", "sigma", "tau", "upsilon", "phi",
+    "varphi", "chi", "psi", "omega", "Gamma", "Delta", "Theta", "Lambda", "Xi", "Pi", "Sigma",
+    "Upsilon", "Phi", "Psi", "Omega", "dot", "ddot", "dddot", "hat", "widehat", "bar", "overline",
+    "tilde", "widetilde", "vec", "check", "breve", "acute", "grave", "mathrm", "mathit", "mathbf",
+    "mathsf", "mathtt", "prime", "frac", "left", "right", "cdot", "ast", "star", "circ", "infty"}
+_LATEX_TOKEN = re.compile(r"\\([A-Za-z]+)|\\(.)|([A-Za-z0-9_^{}()\[\]',+\-/.*|: ])|(.)", re.S)
+
+
+@dataclass(frozen=True)
+class Parameter:
+    """A FORTRAN name bound to a report symbol and an exact value (``[parameters]``)."""
+
+    name: str
+    symbol: sp.Symbol
+    value: sp.Expr
+    key: str
+
+
+@dataclass(frozen=True)
+class Read:
+    """A variable a computer reads at frame start, and where it comes from."""
+
+    variable: str
+    source: str          # "outside", "plant" or a computer's name
+    same_frame: bool
+    key: str
+
+
+@dataclass(frozen=True)
+class Computer:
+    """One digital processor: its frame, its programs and its I/O (rules (a)-(d))."""
+
+    name: str
+    title: str
+    frame_time: str
+    programs: tuple[ProgramFile, ...]
+    calls: tuple[Subroutine, ...]
+    reads: dict[str, Read]
+    writes: tuple[str, ...]
+    key: str
+
+    @property
+    def assignments(self):
+        """All assignments of one frame, in execution order."""
+        return [q for sub in self.calls for q in sub.assignments]
+
+    @property
+    def computed(self) -> dict:
+        """Variables this computer assigns, with their first assignment."""
+        out = {}
+        for q in self.assignments:
+            out.setdefault(q.target, q)
+        return out
+
+
+@dataclass(frozen=True)
+class PlantPath:
+    """A continuous path: a computer's output through a ZOH, G(s), sampled at frame start."""
+
+    title: str
+    input: str
+    output: str
+    G: sp.Expr
+    numerator: tuple      # float coefficient arrays (highest power first), the numeric route
+    denominator: tuple
+    key: str
+
+
+@dataclass(frozen=True)
+class Cut:
+    """Where a loop is opened: the reads of ``variable`` in ``reader`` (a subroutine or ``plant``)."""
+
+    reader: str
+    variable: str
+
+    def describe(self) -> str:
+        where = "the plant" if self.reader == "plant" else self.reader
+        return f"{self.variable} as read by {where}"
+
+
+@dataclass(frozen=True)
+class Wanted:
+    """A transfer function the configuration asks for (``[transfer.NAME]``)."""
+
+    name: str
+    title: str
+    latex: str
+    output: str
+    input: str
+    cut: Cut | None
+    key: str
+
+
+@dataclass
+class Configuration:
+    """A simulator set-up, validated; see the module docstring for the file layout."""
+
+    name: str
+    path: Path | None
+    title: str
+    cite: str
+    description: str
+    tables: dict
+    parameters: dict[str, Parameter]
+    names: dict[str, str]
+    computers: dict[str, Computer]
+    plant: tuple[PlantPath, ...]
+    transfer: dict[str, Wanted]
+    notes: list[dict] = field(default_factory=list)
+
+    def where(self, key: str) -> str:
+        return f"{self.name}: {key}"
+
+    @property
+    def frame_time(self) -> sp.Symbol:
+        """The common frame time T (a report symbol)."""
+        first = next(iter(self.computers.values()))
+        return self.parameters[first.frame_time].symbol
+
+    @property
+    def values(self) -> dict[sp.Symbol, sp.Expr]:
+        """Exact parameter values by report symbol."""
+        return {p.symbol: p.value for p in self.parameters.values()}
+
+    @property
+    def programs(self) -> list[ProgramFile]:
+        seen, out = set(), []
+        for c in self.computers.values():
+            for p in c.programs:
+                if p.name not in seen:
+                    seen.add(p.name)
+                    out.append(p)
+        return out
+
+    @property
+    def outside_inputs(self) -> list[str]:
+        out = []
+        for c in self.computers.values():
+            out += [r.variable for r in c.reads.values() if r.source == "outside" and r.variable not in out]
+        return out
+
+    def writer(self, variable: str) -> Computer | None:
+        """The computer that writes ``variable`` (``writes``), if any."""
+        return next((c for c in self.computers.values() if variable in c.writes), None)
+
+    def subroutine_owner(self, name: str) -> Computer | None:
+        return next((c for c in self.computers.values() if any(s.name == name for s in c.calls)), None)
+
+
+# --------------------------------------------------------------------------- reading
+
+class _Reader:
+    """Typed access to the TOML tree that names ``file: key`` in every error."""
+
+    def __init__(self, name: str):
+        self.name = name
+
+    def fail(self, key: str, what: str):
+        raise InputError(f"{self.name}: {key}", what)
+
+    def table(self, data, key) -> dict:
+        if not isinstance(data, dict):
+            self.fail(key, "expected a table")
+        return data
+
+    def keys(self, data: dict, key: str, allowed: set, required: set = frozenset()):
+        for k in data:
+            if k not in allowed:
+                self.fail(f"{key}.{k}" if key else k, f"unknown key (allowed: {', '.join(sorted(allowed))})")
+        for k in required:
+            if k not in data:
+                self.fail(f"{key}.{k}" if key else k, "missing")
+
+    def string(self, data: dict, key: str, sub: str, default=None) -> str:
+        if sub not in data:
+            if default is None:
+                self.fail(f"{key}.{sub}" if key else sub, "missing")
+            return default
+        value = data[sub]
+        if not isinstance(value, str) or not value.strip():
+            self.fail(f"{key}.{sub}" if key else sub, "expected a non-empty string")
+        return value.strip()
+
+    def strings(self, data: dict, key: str, sub: str, default=None) -> list[str]:
+        if sub not in data:
+            if default is None:
+                self.fail(f"{key}.{sub}", "missing")
+            return list(default)
+        value = data[sub]
+        if not isinstance(value, list) or not all(isinstance(v, str) and v.strip() for v in value):
+            self.fail(f"{key}.{sub}", "expected a list of strings")
+        return [v.strip() for v in value]
+
+
+def _exact(value, where: str) -> sp.Expr:
+    """A TOML number or a FORTRAN constant expression as an exact sympy number."""
+    if isinstance(value, bool):
+        raise InputError(where, "expected a number or a FORTRAN expression, got a boolean")
+    if isinstance(value, int):
+        return sp.Integer(value)
+    if isinstance(value, float):
+        if value != value or value in (float("inf"), float("-inf")):
+            raise InputError(where, "not a finite number")
+        return sp.Rational(str(Decimal(repr(value))))
+    if isinstance(value, str):
+        return parse_expression(value, where)
+    raise InputError(where, "expected a number or a FORTRAN expression")
+
+
+def check_latex(text: str, where: str) -> str:
+    """Validate a report name: the allowed LaTeX subset, balanced braces."""
+    depth = 0
+    for m in _LATEX_TOKEN.finditer(text):
+        command, escaped, plain, other = m.groups()
+        if command is not None and command not in _LATEX_COMMANDS:
+            raise InputError(where, f"LaTeX command \\{command} not allowed in a name")
+        if escaped is not None and escaped not in ",;! ":
+            raise InputError(where, f"LaTeX \\{escaped} not allowed in a name")
+        if other is not None:
+            raise InputError(where, f"character {other!r} not allowed in a name")
+        if plain == "{":
+            depth += 1
+        elif plain == "}":
+            depth -= 1
+            if depth < 0:
+                raise InputError(where, "unbalanced braces")
+    if depth:
+        raise InputError(where, "unbalanced braces")
+    if not text.strip():
+        raise InputError(where, "empty name")
+    return text
+
+
+def _parameters(r: _Reader, data: dict) -> dict[str, Parameter]:
+    table = r.table(data.get("parameters", {}), "parameters")
+    out, by_symbol = {}, {}
+    for name, spec in table.items():
+        key = f"parameters.{name}"
+        if not _FORTRAN_NAME.match(name):
+            r.fail(key, "not a FORTRAN name")
+        upper = name.upper()
+        if not isinstance(spec, dict):
+            r.fail(key, 'expected { symbol = "...", value = ... }')
+        r.keys(spec, key, {"symbol", "value", "positive"}, {"symbol", "value"})
+        sym_name = r.string(spec, key, "symbol")
+        if not _SYMBOL_NAME.match(sym_name) or sym_name in _RESERVED:
+            r.fail(f"{key}.symbol", "expected a symbol name like K, T_L or omega_n (not s, z, n, p)")
+        value = _exact(spec["value"], f"{r.name}: {key}.value")
+        names = sorted(q.name for q in value.free_symbols)
+        if names:
+            r.fail(f"{key}.value", f"a value is a constant; {names[0]} is not")
+        if not value.is_real:
+            r.fail(f"{key}.value", "not a real number")
+        if sym_name in REPORT_SYMBOLS:
+            symbol = REPORT_SYMBOLS[sym_name]
+        else:
+            positive = spec.get("positive", False)
+            if not isinstance(positive, bool):
+                r.fail(f"{key}.positive", "expected true or false")
+            symbol = sp.Symbol(sym_name, positive=True) if positive else sp.Symbol(sym_name, real=True)
+        if symbol.is_positive and not value > 0:
+            r.fail(f"{key}.value", f"{sym_name} is a positive symbol; {value} is not positive")
+        if symbol in by_symbol:
+            r.fail(f"{key}.symbol", f"{sym_name} is also the symbol of {by_symbol[symbol]}")
+        if upper in out:
+            r.fail(key, "defined twice")
+        by_symbol[symbol] = upper
+        out[upper] = Parameter(upper, symbol, value, key)
+    return out
+
+
+def _coefficients(r: _Reader, spec, key: str, params: dict[str, Parameter], used: set):
+    """A polynomial in s from a coefficient list or a list of factor lists."""
+    s = _symbols.s
+    if not isinstance(spec, list) or not spec:
+        r.fail(key, "expected a non-empty list of coefficients (highest power of s first) or of factors")
+    factors = spec if all(isinstance(q, list) for q in spec) else [spec]
+    poly = sp.Integer(1)
+    for i, factor in enumerate(factors):
+        fkey = f"{key}[{i}]" if factor is not spec else key
+        if not factor or any(isinstance(q, list) for q in factor):
+            r.fail(fkey, "expected a list of coefficients")
+        terms = sp.Integer(0)
+        for j, c in enumerate(factor):
+            ckey = f"{r.name}: {fkey}[{j}]"
+            value = _exact(c, ckey)
+            for q in sorted(value.free_symbols, key=lambda q: q.name):
+                if q.name not in params:
+                    raise InputError(ckey, f"unknown parameter {q.name} (not in [parameters])")
+                used.add(q.name)
+            value = value.xreplace({FortranName(k): p.symbol for k, p in params.items()})
+            terms += value * s ** (len(factor) - 1 - j)
+        poly *= terms
+    return sp.expand(poly)
+
+
+def _plant(r: _Reader, data: dict, params, used) -> tuple[PlantPath, ...]:
+    raw = data.get("plant", [])
+    if not isinstance(raw, list):
+        r.fail("plant", "expected [[plant]] tables")
+    out = []
+    s = _symbols.s
+    values = {p.symbol: p.value for p in params.values()}
+    for i, spec in enumerate(raw):
+        key = f"plant[{i}]"
+        r.table(spec, key)
+        r.keys(spec, key, {"title", "input", "output", "numerator", "denominator"},
+               {"input", "output", "numerator", "denominator"})
+        num = _coefficients(r, spec["numerator"], f"{key}.numerator", params, used)
+        den = _coefficients(r, spec["denominator"], f"{key}.denominator", params, used)
+        if den == 0:
+            r.fail(f"{key}.denominator", "G(s) has a zero denominator")
+        pn, pd = sp.Poly(num, s), sp.Poly(den, s)
+        if pn.is_zero or pn.degree() >= pd.degree():
+            r.fail(f"{key}.numerator", "G(s) must be nonzero and strictly proper (a direct feedthrough "
+                                       "would be sampled at the instant the DAC changes)")
+        if sp.Poly(den.subs(values), s).degree() != pd.degree():
+            r.fail(f"{key}.denominator", "the leading coefficient vanishes at the parameter values")
+        numeric = tuple(tuple(float(sp.N(c.subs(values), 30)) for c in q.all_coeffs())
+                        for q in (pn, pd))
+        out.append(PlantPath(r.string(spec, key, "title", default=f"G(s) from {spec['input']} to {spec['output']}"),
+                             r.string(spec, key, "input").upper(), r.string(spec, key, "output").upper(),
+                             sp.cancel(num / den), numeric[0], numeric[1], key))
+    return tuple(out)
+
+
+def _computers(r: _Reader, data: dict, base: Path) -> dict[str, Computer]:
+    table = r.table(data["computer"], "computer")
+    if not table:
+        r.fail("computer", "at least one [computer.NAME] is needed")
+    loaded: dict[Path, ProgramFile] = {}
+    out = {}
+    for name, spec in table.items():
+        key = f"computer.{name}"
+        if not _IDENT.match(name) or name.lower() in ("outside", "plant"):
+            r.fail(key, "a computer's name is an identifier other than outside and plant")
+        r.table(spec, key)
+        r.keys(spec, key, {"title", "frame_time", "programs", "calls", "reads", "writes"},
+               {"frame_time", "programs", "calls"})
+        programs = []
+        for j, rel in enumerate(r.strings(spec, key, "programs")):
+            path = (base / rel).resolve()
+            if path not in loaded:
+                if not path.is_file():
+                    r.fail(f"{key}.programs[{j}]", f"no such program file: {rel}")
+                loaded[path] = load_program(path)
+            programs.append(loaded[path])
+        available = {}
+        for p in programs:
+            for sname, sub in p.subroutines.items():
+                if sname in available:
+                    r.fail(f"{key}.programs", f"subroutine {sname} is in {available[sname].file} and {p.name}")
+                available[sname] = sub
+        calls = []
+        for j, sname in enumerate(r.strings(spec, key, "calls")):
+            if sname.upper() not in available:
+                r.fail(f"{key}.calls[{j}]", f"subroutine {sname.upper()} is in none of the programs "
+                                            f"({', '.join(p.name for p in programs)})")
+            calls.append(available[sname.upper()])
+        reads = {}
+        raw_reads = r.table(spec.get("reads", {}), f"{key}.reads")
+        for var, src in raw_reads.items():
+            rkey = f"{key}.reads.{var}"
+            same = False
+            if isinstance(src, dict):
+                r.keys(src, rkey, {"from", "frame"}, {"from"})
+                frame = src.get("frame", "previous")
+                if frame not in ("previous", "same"):
+                    r.fail(f"{rkey}.frame", 'expected "previous" (the default) or "same"')
+                same = frame == "same"
+                src = src["from"]
+            if not isinstance(src, str) or not src:
+                r.fail(rkey, 'expected "outside", "plant", a computer\'s name or { from = ..., frame = ... }')
+            reads[var.upper()] = Read(var.upper(), src, same, rkey)
+        writes = [w.upper() for w in r.strings(spec, key, "writes", default=[])]
+        out[name] = Computer(name, r.string(spec, key, "title", default=name), r.string(spec, key, "frame_time").upper(),
+                             tuple(programs), tuple(calls), reads, tuple(writes), key)
+    return out
+
+
+def _validate(r: _Reader, cfg: Configuration, used: set):
+    """Cross-checks between computers, programs, plant and parameters (Sec. II.D, step 1)."""
+    params = cfg.parameters
+    frame_times = {c.frame_time for c in cfg.computers.values()}
+    for c in cfg.computers.values():
+        if c.frame_time not in params:
+            r.fail(f"{c.key}.frame_time", f"unknown parameter {c.frame_time} (not in [parameters])")
+        used.add(c.frame_time)
+        if not params[c.frame_time].value > 0:
+            r.fail(f"{c.key}.frame_time", "the frame time must be positive")
+    if len(frame_times) > 1:
+        r.fail("computer", f"frame times {', '.join(sorted(frame_times))} differ: the translator handles "
+                           "common, synchronous frames (multirate needs Case 4's vector switch decomposition)")
+    writers: dict[str, Computer] = {}
+    plant_in = {p.input: p for p in cfg.plant}
+    plant_out = {}
+    for p in cfg.plant:
+        if p.output in plant_out:
+            r.fail(f"{p.key}.output", f"{p.output} is already the output of {plant_out[p.output].key}")
+        plant_out[p.output] = p
+    for c in cfg.computers.values():
+        computed = c.computed
+        for name in computed:
+            if name in params:
+                q = computed[name]
+                raise InputError(q.where, f"assigns {name}, which is a parameter ({params[name].key})")
+        for w in c.writes:
+            if w in writers:
+                r.fail(f"{c.key}.writes", f"{w} is written by two computers: {writers[w].name} and {c.name}")
+            if w not in computed:
+                r.fail(f"{c.key}.writes", f"{c.name} does not compute {w}")
+            writers[w] = c
+        reads_in_programs = {n for q in c.assignments for n in q.reads}
+        for var, rd in c.reads.items():
+            if var in computed:
+                r.fail(rd.key, f"{var} is read from {rd.source} but also computed by {c.name} "
+                               f"({computed[var].where})")
+            if var in params:
+                r.fail(rd.key, f"{var} is a parameter ({params[var].key})")
+            if var not in reads_in_programs:
+                r.fail(rd.key, f"no subroutine called by {c.name} reads {var}")
+            if rd.source == "plant":
+                if var not in plant_out:
+                    r.fail(rd.key, f"no [[plant]] path has output {var}")
+            elif rd.source != "outside":
+                if rd.source not in cfg.computers:
+                    r.fail(rd.key, f"unknown source {rd.source!r}: expected outside, plant or one of "
+                                   f"{', '.join(cfg.computers)}")
+                if rd.source == c.name:
+                    r.fail(rd.key, "a computer does not read from itself (its own values of the previous "
+                                   "frame are index n without being declared)")
+            elif rd.same_frame:
+                r.fail(rd.key, 'frame = "same" applies to reads from another computer')
+        used.update(n for n in reads_in_programs if n in params)
+    for c in cfg.computers.values():
+        for var, rd in c.reads.items():
+            if rd.source in cfg.computers and var not in cfg.computers[rd.source].writes:
+                r.fail(rd.key, f"{rd.source} does not write {var} (its writes: "
+                               f"{', '.join(cfg.computers[rd.source].writes) or 'none'})")
+    for p in cfg.plant:
+        if p.input not in writers:
+            r.fail(f"{p.key}.input", f"no computer writes {p.input}")
+        if not any(rd.source == "plant" and rd.variable == p.output for c in cfg.computers.values()
+                   for rd in c.reads.values()):
+            r.fail(f"{p.key}.output", f"no computer reads {p.output} from the plant")
+        if p.output in writers:
+            r.fail(f"{p.key}.output", f"{p.output} is also written by {writers[p.output].name}")
+    _same_frame_loops(r, cfg)
+    for name, p in params.items():
+        if name not in used:
+            r.fail(p.key, f"unknown parameter: no program, plant or frame time uses {name}")
+    signals = {v for c in cfg.computers.values() for v in list(c.computed) + list(c.reads)} | set(plant_out)
+    for var in cfg.names:
+        if var not in signals:
+            r.fail(f"names.{var}", f"no program or plant has a variable {var}")
+    for i, note in enumerate(cfg.notes):
+        if "variable" in note and not any(note["variable"] in c.computed for c in cfg.computers.values()
+                                          if note.get("computer", c.name) == c.name):
+            r.fail(f"note[{i}].variable", f"no computer computes {note['variable']}")
+    for w in cfg.transfer.values():
+        outside = set(cfg.outside_inputs)
+        computed_any = {v for c in cfg.computers.values() for v in c.computed} | set(plant_out)
+        if w.output not in computed_any:
+            r.fail(f"{w.key}.output", f"{w.output} is computed by no computer and no plant path")
+        if w.cut is not None:
+            if w.cut.reader == "plant":
+                if w.cut.variable not in plant_in:
+                    r.fail(f"{w.key}.cut", f"no [[plant]] path has input {w.cut.variable}")
+            elif cfg.subroutine_owner(w.cut.reader) is None:
+                r.fail(f"{w.key}.cut.reader", f"subroutine {w.cut.reader} is called by no computer")
+            elif sum(any(q.name == w.cut.reader for q in c.calls) for c in cfg.computers.values()) > 1:
+                r.fail(f"{w.key}.cut.reader", f"subroutine {w.cut.reader} is called by more than one computer")
+        if w.input not in outside and not (w.cut and w.input == w.cut.variable):
+            r.fail(f"{w.key}.input", f"{w.input} is not an outside input ({', '.join(sorted(outside)) or 'none'})"
+                                     " nor the cut variable")
+
+
+def _same_frame_loops(r: _Reader, cfg: Configuration):
+    """A cycle of same-frame reads between computers is an algebraic loop."""
+    edges = {c.name: [(rd.source, rd) for rd in c.reads.values() if rd.same_frame] for c in cfg.computers.values()}
+
+    def visit(node, path):
+        for src, rd in edges.get(node, []):
+            if src in path:
+                cycle = path[path.index(src):] + [src]
+                links = [f"{a} reads from {b}" for a, b in zip(cycle, cycle[1:])]
+                r.fail(rd.key, "algebraic loop across computers: " + ", ".join(links) +
+                       ', each with frame = "same" (no frame delay anywhere around the loop)')
+            visit(src, path + [src])
+
+    for name in cfg.computers:
+        visit(name, [name])
+
+
+def _transfer(r: _Reader, data: dict) -> dict[str, Wanted]:
+    table = r.table(data.get("transfer", {}), "transfer")
+    out = {}
+    for name, spec in table.items():
+        key = f"transfer.{name}"
+        if not _IDENT.match(name):
+            r.fail(key, "a transfer function's name is an identifier")
+        r.table(spec, key)
+        r.keys(spec, key, {"title", "latex", "output", "input", "cut"}, {"output", "input"})
+        cut = None
+        if "cut" in spec:
+            c = r.table(spec["cut"], f"{key}.cut")
+            r.keys(c, f"{key}.cut", {"reader", "variable"}, {"reader", "variable"})
+            reader = r.string(c, f"{key}.cut", "reader")
+            cut = Cut("plant" if reader.lower() == "plant" else reader.upper(),
+                      r.string(c, f"{key}.cut", "variable").upper())
+        latex = check_latex(spec.get("latex", name), f"{r.name}: {key}.latex") if isinstance(
+            spec.get("latex", name), str) else r.fail(f"{key}.latex", "expected a string")
+        out[name] = Wanted(name, r.string(spec, key, "title", default=name), latex, r.string(spec, key, "output").upper(),
+                           r.string(spec, key, "input").upper(), cut, key)
+    if not out:
+        r.fail("transfer", "no transfer functions wanted: add a [transfer.NAME] table")
+    return out
+
+
+def _optional_string(r: _Reader, data: dict, key: str) -> str:
+    value = data.get(key, "")
+    if not isinstance(value, str):
+        r.fail(key, "expected a string")
+    return value
+
+
+def _parse(data: dict, name: str, path: Path | None, base: Path) -> Configuration:
+    r = _Reader(name)
+    r.keys(data, "", {"title", "cite", "description", "tables", "parameters", "names", "computer", "plant",
+                      "transfer", "note"}, {"title", "computer", "transfer"})
+    params = _parameters(r, data)
+    used: set = set()
+    names = {}
+    for var, latex in r.table(data.get("names", {}), "names").items():
+        if not isinstance(latex, str):
+            r.fail(f"names.{var}", "expected a LaTeX string")
+        names[var.upper()] = check_latex(latex, f"{name}: names.{var}")
+    dup = {}
+    for var, latex in names.items():
+        if latex in dup:
+            r.fail(f"names.{var}", f"{latex!r} is also the name of {dup[latex]}")
+        dup[latex] = var
+    tables = r.table(data.get("tables", {}), "tables")
+    r.keys(tables, "tables", {"program", "difference", "z_domain"})
+    for k in tables:
+        r.string(tables, "tables", k)
+    notes = data.get("note", [])
+    if not isinstance(notes, list):
+        r.fail("note", "expected [[note]] tables")
+    for i, note in enumerate(notes):
+        r.table(note, f"note[{i}]")
+        r.keys(note, f"note[{i}]", {"where", "printed", "variable", "computer", "form", "text"}, {"where", "text"})
+        for k in ("where", "printed", "text", "computer", "variable"):
+            if k in note:
+                r.string(note, f"note[{i}]", k)
+        if note.get("form", "z_domain") not in ("difference", "z_domain"):
+            r.fail(f"note[{i}].form", 'expected "difference" or "z_domain"')
+        if "variable" in note:
+            note["variable"] = str(note["variable"]).upper()
+    cfg = Configuration(
+        name=name, path=path, title=r.string(data, "", "title"), cite=_optional_string(r, data, "cite"),
+        description=_optional_string(r, data, "description"), tables=dict(tables), parameters=params, names=names,
+        computers=_computers(r, data, base), plant=_plant(r, data, params, used),
+        transfer=_transfer(r, data), notes=[dict(q) for q in notes])
+    _validate(r, cfg, used)
+    return cfg
+
+
+def load_configuration(path) -> Configuration:
+    """Read and validate a configuration file (TOML); program paths are relative to it.
+
+    Raises
+    ------
+    InputError
+        ``file.toml: key: what is wrong`` for the configuration, ``file.f:line: ...``
+        for a program it names.
+    """
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except OSError as exc:
+        raise InputError(path.name, f"cannot read configuration: {exc.strerror}") from None
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise InputError(path.name, f"not valid TOML: {exc}") from None
+    return _parse(data, path.name, path, path.resolve().parent)
+

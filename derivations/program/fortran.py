@@ -1,0 +1,345 @@
+"""Program text: fixed-form FORTRAN subroutines parsed by fparser into sympy assignments.
+
+Section II.D, step 1 takes the program instructions as given (Fig. 10, Tables 9 and
+12).  This module reads them with fparser's Fortran 2003 parser and walks the parse
+tree into sympy; the source text itself is never evaluated.  The supported language is
+what the seed's listings use and what has a transfer function:
+
+* ``SUBROUTINE name`` (no dummy arguments: variables are shared by name, as in the
+  listings), assignments, ``RETURN`` as the last statement, ``END``;
+* ``+ - * / **``, parentheses, integer and real literals (read as exact rationals,
+  ``D`` exponents included, integer division truncated as FORTRAN does);
+* the intrinsics EXP, SQRT, SIN, COS, TAN, ATAN, LOG, LOG10, ABS, SINH, COSH, TANH
+  (and their D/A-prefixed specific names), REAL, FLOAT, DBLE.
+
+Everything else (IF, GOTO, DO, CALL, I/O, COMMON, declarations ...) is refused with an
+:class:`~derivations.core.errors.InputError` naming ``file:line``.  Variables are
+:class:`FortranName` symbols that print as ``\\mathtt{NAME}``; names starting with I-N
+are refused because FORTRAN's implicit typing makes them INTEGER (integer arithmetic
+truncates; the seed writes ``RK`` for the gain K for this reason).
+
+A comment line ``C     CORRECTED: text`` records an OCR correction made to the
+transcription's listing (:attr:`ProgramFile.corrections`), so the files and the report
+cannot disagree about what was changed.
+"""
+from __future__ import annotations
+
+import functools
+import re
+from dataclasses import dataclass, field
+from decimal import Decimal, InvalidOperation
+from pathlib import Path
+
+import sympy as sp
+
+from ..core.errors import InputError
+
+__all__ = ["FortranName", "Assignment", "Subroutine", "ProgramFile", "parse_program",
+           "load_program", "parse_expression", "INTRINSICS"]
+
+
+_CORRECTED = re.compile(r"^[Cc*!]\s*CORRECTED:\s*(.*\S)\s*$")
+
+
+class FortranName(sp.Symbol):
+    """A program variable as written in the FORTRAN text (upper case)."""
+
+    def _latex(self, printer):
+        # thin spaces keep products of names apart: RK*TL prints as RK TL, not RKTL
+        return r"\,\mathtt{%s}\," % self.name.replace("_", r"\_")
+
+
+#: Intrinsic functions accepted (generic and specific names) and their sympy meaning.
+INTRINSICS = {
+    **dict.fromkeys(("EXP", "DEXP"), sp.exp),
+    **dict.fromkeys(("SQRT", "DSQRT"), sp.sqrt),
+    **dict.fromkeys(("SIN", "DSIN"), sp.sin),
+    **dict.fromkeys(("COS", "DCOS"), sp.cos),
+    **dict.fromkeys(("TAN", "DTAN"), sp.tan),
+    **dict.fromkeys(("ATAN", "DATAN"), sp.atan),
+    **dict.fromkeys(("LOG", "ALOG", "DLOG"), sp.log),
+    **dict.fromkeys(("LOG10", "ALOG10", "DLOG10"), lambda x: sp.log(x, 10)),
+    **dict.fromkeys(("ABS", "DABS"), sp.Abs),
+    **dict.fromkeys(("SINH", "DSINH"), sp.sinh),
+    **dict.fromkeys(("COSH", "DCOSH"), sp.cosh),
+    **dict.fromkeys(("TANH", "DTANH"), sp.tanh),
+    **dict.fromkeys(("REAL", "FLOAT", "DBLE", "SNGL"), lambda x: x),
+}
+
+
+@dataclass(frozen=True)
+class Assignment:
+    """One assignment statement: ``target = value`` at ``file:line``.
+
+    ``value`` is a sympy expression in :class:`FortranName` symbols and exact numbers.
+    """
+
+    target: str
+    value: sp.Expr
+    file: str
+    line: int
+    last_line: int
+    text: str
+    subroutine: str
+    names: tuple[str, ...] = ()
+
+    @property
+    def where(self) -> str:
+        return f"{self.file}:{self.line}"
+
+    @property
+    def reads(self) -> list[str]:
+        """Names the statement reads, in a stable order (as written: ``U-U`` reads U)."""
+        return sorted(set(self.names) | {q.name for q in self.value.free_symbols if isinstance(q, FortranName)})
+
+    def equation(self) -> sp.Eq:
+        """The statement as an equation in the program's own names (printing, ledgers)."""
+        return sp.Eq(FortranName(self.target), self.value, evaluate=False)
+
+
+@dataclass(frozen=True)
+class Subroutine:
+    """A parsed ``SUBROUTINE``: its assignments in the order written."""
+
+    name: str
+    file: str
+    line: int
+    assignments: tuple[Assignment, ...]
+
+    @property
+    def where(self) -> str:
+        return f"{self.file}:{self.line}"
+
+
+@dataclass(frozen=True)
+class ProgramFile:
+    """A program file: its text (for listings), subroutines and recorded corrections."""
+
+    name: str
+    text: str
+    subroutines: dict[str, Subroutine]
+    corrections: tuple[str, ...] = field(default=())
+
+    @property
+    def lines(self) -> list[str]:
+        return self.text.splitlines()
+
+
+@functools.lru_cache(maxsize=1)
+def _parser():
+    from fparser.two.parser import ParserFactory
+
+    return ParserFactory().create(std="f2003")
+
+
+def _reader(text: str):
+    from fparser.common.readfortran import FortranStringReader
+    from fparser.common.sourceinfo import FortranFormat
+
+    reader = FortranStringReader(text, ignore_comments=True)
+    reader.set_format(FortranFormat(False, False))  # fixed form, as the listings
+    return reader
+
+
+def _span(node) -> tuple[int, int] | None:
+    """First and last source line of a parse-tree node (``None`` if it has none)."""
+    item = getattr(node, "item", None)
+    if item is not None and getattr(item, "span", None):
+        return tuple(item.span)
+    first = last = None
+    for child in getattr(node, "children", ()) or ():
+        sp_ = _span(child) if child is not None and not isinstance(child, str) else None
+        if sp_:
+            first = sp_[0] if first is None else first
+            last = sp_[1]
+    return (first, last) if first is not None else None
+
+
+class _Walker:
+    """fparser expression tree -> (sympy expression, is_integer), FORTRAN semantics."""
+
+    def __init__(self, where: str):
+        self.where = where
+        self.names: list[str] = []   # every name read, even where terms cancel
+
+    def refuse(self, node, why: str = "expression not supported"):
+        raise InputError(self.where, f"{why}: {node}")
+
+    def __call__(self, node):
+        from fparser.two import Fortran2003 as F
+
+        if isinstance(node, F.Name):
+            return self.name(str(node)), False
+        if isinstance(node, F.Int_Literal_Constant):
+            return sp.Integer(int(node.items[0])), True
+        if isinstance(node, F.Real_Literal_Constant):
+            text = node.items[0].upper().replace("D", "E").replace("Q", "E")
+            try:
+                return sp.Rational(str(Decimal(text))), False
+            except (InvalidOperation, ValueError):
+                self.refuse(node, "not a number")
+        if isinstance(node, F.Parenthesis):
+            return self(node.items[1])
+        if isinstance(node, F.Level_2_Unary_Expr):
+            value, integer = self(node.items[1])
+            return (-value if node.items[0] == "-" else value), integer
+        if isinstance(node, F.Level_2_Expr) and node.items[1] in ("+", "-"):
+            (a, ia), (b, ib) = self(node.items[0]), self(node.items[2])
+            return (a + b if node.items[1] == "+" else a - b), ia and ib
+        if isinstance(node, F.Add_Operand) and node.items[1] in ("*", "/"):
+            (a, ia), (b, ib) = self(node.items[0]), self(node.items[2])
+            if node.items[1] == "*":
+                return a * b, ia and ib
+            if b == 0:
+                self.refuse(node, "division by zero")
+            if ia and ib:  # both INTEGER: FORTRAN truncates toward zero
+                return sp.Integer(int(a / b)), True
+            return a / b, False
+        if isinstance(node, F.Mult_Operand) and node.items[1] == "**":
+            (a, ia), (b, ib) = self(node.items[0]), self(node.items[2])
+            if ia and ib and b < 0:
+                if a == 0:
+                    self.refuse(node, "division by zero")
+                return sp.Integer(int(sp.Integer(1) / a ** (-b))), True
+            return a ** b, ia and ib
+        if isinstance(node, F.Intrinsic_Function_Reference):
+            name = str(node.items[0]).upper()
+            if name not in INTRINSICS:
+                self.refuse(node, f"intrinsic {name} not supported")
+            args = node.items[1].items if node.items[1] is not None else ()
+            if len(args) != 1 or isinstance(args[0], F.Actual_Arg_Spec):
+                self.refuse(node, f"{name} takes one positional argument here")
+            value, integer = self(args[0])
+            if name in ("REAL", "FLOAT", "DBLE", "SNGL"):
+                return value, False
+            if name in ("ABS", "DABS"):
+                return sp.Abs(value), integer
+            return INTRINSICS[name](value), False
+        if isinstance(node, (F.Part_Ref, F.Function_Reference)):
+            self.refuse(node, "arrays and functions other than the intrinsics are not supported")
+        self.refuse(node)
+
+    def name(self, text: str) -> FortranName:
+        upper = text.upper()
+        if upper[0] in "IJKLMN":
+            raise InputError(self.where, f"{upper} is INTEGER by FORTRAN's implicit typing (names "
+                                         "starting I-N); integer arithmetic truncates and has no "
+                                         "transfer function: rename it (the seed writes RK for K)")
+        self.names.append(upper)
+        return FortranName(upper)
+
+
+def parse_expression(text: str, where: str) -> sp.Expr:
+    """One FORTRAN expression (a configuration's coefficient or value) parsed to sympy.
+
+    Used for numbers and parameter expressions in configuration files (``-A*ZDT``,
+    ``0.3**2*SQRT(2.)``) so that they, too, are parsed and never evaluated.
+    """
+    from fparser.two import Fortran2003 as F
+    from fparser.two.utils import FparserException
+
+    _parser()  # the class tables must be set up before Expr can match
+    try:
+        node = F.Expr(str(text).strip())
+    except (FparserException, ValueError, TypeError):
+        node = None
+    if node is None:
+        raise InputError(where, f"not a FORTRAN expression: {text!r}")
+    return _Walker(where)(node)[0]
+
+
+def _statement_text(lines: list[str], span: tuple[int, int]) -> str:
+    return "\n".join(lines[span[0] - 1:span[1]])
+
+
+def parse_program(text: str, name: str) -> ProgramFile:
+    """Parse a fixed-form FORTRAN file's subroutines.
+
+    Parameters
+    ----------
+    text : str
+        The file's contents.
+    name : str
+        How errors name the file (``name:line``).
+
+    Raises
+    ------
+    InputError
+        A syntax error or a statement outside the supported subset, at ``name:line``.
+    """
+    from fparser.two import Fortran2003 as F
+    from fparser.two.utils import FparserException
+
+    lines = text.splitlines()
+    try:
+        tree = _parser()(_reader(text))
+    except FparserException as exc:
+        match = re.search(r"at line (\d+)", str(exc))
+        line = int(match.group(1)) if match else len(lines)
+        shown = lines[line - 1].strip() if 0 < line <= len(lines) else ""
+        raise InputError(f"{name}:{line}", f"syntax error: {shown}" if shown else "syntax error") from None
+    if tree is None:
+        raise InputError(f"{name}:1", "not FORTRAN")
+
+    def where(node) -> str:
+        span = _span(node)
+        return f"{name}:{span[0] if span else 1}"
+
+    def refuse(node, what="statement not supported"):
+        span = _span(node)
+        shown = lines[span[0] - 1].strip() if span else str(node)  # a construct: its first line
+        raise InputError(where(node), f"{what}: {' '.join(shown.split())}")
+
+    subroutines: dict[str, Subroutine] = {}
+    for unit in tree.children:
+        if not isinstance(unit, F.Subroutine_Subprogram):
+            refuse(unit, "program unit not supported (only SUBROUTINE)")
+        head = unit.children[0]
+        sub_name = str(head.items[1]).upper()
+        if head.items[2] is not None:
+            refuse(head, "dummy arguments not supported (variables are shared by name, as in the seed's listings)")
+        if sub_name in subroutines:
+            refuse(head, f"subroutine {sub_name} defined twice (first at {subroutines[sub_name].where})")
+        assignments = []
+        returned = None
+        for part in unit.children[1:]:
+            if isinstance(part, F.End_Subroutine_Stmt):
+                continue
+            if not isinstance(part, F.Execution_Part):
+                statements = [c for c in part.children if c is not None] or [part]
+                refuse(statements[0])
+            for stmt in part.children:
+                if returned is not None:
+                    refuse(stmt, f"statement after RETURN ({name}:{returned}) not supported")
+                if isinstance(stmt, F.Return_Stmt):
+                    if stmt.items[0] is not None:
+                        refuse(stmt, "alternate RETURN not supported")
+                    returned = _span(stmt)[0]
+                    continue
+                if not isinstance(stmt, F.Assignment_Stmt):
+                    refuse(stmt)
+                span = _span(stmt)
+                here = f"{name}:{span[0]}"
+                target = stmt.items[0]
+                if not isinstance(target, F.Name):
+                    refuse(stmt, "assignment to an array element not supported")
+                walker = _Walker(here)
+                value, _ = walker(stmt.items[2])
+                names = tuple(dict.fromkeys(walker.names))
+                assignments.append(Assignment(walker.name(str(target)).name, value, name, span[0], span[1],
+                                              _statement_text(lines, span), sub_name, names))
+        span = _span(head)
+        subroutines[sub_name] = Subroutine(sub_name, name, span[0] if span else 1, tuple(assignments))
+    corrections = tuple(m.group(1) for m in map(_CORRECTED.match, lines) if m)
+    return ProgramFile(name, text, subroutines, corrections)
+
+
+def load_program(path: Path, name: str | None = None) -> ProgramFile:
+    """Read and parse a program file; errors name it by ``name`` (default: its file name)."""
+    path = Path(path)
+    label = name or path.name
+    try:
+        text = path.read_text()
+    except OSError as exc:
+        raise InputError(label, f"cannot read program file: {exc.strerror}") from None
+    return parse_program(text, label)

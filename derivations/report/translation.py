@@ -1,0 +1,168 @@
+"""The report's section on the mechanical translation (Sec. II.D applied to program text).
+
+:func:`translation_section` turns translations into one :class:`~derivations.report.render.Section`
+(key ``translation``): for each configuration the FORTRAN beside its difference and
+z-domain equations, per computer, the plant, the transfer functions, the corrections made
+to the transcription's listings, the notes comparing the printed tables, and the ledgers.
+:func:`build_sections` serves a user's own configuration (``build.py --config
+system.toml``); :mod:`derivations.seed.translation` uses it for the seed's Cases 1-3.
+"""
+from __future__ import annotations
+
+import functools
+import re
+
+import sympy as sp
+
+from ..program.config import Configuration
+from ..core.ledger import Ledger
+from ..core.printing import Math, escape_latex
+from .render import Section, TeX
+from ..core.notation import coefficients, seed_form
+from ..core.symbols import s, z
+from ..loops.translate import Translation, translate
+from ..core.algebra import canonical, presented
+
+__all__ = ["translation_section", "build_sections", "case_data"]
+
+def _tt(line: str) -> TeX:
+    """A program line as LaTeX typewriter text: escaped, leading and repeated blanks kept."""
+    text = escape_latex(line.rstrip())
+    lead = len(text) - len(text.lstrip(" "))
+    body = re.sub(r"  +", lambda m: "~" * len(m.group()), text.lstrip(" "))
+    return TeX(r"\texttt{" + "~" * lead + body + "}") if text.strip() else TeX(r"\texttt{~}")
+
+
+def _tt_statement(text: str) -> TeX:
+    """A statement for a table cell: typewriter, breakable after operators."""
+    out = escape_latex(text)
+    out = re.sub(r"([=+\-*/,])", r"\1\\allowbreak{}", out)
+    return TeX(r"\texttt{" + out + "}")
+
+
+def _listing(name: str, text: str) -> dict:
+    lines = text.splitlines()
+    return {"name": name, "lines": [{"number": k, "text": line, "tex": _tt(line)} for k, line in enumerate(lines, 1)]}
+
+
+def _source(cfg: Configuration) -> str:
+    return cfg.path.read_text() if cfg.path is not None and cfg.path.exists() else ""
+
+
+def _computer_data(tr: Translation, ct) -> dict:
+    cfg, c = tr.configuration, ct.computer
+    reads = []
+    for sig in ct.equations.inputs:
+        rd = c.reads[sig.name]
+        source = {"outside": "from outside", "plant": "sampled from the plant (ADC)"}.get(
+            rd.source, f"from {rd.source}, " + ("this frame's value" if rd.same_frame else "written at frame start "
+                                                 "(its previous frame)"))
+        reads.append({"fortran": sig.name, "math": Math.of(sig.symbol), "source": source})
+    writes = [{"fortran": w, "math": Math.of(tr.signals.computed(c.name, w).symbol)} for w in c.writes]
+    rows = []
+    for q, zq in zip(ct.equations.equations, ct.z_equations):
+        a = q.assignment
+        rows.append({"where": a.where, "file": a.file, "line": a.line, "subroutine": a.subroutine,
+                     "fortran": " ".join(a.text.split()), "fortran_tex": _tt_statement(" ".join(a.text.split())),
+                     "difference": Math.of(q.equation), "z": zq.math})
+    return {"name": c.name, "title": c.title, "frame_time": Math.of(cfg.parameters[c.frame_time].symbol),
+            "frame_time_fortran": c.frame_time, "calls": [s_.name for s_ in c.calls], "reads": reads,
+            "writes": writes, "rows": rows}
+
+
+def _numeric(H, cfg: Configuration):
+    """H at the parameter values in the seed's factored notation (gain, roots, [a; b]_z)."""
+    try:
+        return seed_form(*coefficients(canonical(H.subs(cfg.values)))).math()
+    except (ValueError, TypeError, ZeroDivisionError, sp.PolynomialError):
+        return None
+
+
+def _note(tr: Translation, note: dict) -> dict:
+    """A comparison with the printed tables; ``variable``/``form`` name the derived equation shown."""
+    derived = None
+    if "variable" in note:
+        for ct in tr.computers:
+            if note.get("computer", ct.computer.name) != ct.computer.name:
+                continue
+            for q, zq in zip(ct.equations.equations, ct.z_equations):
+                if q.assignment.target == note["variable"]:
+                    derived = zq.math if note.get("form", "z_domain") == "z_domain" else Math.of(q.equation)
+    return {"where": note["where"], "printed": note.get("printed", ""), "text": note["text"], "derived": derived}
+
+
+def case_data(tr: Translation, key: str | None = None) -> dict:
+    """One configuration's translation as template data (formulas as :class:`Math`)."""
+    cfg = tr.configuration
+    params = [{"fortran": p.name, "math": Math.of(p.symbol), "value": Math.of(p.value)} for p in cfg.parameters.values()]
+    plant = []
+    for p in cfg.plant:
+        from ..loops.interconnection import plant_symbol
+        from ..transforms.zoh import zoh_partial_fractions
+
+        P = plant_symbol(cfg, p)
+        plant.append({"title": p.title, "input": p.input, "output": p.output,
+                      "G": Math.of(sp.Eq(sp.Symbol("G(s)"), sp.factor(p.G), evaluate=False)),
+                      "GM0": Math.of(sp.Eq(P, sp.Add(*zoh_partial_fractions(p.G, s, z, cfg.frame_time),
+                                                     evaluate=False), evaluate=False)),
+                      "numeric": _numeric(tr.plant_symbols[P], cfg) if P in tr.plant_symbols else None})
+    tfs = []
+    for name, H in tr.transfer_functions.items():
+        w = cfg.transfer[name]
+        label = sp.Symbol("{%s}" % w.latex)
+        compact = tr.compact[name]
+        explicit = []
+        if compact.free_symbols & set(tr.plant_symbols) and compact not in tr.plant_symbols:
+            shown = presented(label, H)
+            explicit = [Math.of(q) for q in shown] if len(shown) == 1 else []   # long: compact and numeric only
+        tfs.append({"name": name, "title": w.title, "math": [Math.of(q) for q in presented(label, compact)],
+                    "explicit": explicit, "numeric": _numeric(H, cfg)})
+    corrections = [{"file": p.name, "text": t} for p in cfg.programs for t in p.corrections]
+    return {
+        "key": key or cfg.name.rsplit(".", 1)[0], "title": cfg.title, "cite": cfg.cite,
+        "description": " ".join(cfg.description.split()), "config_name": cfg.name,
+        "config": _listing(cfg.name, _source(cfg)) if _source(cfg) else None,
+        "tables": dict(cfg.tables), "parameters": params,
+        "computers": [_computer_data(tr, ct) for ct in tr.computers],
+        "plant": plant, "transfer": tfs,
+        "listings": [_listing(p.name, p.text) for p in cfg.programs],
+        "corrections": corrections, "notes": [_note(tr, q) for q in cfg.notes],
+        "ledgers": [l.to_data() for l in tr.ledgers],
+    }
+
+
+_INTRO = [
+    "Section II.D gives a mechanical routine: rules (a)-(d) turn the program instructions and the "
+    "processor timing into difference equations, the index labels into powers of z, and a linear "
+    "solve, processor by processor and then through the samplers and holds of Fig. 12, into the "
+    "transfer functions. Here the routine is applied to the program text itself: the FORTRAN files "
+    "are parsed (fparser), each assignment is labelled by the rules, mapped to the z-domain and solved "
+    "by sympy, and every stage is checked against an independent frame-by-frame execution of the same "
+    "statements.",
+]
+
+
+def translation_section(translations, keys=None, extra_ledgers=None) -> Section:
+    """One section (key ``translation``) showing each translation in ``translations``.
+
+    Parameters
+    ----------
+    translations : Translation or list of Translation
+    keys : optional list of short keys (anchors) for the cases
+    extra_ledgers : optional list (per translation) of further ledgers to show
+    """
+    if isinstance(translations, Translation):
+        translations = [translations]
+    cases = []
+    for k, tr in enumerate(translations):
+        data = case_data(tr, keys[k] if keys else None)
+        if extra_ledgers and extra_ledgers[k]:
+            data["ledgers"] += [l.to_data() for l in extra_ledgers[k]]
+        cases.append(data)
+    return Section("translation", "Mechanical translation of the programs (Sec. II.D)",
+                   "Sec. II.D; Tables 9-14; Fig. 12", {"intro": _INTRO, "cases": cases})
+
+
+def build_sections(configuration: Configuration) -> list[Section]:
+    """The report's sections for a user's own configuration: its translation."""
+    return [translation_section(translate(configuration))]

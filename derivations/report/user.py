@@ -1,0 +1,31 @@
+"""A report for a user's own configuration (``python build.py --config system.toml``).
+
+The same pipeline as the seed's report: the configuration is read and validated
+(:mod:`derivations.program.config`), its programs translated (:mod:`derivations.loops.translate`)
+and the translation rendered.  A user's configuration has no published values, so its
+``checks.json`` is an empty list rather than absent.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Callable
+
+from ..program.config import load_configuration
+from .output import Artifact
+from .render import Section, json_bytes
+
+__all__ = ["user_sections"]
+
+
+def user_sections(path: Path, progress: Callable[[str], None]) -> tuple[list[Section], list[Artifact], dict]:
+    """Sections, extra artifacts and title block for the configuration at ``path``."""
+    from .translation import build_sections
+
+    progress(f"reading {path}")
+    configuration = load_configuration(path)
+    progress(f"translating {configuration.title}")
+    sections = build_sections(configuration)
+    meta = {"title": configuration.title,
+            "subtitle": f"Configuration {Path(path).name}, analysed by the procedure of NASA CR-152340, Sec. II.D",
+            "abstract": configuration.description or ""}
+    return sections, [Artifact("checks.json", json_bytes([]))], meta

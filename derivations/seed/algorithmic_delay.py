@@ -1,0 +1,286 @@
+"""Section II.A.3, Algorithmic delay: Eqs. 8-14, Tables 1-2, Figs. 2-3, and the best advance ratio.
+
+=====================================  ==============================================
+Part                                   Derived in
+=====================================  ==============================================
+G(z, Δ) by residues, Eq. 9             :mod:`derivations.transforms.advanced_z`
+Eq. 10, Table 1's FORTRAN              :mod:`derivations.responses.integration`
+Ledgers of Eqs. 9, 10, 12, 13, 14      :mod:`derivations.seed.integration_ledgers`
+Frequency response, Table 2, optima    :mod:`derivations.responses.integration_response`
+Table 2 against the registry           :mod:`derivations.seed.table2`
+Figs. 2-3 and the band figures         :mod:`derivations.seed.integration_figures`
+=====================================  ==============================================
+
+:func:`section` assembles the report section; :func:`computed_values` and
+:func:`extra_checks` feed the report's published-value checks.
+"""
+from __future__ import annotations
+
+import math
+from functools import lru_cache
+
+import numpy as np
+
+from . import integration_figures as figs
+from ..checks.registry import CheckResult
+from ..responses.integration import fortran_statement, integration_recursion, table1_rows
+from .integration_ledgers import all_ledgers
+from ..responses.integration_response import (AMPLITUDE_DB, CASES, PHASE_DEG, SENSITIVITY, THETA_MAX, band, band_grid,
+                                   optimal_double, optimal_single, table2_limits)
+from .table2 import (computed_values as _computed_values, deviation_at, extra_checks as _extra_checks,
+                                 format_limit, latex_safe, load_glyphs, parse_source, table2_checks)
+from ..core.printing import Math
+from ..report.render import Section
+
+__all__ = ["section", "computed_values", "extra_checks", "optima", "FIGURE_STEMS"]
+
+_COLUMN_LABELS = {"amplitude": "Amplitude", "phase_no_delay": "Phase, no delay",
+                  "phase_delay": "Phase, T delay", "suitability": "Suitability"}
+_STATUS_ORDER = ("agrees", "transcription", "disagrees")
+#: Figure file stems (figures/<stem>.pdf, .svg, .csv), in the seed's order.
+FIGURE_STEMS = {"euler": "ad-fig2a", "trap": "ad-fig2b", "eq13": "ad-fig2c", "rect": "ad-fig2d",
+                "adams": "ad-fig2e", "adams_trap": "ad-fig3a", "rect_eq13": "ad-fig3b"}
+_DOUBLE_GRID = np.linspace(0.0, 2.0, 41)
+
+
+def computed_values() -> dict:
+    """Every ``source`` of ``table2.toml`` -> computed value (see :mod:`derivations.seed.table2`)."""
+    return _computed_values()
+
+
+def extra_checks() -> list[CheckResult]:
+    """Check rows of Table 2's non-number cells and "#" marks, in the registry's check format."""
+    return _extra_checks()
+
+
+@lru_cache(maxsize=1)
+def _double_grid() -> np.ndarray:
+    return band_grid(_DOUBLE_GRID)
+
+
+@lru_cache(maxsize=1)
+def optima() -> dict:
+    """The best advance ratio(s) per timing case: ``{"single_no_delay" | "single_delay" | "double_delay": Optimum}``."""
+    return {"single_no_delay": optimal_single(False), "single_delay": optimal_single(True),
+            "double_delay": optimal_double(coarse=(_DOUBLE_GRID, _double_grid()))}
+
+
+def _num(value: float, digits: int = 4) -> str:
+    return f"{value:.{digits}f}"
+
+
+def _table1() -> list[dict]:
+    out = []
+    for row in table1_rows():
+        out.append({"delta": Math.of(row["delta"]), "recursion": Math.of(row["recursion"]),
+                    "statement": row["statement"], "printed": row["printed"] or "(not in Table 1; Eq. 13)",
+                    "name": row["name"] or "—",
+                    "check": {True: "agrees", False: "disagrees", None: ""}[row["matches"]]})
+    return out
+
+
+def _table2_rows(checks: list[CheckResult]) -> list[dict]:
+    limits, glyphs, values = table2_limits(), {g.id: g for g in load_glyphs()}, computed_values()
+    cases = {c.key: c for c in CASES}
+    rows = []
+    for r in checks:
+        parsed = parse_source(r.id)
+        if parsed is None:
+            continue
+        key, column = parsed
+        glyph = glyphs.get(r.id)
+        reading = glyph.readings[0][0] if glyph and glyph.readings else ""
+        value = values[r.id]
+        limit = limits.get((key, column))
+        try:
+            printed_theta = float(reading or r.published)
+        except ValueError:
+            printed_theta = None
+        dev = deviation_at(r.id, printed_theta) if printed_theta is not None else None
+        deviation = "" if dev is None else f"{dev:.2f} dB" if column == "amplitude" else f"{dev:.1f} deg"
+        rows.append({
+            "id": r.id, "case": cases[key].label, "column": _COLUMN_LABELS[column], "printed": r.published,
+            "reading": latex_safe(reading), "computed": format_limit(value),
+            "beyond_pi": "yes" if math.isfinite(value) and value > math.pi else "",
+            "kind": limit.kind if limit else "", "deviation": deviation, "status": r.status,
+            "order": ([c.key for c in CASES].index(key), list(_COLUMN_LABELS).index(column))})
+    return [{k: v for k, v in row.items() if k != "order"} for row in sorted(rows, key=lambda q: q["order"])]
+
+
+def _optima_rows() -> list[dict]:
+    L = table2_limits()
+    seed_single = [c for c in CASES if not c.double]
+    seed_double = [c for c in CASES if c.double]
+
+    def seed_band(case, timing):
+        return min(L[(case.key, "amplitude")].value, L[(case.key, timing)].value)
+
+    rows = []
+    timings = (("single_no_delay", "phase_no_delay", "single integration, no delay", seed_single),
+               ("single_delay", "phase_delay", "single integration, T delay", seed_single),
+               ("double_delay", "phase_delay", "double integration, T delay (Eq. 14)", seed_double))
+    for key, timing, title, pool in timings:
+        opt = optima()[key]
+        best_seed = max(pool, key=lambda c: seed_band(c, timing))
+        if len(opt.deltas) == 1:
+            statements = [fortran_statement(integration_recursion(opt.deltas[0]), digits=4)]
+            delta = _num(opt.deltas[0])
+            equivalent = ", ".join(_num(e[0]) for e in opt.equivalent)
+        else:
+            statements = [fortran_statement(integration_recursion(opt.deltas[0]), ("V", "A", "APAST"), digits=4),
+                          fortran_statement(integration_recursion(opt.deltas[1]), ("Y", "V", "VPAST"), digits=4)]
+            delta = ", ".join(_num(d) for d in opt.deltas)
+            equivalent = "; ".join(", ".join(_num(d) for d in e) for e in opt.equivalent
+                                   if [_num(d) for d in e] != [_num(d) for d in opt.deltas])
+        rows.append({
+            "timing": title, "delta": delta, "equivalent": equivalent, "band": f"{opt.band:.3g}",
+            "limited_by": opt.limited_by, "nearby": f"{opt.nearby:.3g}",
+            "beyond_pi": "yes" if opt.band > math.pi else "",
+            "statements": statements,
+            "seed": "; ".join(f"{c.label}: {seed_band(c, timing):.3g}" for c in pool),
+            "best_seed": best_seed.label, "best_seed_band": f"{seed_band(best_seed, timing):.3g}",
+            "gain": f"{opt.band / seed_band(best_seed, timing):.3f}"})
+    return rows
+
+
+def _figures() -> tuple[list[dict], list]:
+    L = table2_limits()
+    out, arts = [], []
+    letters = {c.key: f"{'2' if not c.double else '3'}{letter}" for group in
+               ([c for c in CASES if not c.double], [c for c in CASES if c.double])
+               for c, letter in zip(group, "abcde")}
+    for case in CASES:
+        stem = FIGURE_STEMS[case.key]
+        limits = {col: L[(case.key, col)].value for col in ("amplitude", "phase_no_delay", "phase_delay")}
+        d = [float(v) for v in case.deltas]
+        if not case.double:
+            data = figs.fig2_data(d[0], limits)
+            fig = figs.fig2_plot(data, f"Fig. {letters[case.key]} regenerated: {case.label}")
+            header, cols = (["omegaT", "amplitude_dB", "phase_no_delay_deg", "phase_T_delay_deg"],
+                            [data["omegaT"], data["amplitude_db"], data["phase_no_delay"], data["phase_delay"]])
+            caption = (f"Fig. {letters[case.key]} regenerated, {case.label}: amplitude ratio and phase "
+                       "difference of (1/T) G(z, Δ) at z = exp(jωT) relative to the ideal integrator 1/(jωT); "
+                       "phase without (solid) and with (dashed) the one-frame delay. Dotted: ±6 dB and ±45 deg; "
+                       "dash-dot: the folding frequency ωT = π; dots: the computed Table 2 limits.")
+        else:
+            data = figs.fig3_data(*d, limits)
+            fig = figs.fig3_plot(data, f"Fig. {letters[case.key]} regenerated: {case.label}")
+            header, cols = (["omegaT", "amplitude_dB", "phase_T_delay_deg"],
+                            [data["omegaT"], data["amplitude_db"], data["phase_delay"]])
+            caption = (f"Fig. {letters[case.key]} regenerated, {case.label}: (1/T)G1 (1/T)G2 exp(-jωT) "
+                       "(Eq. 14) relative to the ideal double integrator 1/(jωT)^2. Dotted: ±6 dB and ±45 deg; "
+                       "dash-dot: ωT = π; dots: the computed Table 2 limits.")
+        arts += figs.artifacts(fig, stem, header, cols)
+        out.append({"pdf": f"figures/{stem}.pdf", "svg": f"figures/{stem}.svg", "csv": f"figures/{stem}.csv",
+                    "caption": caption, "width": "0.62"})
+    opts = optima()
+    single = figs.band_single_data(lambda d, delay: band((d,), delay, 2000)[0])
+    seed = {c.label: float(c.deltas[0]) for c in CASES if not c.double}
+    fig = figs.band_single_plot(single, seed, {k: (opts[k].deltas[0], opts[k].band)
+                                               for k in ("single_no_delay", "single_delay")})
+    arts += figs.artifacts(fig, "ad-band-single", ["delta", "band_no_delay", "band_T_delay"],
+                           [single["delta"], single["band_no_delay"], single["band_delay"]])
+    out.append({"pdf": "figures/ad-band-single.pdf", "svg": "figures/ad-band-single.svg",
+                "csv": "figures/ad-band-single.csv", "width": "0.72",
+                "caption": "Beyond the seed: the ωT band within both 6 dB and 45 deg against the advance ratio Δ, "
+                           "single integration without (solid) and with (dashed) the one-frame delay. Dotted "
+                           "verticals: the seed's five Δ; dots: the optima; dash-dot: ωT = π."})
+    B = _double_grid()
+    seed_pairs = {c.label: tuple(float(v) for v in c.deltas) for c in CASES if c.double}
+    fig = figs.band_double_plot(_DOUBLE_GRID, B, seed_pairs, opts["double_delay"].deltas)
+    g1, g2 = np.meshgrid(_DOUBLE_GRID, _DOUBLE_GRID, indexing="ij")
+    arts += figs.artifacts(fig, "ad-band-double", ["delta1", "delta2", "band_T_delay"],
+                           [g1.ravel(), g2.ravel(), B.ravel()])
+    out.append({"pdf": "figures/ad-band-double.pdf", "svg": "figures/ad-band-double.svg",
+                "csv": "figures/ad-band-double.csv", "width": "0.6",
+                "caption": "Beyond the seed: the double-integration band (with delay, Eq. 14) over (Δ1, Δ2), on a "
+                           "0.05 grid. Crosses: the seed's pairs (1.5, 0.5) and (1, 0.5 + 1/π); circle: the "
+                           "optimum; contour: band = π (the whole band below the folding frequency)."})
+    return out, arts
+
+
+def _reading() -> list[str]:
+    return [
+        "Amplitude: |20 log10 |ratio|| against 6 dB exactly (not 20 log10 2 = 6.02 dB), where ratio = "
+        "(1/T)G(exp(jωT), Δ) divided by the ideal integrator scaled alike, 1/(jωT); the delay does not change it.",
+        "Phase: |arg ratio| (principal value) against 45 deg. With the T delay the delay's own phase, -ωT, is "
+        "included and the reference is the undelayed ideal integrator: the printed trapezoidal 0.8 (= π/4) and "
+        "rectangular 1.6 (= π/2) both require this.",
+        "Since G(z, 1) z^-1 = G(z, 0), 'rectangular with T delay' is Euler without delay (both 1.6), while Euler "
+        "with T delay lags by 3ωT/2 and reaches 45 deg at ωT = π/6.",
+        f"Each limit is the first ωT in (0, {THETA_MAX:g}] at which the deviation reaches its threshold: a scan at "
+        f"spacing {THETA_MAX / 20000:g} brackets the first crossing (sampled near-threshold maxima are maximized "
+        "first, so a dip that just touches the threshold is not missed) and brentq refines it. The range ends at "
+        "10 because the seed's '> 10' says its curves did; beyond the folding frequency ωT = π the sampled "
+        "response aliases, and the formula is evaluated there as the seed evidently did (its 3.7, 4.4, 3.4). "
+        "Limits beyond π are flagged.",
+        "Double integration follows Eq. 14 with the delay; its amplitude is the same without it. Eq. 14 prints "
+        "1/T; comparing with 1/(jωT)^2 needs (1/T)^2 (one 1/T per integrator), and either normalization gives the "
+        "same ratio (ledger below).",
+        "Suitability band: the smaller of the amplitude limit and the phase limit(s) of the row's printed timing "
+        "('no delay', 'delay', or both for 'delay or not'). The '#' marks are checked as 'largest band in its "
+        "group' among the seed's cases.",
+    ]
+
+
+def _findings(checks: list[CheckResult]) -> list[str]:
+    L, opts = table2_limits(), optima()
+    lim = lambda key, col: L[(key, col)].value  # noqa: E731
+    disagree = [c for c in checks if c.status == "disagrees"]
+    return [
+        "Eq. 9 is the advanced z-transform in the literal sense (samples of the advanced held-pulse response) only "
+        "for 0 ≤ Δ ≤ 1. For 1 < Δ < 2 the literal transform is z G(z, Δ - 1) = Tz/(z - 1) + (Δ - 1)Tz, which needs "
+        "the next input; Eq. 9's value there (Δ = 1.5: second-order Adams) is the one-sided advance of the step "
+        "response, which extrapolates the last frame with the present input. Both are derived above.",
+        f"Table 2 as printed: {len(disagree)} of the section's check rows disagree with the regenerated limits "
+        f"({', '.join(c.id for c in disagree)}). The amplitude limits beyond π "
+        f"(Euler and rectangular {lim('euler', 'amplitude'):.3g}, printed 3.7; Δ = 0.5 + 1/π "
+        f"{lim('eq13', 'amplitude'):.3g}, read 4.4; double {lim('rect_eq13', 'amplitude'):.3g}, printed "
+        "3.4) and Adams' 2.0 and 1.0 deviate by about one printed digit either way, as if read off plotted curves; "
+        "the deviation at the printed ωT is listed for each cell.",
+        f"Euler with T delay: computed π/6 = {lim('euler', 'phase_delay'):.3g}; the transcription prints 9.0, which "
+        "no single OCR confusion turns into 0.5.",
+        f"Trapezoidal, phase without delay: the phase difference is exactly 0 below π, but the amplitude passes "
+        f"through zero at ωT = π and the phase jumps by 180 deg; the first 45 deg limit is therefore π "
+        f"({lim('trap', 'phase_no_delay'):.3g}). The printed '8' read as ∞ holds only if the search stops at "
+        "the folding frequency, which the seed's amplitude limits beyond π say it did not.",
+        f"Adams plus trapezoidal, phase with T delay: the trapezoidal factor adds no phase below π, so the limit "
+        f"equals single Adams' {lim('adams_trap', 'phase_delay'):.3g}; neither reading of the damaged cell "
+        "(2.5, or 2.4 from the row's Suitability) is close.",
+        f"Beyond the seed: without delay the best single advance is Δ = {opts['single_no_delay'].deltas[0]:.4f} "
+        f"(or its mirror {opts['single_no_delay'].equivalent[0][0]:.4f}), band {opts['single_no_delay'].band:.3g} "
+        f"against trapezoidal's {min(lim('trap', 'amplitude'), lim('trap', 'phase_no_delay')):.3g}; "
+        f"with the delay Δ = {opts['single_delay'].deltas[0]:.4f}, band {opts['single_delay'].band:.3g} against "
+        f"Adams' {min(lim('adams', 'amplitude'), lim('adams', 'phase_delay')):.3g}.",
+        f"Double integration: the band is largest, {opts['double_delay'].band:.3g}, at Δ1 = Δ2 = "
+        f"{opts['double_delay'].deltas[0]:.4f}, on the edge where the amplitude dip below π just touches -6 dB; "
+        f"moving either ratio by {SENSITIVITY:g} can cut the band to {opts['double_delay'].nearby:.3g}. The band "
+        f"beyond π is aliased; the seed's (1, 0.5 + 1/π), band {lim('rect_eq13', 'amplitude'):.3g}, already "
+        "meets both criteria over the whole band below the folding frequency.",
+    ]
+
+
+def section() -> Section:
+    """Section II.A.3 with its ledgers, Tables 1-2, figures and optimal advance ratios."""
+    checks = table2_checks()
+    figures, artifacts = _figures()
+    counts = {s: sum(c.status == s for c in checks) for s in _STATUS_ORDER}
+    data = {
+        "intro": "The integrator G(s) = 1/s behind a zero-order hold, advanced by ΔT, sampled: the advanced "
+                 "z-transform G(z, Δ) is derived for any proper rational G(s) by residues and checked by "
+                 "simulation; Eq. 10, Table 1's FORTRAN statements, Eqs. 12-14, Figs. 2-3 and every cell of "
+                 "Table 2 are regenerated from it.",
+        "ledgers": [L.to_data() for L in all_ledgers()],
+        "table1": _table1(),
+        "reading": _reading(),
+        "table2": _table2_rows(checks),
+        "checks": [c.to_json() for c in checks],
+        "counts": counts, "total": len(checks),
+        "optima": _optima_rows(),
+        "figures": figures,
+        "findings": _findings(checks),
+        "thresholds": f"{AMPLITUDE_DB:g} dB and {PHASE_DEG:g} deg",
+        "names_note": "Common names are Table 1's conventions, looked up by Δ; Δ = 0.5 + 1/π has none.",
+    }
+    return Section("algorithmic_delay", "II.A.3 Algorithmic Delay", "Eqs. 8–14, Tables 1–2, Figs. 2–3",
+                   data, artifacts)

@@ -1,0 +1,132 @@
+"""The report's contents, in the seed's order: which module derives which section.
+
+=====================================  ==========================================
+Report part                            Derived in
+=====================================  ==========================================
+II.A.3 algorithmic delay, Tables 1-2   :mod:`derivations.seed.algorithmic_delay`
+II.D formulation (Fig. 10, G_1)        :mod:`derivations.seed.formulation`
+II.D mechanical translation            :mod:`derivations.report.translation`
+Parameters, T_L inference (Fig. 6)     :mod:`derivations.seed.parameters`
+Case 1 (Table 8, Eq. 15)               :mod:`derivations.seed.case1`
+Case 2 (Tables 9-11)                   :mod:`derivations.seed.case2`
+Case 3 (Tables 12-14)                  :mod:`derivations.seed.case3`
+Published vs regenerated, errata       :mod:`derivations.checks.registry`
+=====================================  ==========================================
+"""
+from __future__ import annotations
+
+from typing import Callable
+
+from . import algorithmic_delay
+from . import case1
+from . import case2
+from . import case3
+from . import translation as seed_translation
+from .case_result import CaseResult
+from .sources import REGISTRY_DIR
+from ..checks.registry import CheckResult, check_all, load_registry
+from .formulation import control_ledger
+from ..report.output import Artifact
+from .parameters import infer_T_L, seed_parameters
+from ..report.pole_zero import pole_zero_artifacts
+from ..core.printing import Math
+from ..report.render import Section, json_bytes
+
+__all__ = ["seed_sections", "META", "STATUS_ORDER"]
+
+META = {
+    "title": "The Analysis of Delays in Simulator Digital Computing Systems, Volume One — regenerated",
+    "subtitle": "After R. K. Heffley, W. F. Jewell, R. F. Whitbeck, T. M. Schulman, NASA CR-152340 "
+                "(STI TR-1140-1-I), February 1980. Every derivation below is recomputed and every "
+                "printed number checked.",
+    "abstract": "This document regenerates the report's single-rate results mechanically: sympy derives "
+                "each transfer function as a ledger of verified steps, numpy and scipy recompute each "
+                "number by an independent route, and every number the report prints is compared at its "
+                "printed precision. Disagreements are listed as errata, never tuned away.",
+}
+STATUS_ORDER = ("agrees", "transcription", "disagrees")
+
+
+_CLOSED_LOOPS = {"case1": ("sens", "[1 + G_1^T (GM_0)^T]^{-1}"), "case2": ("CL", "G(z)/[1 + G(z)]"),
+                 "case3": ("CL", "G(z)/[1 + G(z)]")}
+
+
+def _case_section(result: CaseResult, title: str, cite: str, checks: list[CheckResult], intro: str,
+                  entries: list) -> Section:
+    rows = [c for c in checks if c.id.startswith(result.key + ".")]
+    name, label = _CLOSED_LOOPS[result.key]
+    figure, artifacts = pole_zero_artifacts(
+        result.forms[label], entries, f"{result.key}.{name}",
+        f"{title.split(':')[0]}: poles and zeros of {label}, computed (blue) and as printed (red)",
+        f"{result.key}_pole_zero", short_title=f"{title.split(':')[0]}: {label}")
+    return Section(result.key, title, cite, template="case", artifacts=artifacts, data={
+        "figure": figure,
+        "intro": intro,
+        "ledgers": [L.to_data() for L in result.ledgers],
+        "forms": [{"label": Math(label.replace("^T", "^{T}")), "math": form.math()}
+                  for label, form in result.forms.items()],
+        "checks": [_row(c) for c in rows if not c.formulas],
+        "formula_checks": [_row(c) for c in rows if c.formulas],
+    })
+
+
+def _parameters_section() -> Section:
+    ledger, rows = infer_T_L(["0.95238", "0.952381"])
+    values = seed_parameters()
+    return Section("parameters", "Parameters of the central example", "Sec. III, Case 1; Fig. 6", {
+        "values": [{"symbol": Math.of(sym), "value": f"{float(val):.17g}"} for sym, val in values.items()],
+        "ledger": ledger.to_data(),
+        "intervals": [{"printed": p, "low": f"{lo:.6f}", "high": f"{hi:.6f}"} for p, lo, hi in rows],
+    })
+
+
+def _row(check: CheckResult) -> dict:
+    """A check row for the templates: formulas typeset, numbers as printed."""
+    row = check.to_json()
+    if check.formulas:
+        row["published_math"], row["computed_math"] = (Math.of(f) for f in check.formulas)
+    return row
+
+
+def _summary(checks: list[CheckResult]) -> dict:
+    counts = {s: sum(c.status == s for c in checks) for s in STATUS_ORDER}
+    return {"counts": counts, "total": len(checks)}
+
+
+def seed_sections(progress: Callable[[str], None] = lambda m: None) -> tuple[list[Section], list[Artifact]]:
+    """All sections of the regenerated seed report, and ``checks.json``."""
+    sections: list[Section] = []
+    computed: dict = {}
+    extra_checks: list[CheckResult] = []
+    progress("deriving Section II.A.3 (algorithmic delay)")
+    sections.append(algorithmic_delay.section())
+    computed.update(algorithmic_delay.computed_values())
+    progress("deriving Section II.D (formulation)")
+    sections.append(Section("formulation", "II.D Formulation of analysis cases", "Table 6; Fig. 10; rules (a)-(d)",
+                            {"ledger": control_ledger().to_data()}))
+    progress("translating the seed's FORTRAN (Sec. II.D, Tables 10, 11, 13, 14)")
+    sections.append(seed_translation.seed_translation_section())
+    sections.append(_parameters_section())
+    results = []
+    for module, title, cite, intro in (
+            (case1, "Case 1: the system to be simulated", "Table 8; Fig. 13; Eq. 15",
+             "A digitally controlled continuous plant: CONTROL in the flight control computer, a DAC, and the continuous engine and airframe."),
+            (case2, "Case 2: controller and plant in a single digital computer", "Tables 9-11; Fig. 16",
+             "The controller and the plant simulated in one computer; ENGINE uses the DELTC computed in the same frame."),
+            (case3, "Case 3: plant controlled by a second computer, common synchronous frames", "Tables 12-14; Figs. 19-20",
+             "The same programs split between two computers; ENGINE receives DELTC from the control computer's previous frame.")):
+        progress(f"deriving {title}")
+        result = module.derive()
+        results.append((result, title, cite, intro))
+        computed.update(result.computed)
+        extra_checks += result.formula_checks
+    entries = [e for name in ("cases_1_3.toml", "table2.toml") for e in load_registry(REGISTRY_DIR / name)]
+    checks = check_all(entries, computed) + extra_checks + algorithmic_delay.extra_checks()
+    sections += [_case_section(r, t, c, checks, i, entries) for r, t, c, i in results]
+    sections.append(Section("checks", "Published values against regenerated values", "all printed numbers", {
+        "summary": _summary(checks), "rows": [_row(c) for c in checks if not c.formulas],
+        "formula_checks": [_row(c) for c in checks if c.formulas]}))
+    sections.append(Section("errata", "Errata", "findings", {
+        "rows": [_row(c) for c in checks if c.status != "agrees" and not c.formulas],
+        "formula_checks": [_row(c) for c in checks if c.status != "agrees" and c.formulas]}))
+    return sections, [Artifact("checks.json", json_bytes([c.to_json() for c in checks]))]

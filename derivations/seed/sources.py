@@ -1,0 +1,32 @@
+"""The seed's own inputs: its programs, its cases as configurations, its printed values.
+
+Everything the 1980 report supplies lives under ``derivations/seed/``: the FORTRAN of
+Fig. 10 and Tables 9 and 12 (``programs/``), Cases 1-3 as configurations of the toolkit
+(``configs/``), the parameters (``data/seed.toml``) and every printed number with its
+reading of the OCR text (``data/published/``).
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+from ..core.errors import InputError
+from ..program.config import Configuration, load_configuration
+
+__all__ = ["SEED_DIR", "PROGRAMS_DIR", "CONFIGS_DIR", "REGISTRY_DIR", "BUILTIN", "builtin_configuration"]
+
+SEED_DIR = Path(__file__).resolve().parent
+#: The seed's programs (Fig. 10, Tables 9 and 12) as FORTRAN files.
+PROGRAMS_DIR = SEED_DIR / "programs"
+#: Cases 1-3 as configurations.
+CONFIGS_DIR = SEED_DIR / "configs"
+#: The printed values and their readings (the published-value registry).
+REGISTRY_DIR = SEED_DIR / "data" / "published"
+#: The built-in configurations: the seed's Cases 1-3.
+BUILTIN = ("case1", "case2", "case3")
+
+
+def builtin_configuration(name: str) -> Configuration:
+    """One of the seed's cases: ``"case1"``, ``"case2"`` or ``"case3"``."""
+    if name not in BUILTIN:
+        raise InputError(name, f"no built-in configuration (available: {', '.join(BUILTIN)})")
+    return load_configuration(CONFIGS_DIR / f"{name}.toml")
