@@ -21,6 +21,15 @@ truncates; the seed writes ``RK`` for the gain K for this reason).
 A comment line ``C     CORRECTED: text`` records an OCR correction made to the
 transcription's listing (:attr:`ProgramFile.corrections`), so the files and the report
 cannot disagree about what was changed.
+
+The text is read as the compiler reads it.  A ``.f`` (``.for``, ``.f77``) file is fixed
+form: a ``C``, ``c``, ``*`` or ``!`` in column 1 (or a blank line) is a comment, columns
+1-5 hold a statement label, a character other than blank or ``0`` in column 6 continues
+the previous statement, the statement stands in columns 7-72, and columns 73 and beyond
+(the sequence field of punched cards) are ignored, with a note
+(:attr:`ProgramFile.notes`) when text stands there.  A ``.f90`` (``.f95``, ``.f03``,
+``.f08``) file is free form.  Integer division, which truncates (``1/2`` is 0), is
+computed as FORTRAN does and noted at its line.
 """
 from __future__ import annotations
 
@@ -35,7 +44,7 @@ import sympy as sp
 from ..core.errors import InputError
 
 __all__ = ["FortranName", "Assignment", "Subroutine", "ProgramFile", "parse_program",
-           "load_program", "parse_expression", "INTRINSICS"]
+           "load_program", "parse_expression", "fixed_form", "INTRINSICS", "FREE_FORM_SUFFIXES"]
 
 
 _CORRECTED = re.compile(r"^[Cc*!]\s*CORRECTED:\s*(.*\S)\s*$")
@@ -119,6 +128,8 @@ class ProgramFile:
     text: str
     subroutines: dict[str, Subroutine]
     corrections: tuple[str, ...] = field(default=())
+    #: what the compiler reads differently from the eye: ``file:line: note`` lines
+    notes: tuple[str, ...] = field(default=())
 
     @property
     def lines(self) -> list[str]:
@@ -132,13 +143,52 @@ def _parser():
     return ParserFactory().create(std="f2003")
 
 
-def _reader(text: str):
+def _reader(text: str, free: bool = False):
     from fparser.common.readfortran import FortranStringReader
     from fparser.common.sourceinfo import FortranFormat
 
     reader = FortranStringReader(text, ignore_comments=True)
-    reader.set_format(FortranFormat(False, False))  # fixed form, as the listings
+    reader.set_format(FortranFormat(free, False))  # fixed form, as the listings, unless .f90
     return reader
+
+
+#: File suffixes read as free-form source; every other suffix is fixed form.
+FREE_FORM_SUFFIXES = (".f90", ".f95", ".f03", ".f08")
+_COMMENT_MARKS = "Cc*!"
+_LAST_COLUMN = 72
+
+
+def fixed_form(text: str, name: str) -> tuple[str, tuple[str, ...]]:
+    """The text a FORTRAN 77 compiler reads from a fixed-form file, and notes on the rest.
+
+    Columns 73 and beyond of a statement line are the sequence field: dropped, with a
+    note where text stands there.  A statement line whose columns 1-5 hold anything but a
+    label (digits) is refused: fixed form puts statements in columns 7-72.
+
+    >>> fixed_form("      X=Y" + " " * 63 + "SEQ00010", "p.f")
+    ('      X=Y', ('p.f:1: columns 73-80 ignored (sequence field): SEQ00010',))
+    """
+    out, notes = [], []
+    for number, line in enumerate(text.splitlines(), start=1):
+        if not line.strip() or line[0] in _COMMENT_MARKS:
+            out.append(line)
+            continue
+        if "\t" in line[:6]:
+            raise InputError(f"{name}:{number}", "a tab in columns 1-6: fixed form expects blanks there "
+                                                 "(label in 1-5, continuation mark in 6, statement from column 7)")
+        label = line[:5].strip()
+        if label and not label.isdigit():
+            column = next(k for k, c in enumerate(line, start=1) if not c.isspace())
+            raise InputError(f"{name}:{number}", f"text in column {column}: fixed-form FORTRAN is expected "
+                                                 "(statements start in column 7; columns 1-5 hold labels, "
+                                                 "column 6 continuation marks; name the file .f90 for free form)")
+        if len(line) > _LAST_COLUMN:
+            rest = line[_LAST_COLUMN:]
+            if rest.strip():
+                notes.append(f"{name}:{number}: columns 73-{len(line)} ignored (sequence field): {rest.strip()}")
+            line = line[:_LAST_COLUMN]
+        out.append(line)
+    return "\n".join(out), tuple(notes)
 
 
 def _span(node) -> tuple[int, int] | None:
@@ -160,6 +210,7 @@ class _Walker:
 
     def __init__(self, where: str):
         self.where = where
+        self.notes: list[str] = []
         self.names: list[str] = []   # every name read, even where terms cancel
 
     def refuse(self, node, why: str = "expression not supported"):
@@ -193,7 +244,11 @@ class _Walker:
             if b == 0:
                 self.refuse(node, "division by zero")
             if ia and ib:  # both INTEGER: FORTRAN truncates toward zero
-                return sp.Integer(int(a / b)), True
+                truncated = sp.Integer(int(a / b))
+                if truncated != a / b:
+                    self.notes.append(f"{self.where}: integer division {a}/{b} truncates to {truncated} "
+                                      "(FORTRAN; write a real literal such as 1./2. for the quotient)")
+                return truncated, True
             return a / b, False
         if isinstance(node, F.Mult_Operand) and node.items[1] == "**":
             (a, ia), (b, ib) = self(node.items[0]), self(node.items[2])
@@ -249,11 +304,11 @@ def parse_expression(text: str, where: str) -> sp.Expr:
 
 
 def _statement_text(lines: list[str], span: tuple[int, int]) -> str:
-    return "\n".join(lines[span[0] - 1:span[1]])
+    return "\n".join(q.rstrip() for q in lines[span[0] - 1:span[1]])
 
 
-def parse_program(text: str, name: str) -> ProgramFile:
-    """Parse a fixed-form FORTRAN file's subroutines.
+def parse_program(text: str, name: str, free: bool = False) -> ProgramFile:
+    """Parse a FORTRAN file's subroutines (fixed form unless ``free``).
 
     Parameters
     ----------
@@ -261,6 +316,8 @@ def parse_program(text: str, name: str) -> ProgramFile:
         The file's contents.
     name : str
         How errors name the file (``name:line``).
+    free : bool
+        Free-form source (``.f90``); otherwise fixed form, read by :func:`fixed_form`.
 
     Raises
     ------
@@ -270,9 +327,17 @@ def parse_program(text: str, name: str) -> ProgramFile:
     from fparser.two import Fortran2003 as F
     from fparser.two.utils import FparserException
 
-    lines = text.splitlines()
+    original, lines = text, text.splitlines()
+    notes: list[str] = []
+    if not free:
+        text, column_notes = fixed_form(text, name)
+        notes += column_notes
+        lines = text.splitlines()
     try:
-        tree = _parser()(_reader(text))
+        tree = _parser()(_reader(text, free))
+    except RecursionError:
+        raise InputError(f"{name}:1", "a statement nests too deeply for the parser: split it into shorter "
+                                      "statements") from None
     except FparserException as exc:
         match = re.search(r"at line (\d+)", str(exc))
         line = int(match.group(1)) if match else len(lines)
@@ -324,14 +389,19 @@ def parse_program(text: str, name: str) -> ProgramFile:
                 if not isinstance(target, F.Name):
                     refuse(stmt, "assignment to an array element not supported")
                 walker = _Walker(here)
-                value, _ = walker(stmt.items[2])
+                try:
+                    value, _ = walker(stmt.items[2])
+                except RecursionError:
+                    raise InputError(here, "the statement nests too deeply: split it into shorter "
+                                           "statements") from None
+                notes += walker.notes
                 names = tuple(dict.fromkeys(walker.names))
                 assignments.append(Assignment(walker.name(str(target)).name, value, name, span[0], span[1],
                                               _statement_text(lines, span), sub_name, names))
         span = _span(head)
         subroutines[sub_name] = Subroutine(sub_name, name, span[0] if span else 1, tuple(assignments))
     corrections = tuple(m.group(1) for m in map(_CORRECTED.match, lines) if m)
-    return ProgramFile(name, text, subroutines, corrections)
+    return ProgramFile(name, original, subroutines, corrections, tuple(notes))
 
 
 def load_program(path: Path, name: str | None = None) -> ProgramFile:
@@ -339,7 +409,13 @@ def load_program(path: Path, name: str | None = None) -> ProgramFile:
     path = Path(path)
     label = name or path.name
     try:
-        text = path.read_text()
+        data = path.read_bytes()
     except OSError as exc:
         raise InputError(label, f"cannot read program file: {exc.strerror}") from None
-    return parse_program(text, label)
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        line = data[:exc.start].count(b"\n") + 1
+        raise InputError(f"{label}:{line}", f"not UTF-8 text (byte 0x{data[exc.start]:02x}); save the file "
+                                            "as UTF-8 or ASCII") from None
+    return parse_program(text, label, free=path.suffix.lower() in FREE_FORM_SUFFIXES)
