@@ -103,3 +103,21 @@ def test_very_long_statement_is_a_clean_error():
 def test_fixed_form_keeps_line_numbers():
     text, notes = fixed_form("C x\n      X=Y\n", "f.f")
     assert text.splitlines()[1] == "      X=Y" and notes == ()
+
+
+@pytest.mark.parametrize("text", ["9.0**9**9", "2**65", "0.5**(-100)", "2.**(3**5)"])
+def test_exponent_towers_are_refused_not_computed(text):
+    from derivations.program.fortran import parse_expression
+
+    with pytest.raises(InputError, match=r"^cfg: k: exponent -?\d+ is beyond the limit of 64"):
+        parse_expression(text, "cfg: k")
+
+
+@pytest.mark.parametrize("text, value", [("2**64", 2**64), ("1**1000", 1), ("2.0**0.5", None)])
+def test_moderate_powers_are_exact(text, value):
+    import sympy as sp
+
+    from derivations.program.fortran import parse_expression
+
+    result = parse_expression(text, "cfg: k")
+    assert result == (sp.sqrt(2) if value is None else value)

@@ -44,7 +44,8 @@ import sympy as sp
 from ..core.errors import InputError
 
 __all__ = ["FortranName", "Assignment", "Subroutine", "ProgramFile", "parse_program",
-           "load_program", "parse_expression", "fixed_form", "INTRINSICS", "FREE_FORM_SUFFIXES"]
+           "load_program", "parse_expression", "fixed_form", "INTRINSICS", "FREE_FORM_SUFFIXES",
+           "MAX_EXPONENT"]
 
 
 _CORRECTED = re.compile(r"^[Cc*!]\s*CORRECTED:\s*(.*\S)\s*$")
@@ -152,6 +153,9 @@ def _reader(text: str, free: bool = False):
     return reader
 
 
+#: The largest |exponent| of a numeric power: exact rationals grow with it.
+MAX_EXPONENT = 64
+
 #: File suffixes read as free-form source; every other suffix is fixed form.
 FREE_FORM_SUFFIXES = (".f90", ".f95", ".f03", ".f08")
 _COMMENT_MARKS = "Cc*!"
@@ -252,6 +256,9 @@ class _Walker:
             return a / b, False
         if isinstance(node, F.Mult_Operand) and node.items[1] == "**":
             (a, ia), (b, ib) = self(node.items[0]), self(node.items[2])
+            if b.is_Number and abs(b) > MAX_EXPONENT and not (a.is_Number and abs(a) in (0, 1)):
+                # exact arithmetic would build a number of millions of digits (9.0**9**9)
+                self.refuse(node, f"exponent {b} is beyond the limit of {MAX_EXPONENT} for exact arithmetic")
             if ia and ib and b < 0:
                 if a == 0:
                     self.refuse(node, "division by zero")
