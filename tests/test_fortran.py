@@ -121,3 +121,18 @@ def test_moderate_powers_are_exact(text, value):
 
     result = parse_expression(text, "cfg: k")
     assert result == (sp.sqrt(2) if value is None else value)
+
+
+def test_a_character_the_report_cannot_set_is_refused_at_its_line_and_column():
+    with pytest.raises(InputError, match=r"^u\.f:2: character U\+2014 EM DASH in column 9 cannot be set"):
+        parse_program(_program("C     X \u2014 Y", "      X=Y"), "u.f")
+
+
+def test_latin1_and_declared_symbols_in_comments_are_accepted():
+    prog = parse_program(_program("C     caf\u00e9, \u0394 = 0.5, \u03c9T < \u03c0", "      X=Y"), "ok.f")
+    assert list(_assignments(prog)) == ["X"]
+
+
+def test_a_control_character_is_refused():
+    with pytest.raises(InputError, match=r"^cc\.f:2: control character U\+0007"):
+        parse_program(_program("C     bell \x07", "      X=Y"), "cc.f")

@@ -42,6 +42,7 @@ from pathlib import Path
 import sympy as sp
 
 from ..core.errors import InputError
+from ..core.text import check_text
 
 __all__ = ["FortranName", "Assignment", "Subroutine", "ProgramFile", "parse_program",
            "load_program", "parse_expression", "fixed_form", "INTRINSICS", "FREE_FORM_SUFFIXES",
@@ -334,6 +335,8 @@ def parse_program(text: str, name: str, free: bool = False) -> ProgramFile:
     from fparser.two import Fortran2003 as F
     from fparser.two.utils import FparserException
 
+    # the listing is printed in the report: every character must be one it can set
+    check_text(text.replace("\r\n", "\n"), name, lines="many", located=True)
     original, lines = text, text.splitlines()
     notes: list[str] = []
     if not free:
