@@ -58,7 +58,7 @@ def write(tmp_path, config=BASE, control=CONTROL, plant=PLANT, name="system.toml
 def test_builtin_configurations_load(name):
     cfg = builtin_configuration(name)
     assert cfg.parameters["RK"].symbol is S.K and cfg.parameters["ZDT"].symbol is S.Z_dT
-    assert cfg.frame_time is S.T
+    assert cfg.timing.frame_time is S.T and cfg.timing.synchronous
     assert cfg.parameters["RK"].value == sp.Rational(9, 100) * sp.sqrt(2)
     assert cfg.names["DELTC"] == r"\delta_{T_c}"
 

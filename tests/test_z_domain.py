@@ -3,6 +3,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
+from derivations.core.errors import NoUniqueSolution
 from derivations.core.ledger import Ledger
 from derivations.difference.signals import n
 from derivations.core.symbols import K, T, T_L, Z_dT, Z_w, a, z
@@ -83,7 +84,7 @@ def test_solve_is_recorded_and_verified():
 
 def test_singular_equations_are_refused():
     x, y = sp.symbols("x y")
-    with pytest.raises(ValueError, match="no unique solution"):
+    with pytest.raises(NoUniqueSolution, match="no unique solution"):
         solve_linear(Ledger("t"), [sp.Eq(x + y, 1), sp.Eq(2 * x + 2 * y, 3)], [x, y], [x], "solve", "c")
 
 

@@ -1,22 +1,61 @@
-"""Errors a user can cause, each naming where (file:line or configuration key) and what.
+"""The toolkit's one family of errors, each naming where (file:line, configuration key, step) and what.
 
-The command line turns any :class:`InputError` into one line on stderr and exit status 2,
-before anything in ``report/`` is touched.
+* :class:`InputError` -- bad user input (a program, a configuration, a parameter).  The
+  command line turns it into one line on stderr and exit status 2, before anything in
+  ``report/`` is touched.
+* :class:`DerivationError` -- a derivation that cannot be carried out or does not verify
+  (a ledger step, a numeric route that disagrees).  The build stops, names it and leaves
+  an existing report untouched.  Its subclasses say which kind:
+  :class:`NoUniqueSolution` (a singular linear solve, Sec. II.D step 2) and
+  :class:`UnshowableResult` (a result the report cannot state).
+
+Neither is a ``ValueError``: a caller catches exactly the kind it handles, and a
+programming contract broken inside a numeric helper (a ``ValueError`` there) is never
+mistaken for the user's mistake.
+
+>>> str(InputError("system.toml: computer.CPU.frame_time", "unknown parameter DTT"))
+'system.toml: computer.CPU.frame_time: unknown parameter DTT'
+>>> e = NoUniqueSolution("solve", "singular")
+>>> isinstance(e, DerivationError), isinstance(e, ValueError)
+(True, False)
 """
-__all__ = ["InputError", "DerivationError"]
+__all__ = ["ToolkitError", "InputError", "DerivationError", "NoUniqueSolution", "UnshowableResult"]
 
 
-class InputError(ValueError):
-    """Bad user input: a program, a configuration or a parameter.
-
-    ``where`` is ``file:line`` or ``config.toml: key``; the message reads
-    ``where: what is wrong``.
-    """
+class ToolkitError(Exception):
+    """An error of the toolkit: ``where: what``."""
 
     def __init__(self, where: str, what: str):
         self.where, self.what = where, what
         super().__init__(f"{where}: {what}")
 
 
-class DerivationError(RuntimeError):
-    """A derivation step that did not verify: the build stops and names the step."""
+class InputError(ToolkitError):
+    """Bad user input: a program, a configuration or a parameter.
+
+    ``where`` is ``file:line`` or ``config.toml: key``; the message reads
+    ``where: what is wrong``.
+    """
+
+
+class DerivationError(ToolkitError):
+    """A derivation step that cannot be carried out or did not verify: the build stops and names it.
+
+    ``DerivationError(where, what)`` reads ``where: what``; ``DerivationError(message)``
+    (a ledger's message, already ``title: step k (...) ...``) is kept as it is.
+    """
+
+    def __init__(self, where: str, what: str | None = None):
+        if what is None:
+            Exception.__init__(self, where)
+            self.where, self.what = where, ""
+        else:
+            super().__init__(where, what)
+
+
+class NoUniqueSolution(DerivationError):
+    """A linear solve whose equations have no unique solution (a singular system)."""
+
+
+class UnshowableResult(DerivationError):
+    """A derived result the report cannot state in its notation."""

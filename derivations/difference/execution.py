@@ -20,21 +20,24 @@ import scipy.linalg
 import scipy.signal
 import sympy as sp
 
-from ..program.config import Computer, Configuration, Cut
+from collections.abc import Mapping
+
+from ..core.errors import DerivationError
+from ..program.model import Computer, Cut, Parameter, PlantPath
 from ..program.fortran import FortranName
 
 __all__ = ["execute", "execute_computer", "parameter_floats"]
 
 
-def parameter_floats(cfg: Configuration) -> dict[str, float]:
-    """The parameters' values as floats, by FORTRAN name."""
-    return {name: float(sp.N(p.value, 30)) for name, p in cfg.parameters.items()}
+def parameter_floats(parameters: Mapping[str, Parameter]) -> dict[str, float]:
+    """The parameters' values (``[parameters]``) as floats, by FORTRAN name."""
+    return {name: float(sp.N(p.value, 30)) for name, p in parameters.items()}
 
 
 class _Machine:
     """One computer: memory, compiled statements, one frame at a time."""
 
-    def __init__(self, cfg: Configuration, computer: Computer, floats: dict[str, float]):
+    def __init__(self, computer: Computer, floats: dict[str, float]):
         self.computer = computer
         self.memory = {name: 0.0 for name in computer.computed}
         self.program = []
@@ -61,15 +64,15 @@ class _Machine:
             assigned.add(target)
 
 
-def execute_computer(cfg: Configuration, computer: Computer, inputs: dict[str, np.ndarray],
+def execute_computer(computer: Computer, floats: Mapping[str, float], inputs: dict[str, np.ndarray],
                      frames: int) -> dict[str, np.ndarray]:
     """Run one computer alone, its reads driven by ``inputs`` (name -> sequence; missing: 0).
 
-    A read declared ``frame = "same"`` takes ``inputs[name][n + 1]`` (the writer's value of
-    this frame), any other read ``inputs[name][n]``.
+    ``floats`` are the parameter values by FORTRAN name (:func:`parameter_floats`).  A read
+    declared ``frame = "same"`` takes ``inputs[name][n + 1]`` (the writer's value of this
+    frame), any other read ``inputs[name][n]``.
     """
-    floats = parameter_floats(cfg)
-    machine = _Machine(cfg, computer, floats)
+    machine = _Machine(computer, floats)
     out = {name: np.zeros(frames) for name in machine.memory}
     for k in range(frames):
         for name, value in machine.memory.items():
@@ -83,7 +86,7 @@ def execute_computer(cfg: Configuration, computer: Computer, inputs: dict[str, n
     return out
 
 
-def _order(cfg: Configuration) -> list[str]:
+def _order(computers: Mapping[str, Computer]) -> list[str]:
     """Computers in an order where same-frame writers run before their readers."""
     done: list[str] = []
 
@@ -91,13 +94,15 @@ def _order(cfg: Configuration) -> list[str]:
         if name in done:
             return
         if name in stack:
-            raise ValueError(f"algebraic loop through {name}")
-        for rd in cfg.computers[name].reads.values():
+            # the configuration refuses such a cycle (config._same_frame_loops); reaching it is a bug
+            raise DerivationError(f"execution: {computers[name].key}",
+                                  f"algebraic loop through {name} (same-frame reads around a cycle)")
+        for rd in computers[name].reads.values():
             if rd.same_frame:
                 visit(rd.source, stack + [name])
         done.append(name)
 
-    for name in cfg.computers:
+    for name in computers:
         visit(name, [])
     return done
 
@@ -121,12 +126,16 @@ class _Plant:
         self.x = self.Ad @ self.x + self.Bd * u
 
 
-def execute(cfg: Configuration, frames: int, drive: dict[str, np.ndarray] | None = None,
+def execute(computers: Mapping[str, Computer], plant: tuple[PlantPath, ...], floats: Mapping[str, float],
+            frame_time: float, frames: int, drive: dict[str, np.ndarray] | None = None,
             cut: Cut | None = None, cut_drive: np.ndarray | None = None) -> dict[tuple[str, str], np.ndarray]:
-    """Run the whole configuration for ``frames`` frames.
+    """Run the computers and the plant for ``frames`` frames (synchronous, one frame time).
 
     Parameters
     ----------
+    computers, plant : the processors in frame order, and the continuous paths.
+    floats : the parameter values by FORTRAN name (:func:`parameter_floats`).
+    frame_time : the common frame time in seconds (the plant's hold interval).
     drive : outside input name -> sequence (missing inputs are 0).
     cut, cut_drive : optionally, the reads at ``cut`` see ``cut_drive`` instead
         (index n if read before the variable is assigned in the frame, n+1 after).
@@ -137,14 +146,13 @@ def execute(cfg: Configuration, frames: int, drive: dict[str, np.ndarray] | None
         ``(computer, name)`` -> values at frame starts; plant outputs as ``("plant", name)``.
     """
     drive = drive or {}
-    floats = parameter_floats(cfg)
-    T = floats[next(iter(cfg.computers.values())).frame_time]
-    machines = {name: _Machine(cfg, c, floats) for name, c in cfg.computers.items()}
-    plants = {p.output: (p, _Plant(p, T)) for p in cfg.plant}
+    writers = {w: c.name for c in reversed(computers.values()) for w in c.writes}   # first writer wins
+    machines = {name: _Machine(c, floats) for name, c in computers.items()}
+    plants = {p.output: (p, _Plant(p, frame_time)) for p in plant}
     cut_drive = np.zeros(frames + 1) if cut_drive is None else np.concatenate([cut_drive, np.zeros(2)])
     out = {(c, name): np.zeros(frames) for c, m in machines.items() for name in m.memory}
     out.update({("plant", y): np.zeros(frames) for y in plants})
-    order = _order(cfg)
+    order = _order(computers)
 
     def outside(var, k):
         seq = drive.get(var)
@@ -157,7 +165,7 @@ def execute(cfg: Configuration, frames: int, drive: dict[str, np.ndarray] | None
             seq[k] = samples[name] if c == "plant" else start[c][name]
         for c in order:
             latched = {}
-            for var, rd in cfg.computers[c].reads.items():
+            for var, rd in computers[c].reads.items():
                 if rd.source == "outside":
                     latched[var] = outside(var, k)
                 elif rd.source == "plant":
@@ -172,6 +180,6 @@ def execute(cfg: Configuration, frames: int, drive: dict[str, np.ndarray] | None
             if cut is not None and cut.reader == "plant" and cut.variable == path.input:
                 u = cut_drive[k]
             else:
-                u = start[cfg.writer(path.input).name][path.input]   # DAC: written at frame start
+                u = start[writers[path.input]][path.input]   # DAC: written at frame start
             plant.hold(u)
     return out

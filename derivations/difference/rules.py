@@ -19,12 +19,14 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from ..program.config import Computer, Configuration, Cut
+from collections.abc import Mapping
+
+from ..program.model import Computer, Cut
 from ..core.errors import InputError
 from ..program.fortran import Assignment, FortranName
 from .signals import Signal, SignalTable, n
 
-__all__ = ["DifferenceEquation", "ComputerEquations", "difference_equations", "parameter_map", "iterate"]
+__all__ = ["DifferenceEquation", "ComputerEquations", "difference_equations", "iterate"]
 
 
 @dataclass(frozen=True)
@@ -52,11 +54,6 @@ class ComputerEquations:
         return [q.signal for q in self.equations]
 
 
-def parameter_map(cfg: Configuration) -> dict[FortranName, sp.Symbol]:
-    """FORTRAN parameter names -> report symbols (RK -> K, TL -> T_L, DT -> T ...)."""
-    return {FortranName(name): p.symbol for name, p in cfg.parameters.items()}
-
-
 def _check_linear(rhs: sp.Expr, asg: Assignment):
     signals = sorted(rhs.atoms(sp.Indexed), key=sp.default_sort_key)
     if not signals:
@@ -71,13 +68,14 @@ def _check_linear(rhs: sp.Expr, asg: Assignment):
                          "has no transfer function)")
 
 
-def difference_equations(cfg: Configuration, computer: Computer, signals: SignalTable,
+def difference_equations(computer: Computer, parameters: Mapping[FortranName, sp.Symbol], signals: SignalTable,
                          cut: Cut | None = None) -> ComputerEquations:
     """Label one processor's frame by rules (a)-(c) (Sec. II.D; Tables 10, 13).
 
     Parameters
     ----------
-    cfg, computer : the configuration and the processor (rule (d): call once per processor).
+    computer : the processor (rule (d): call once per processor).
+    parameters : FORTRAN parameter names -> report symbols (RK -> K, TL -> T_L, DT -> T ...).
     signals : the configuration's :class:`~derivations.difference.signals.SignalTable`.
     cut : optional; reads of ``cut.variable`` in subroutine ``cut.reader`` see the cut
         signal instead, at the index the read would have had (the loop opened there).
@@ -89,7 +87,7 @@ def difference_equations(cfg: Configuration, computer: Computer, signals: Signal
         computer nor computed by it; a variable assigned twice in one frame; a
         statement that is not linear in the variables.
     """
-    params = parameter_map(cfg)
+    params = parameters
     computed = computer.computed
     assigned: dict[str, Assignment] = {}
     inputs: dict[Signal, None] = {}
@@ -119,7 +117,7 @@ def difference_equations(cfg: Configuration, computer: Computer, signals: Signal
                 mapping[sym] = signals.computed(computer.name, name).at(k)
             else:
                 raise InputError(asg.where, f"{name} is read but never assigned by {computer.name}, "
-                                            f"and is neither an input of it ({cfg.name}: {computer.key}.reads) "
+                                            f"and is neither an input of it ({signals.where(computer.key)}.reads) "
                                             "nor a parameter ([parameters])")
         if asg.target in assigned:
             raise InputError(asg.where, f"{asg.target} is assigned twice in one frame (first at "

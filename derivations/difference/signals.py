@@ -15,7 +15,9 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from ..program.config import Configuration, Cut
+from collections.abc import Iterable, Mapping
+
+from ..program.model import Computer, Cut
 from ..core.errors import InputError
 
 __all__ = ["Signal", "SignalTable", "n"]
@@ -51,26 +53,44 @@ def _default_latex(name: str) -> str:
 
 
 class SignalTable:
-    """All signals of a configuration, by who computes or supplies them."""
+    """All signals of a configuration, by who computes or supplies them.
 
-    def __init__(self, cfg: Configuration):
-        self.cfg = cfg
+    Parameters
+    ----------
+    computers : the processors, in frame order (their ``computed``, ``reads`` and ``writes``).
+    outside : the variables read from outside, in order of first appearance.
+    plant_outputs : the plant paths' outputs (read through an ADC).
+    names : FORTRAN variable -> its LaTeX name (``[names]``).
+    source : the configuration's file name, for errors (``system.toml: names.E``).
+    """
+
+    def __init__(self, computers: Mapping[str, Computer], outside: Iterable[str], plant_outputs: Iterable[str],
+                 names: Mapping[str, str], source: str):
+        self.computers, self.names, self.source = computers, names, source
+        self._writers: dict[str, str] = {}
+        for c in computers.values():
+            for w in c.writes:
+                self._writers.setdefault(w, c.name)
         self._signals: dict[tuple[str, str], Signal] = {}
         self._by_symbol: dict[sp.Symbol, Signal] = {}
         owners: dict[str, list[str]] = {}
-        for c in cfg.computers.values():
+        for c in computers.values():
             for name in c.computed:
                 owners.setdefault(name, []).append(c.name)
-        for c in cfg.computers.values():
+        for c in computers.values():
             for name in c.computed:
                 latex = self.latex(name)
                 if len(owners[name]) > 1:
                     latex = r"{%s}^{\mathrm{(%s)}}{}" % (latex, c.name.replace("_", r"\_"))
                 self._add(Signal("computed", c.name, name, sp.Symbol(latex)))
-        for name in cfg.outside_inputs:
+        for name in outside:
             self._add(Signal("outside", "outside", name, sp.Symbol(self.latex(name))))
-        for p in cfg.plant:
-            self._add(Signal("plant", "plant", p.output, sp.Symbol(self.latex(p.output))))
+        for name in plant_outputs:
+            self._add(Signal("plant", "plant", name, sp.Symbol(self.latex(name))))
+
+    def where(self, key: str) -> str:
+        """``file.toml: key`` for an error about the configuration these signals came from."""
+        return f"{self.source}: {key}"
 
     def latex(self, name: str) -> str:
         """The report's LaTeX for a variable, braced so that sympy prints it verbatim.
@@ -78,12 +98,12 @@ class SignalTable:
         The trailing ``{}`` lets an index follow an accented, subscripted name: amsmath
         rejects ``{\\ddot{d}_p}_{n}`` as a double subscript, not ``{{\\ddot{d}_p}{}}_{n}``.
         """
-        return "{%s}{}" % self.cfg.names.get(name, _default_latex(name))
+        return "{%s}{}" % self.names.get(name, _default_latex(name))
 
     def _add(self, sig: Signal, key=None) -> Signal:
         if sig.symbol in self._by_symbol:
             other = self._by_symbol[sig.symbol]
-            raise InputError(self.cfg.where(f"names.{sig.name}"),
+            raise InputError(self.where(f"names.{sig.name}"),
                              f"{sig.symbol.name!r} names both {other.describe()} and {sig.describe()}")
         self._signals[key or (sig.owner, sig.name)] = sig
         self._by_symbol[sig.symbol] = sig
@@ -100,7 +120,7 @@ class SignalTable:
 
     def read(self, computer: str, name: str) -> Signal:
         """The signal a computer's declared read of ``name`` delivers."""
-        rd = self.cfg.computers[computer].reads[name]
+        rd = self.computers[computer].reads[name]
         if rd.source == "outside":
             return self.outside(name)
         if rd.source == "plant":
@@ -120,16 +140,20 @@ class SignalTable:
 
     def output(self, name: str) -> Signal:
         """The signal a wanted transfer function's ``output`` names (writer first)."""
-        writer = self.cfg.writer(name)
+        writer = self._writers.get(name)
         if writer is not None:
-            return self.computed(writer.name, name)
+            return self.computed(writer, name)
         if ("plant", name) in self._signals:
             return self.plant(name)
-        owners = [c.name for c in self.cfg.computers.values() if name in c.computed]
+        owners = [c.name for c in self.computers.values() if name in c.computed]
         if len(owners) != 1:
-            raise InputError(self.cfg.where("transfer"), f"{name} is computed by {', '.join(owners)}: "
+            raise InputError(self.where("transfer"), f"{name} is computed by {', '.join(owners)}: "
                                                          "declare it in the writes of one of them")
         return self.computed(owners[0], name)
+
+    def writer(self, name: str) -> str:
+        """The computer that writes ``name`` at frame start (its ``writes``)."""
+        return self._writers[name]
 
     def by_symbol(self, symbol: sp.Symbol) -> Signal:
         return self._by_symbol[symbol]

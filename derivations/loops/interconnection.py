@@ -12,15 +12,16 @@ from __future__ import annotations
 
 import sympy as sp
 
-from ..program.config import Configuration, Cut, PlantPath, Wanted
-from ..difference.rules import ComputerEquations
+from collections.abc import Mapping
+
+from ..program.model import Computer, Cut, PlantPath, Wanted
 from ..core.errors import DerivationError, InputError
 from ..core.ledger import Ledger
 from .algebra import frequency_values, unit_circle_points
 from ..difference.signals import SignalTable
 from ..core.symbols import s, z
 from ..core.algebra import presented
-from ..transforms.z_domain import z_equations
+from ..transforms.z_domain import ZEquation
 from .solve import linear_part, solve_linear
 
 __all__ = ["processor_relations", "plant_symbol", "plant_discrete", "connect", "ratio", "HOLD_SAMPLED"]
@@ -29,35 +30,46 @@ __all__ = ["processor_relations", "plant_symbol", "plant_discrete", "connect", "
 HOLD_SAMPLED = sp.Symbol("(M_0)^T")
 
 
-def processor_relations(ledger: Ledger, ce: ComputerEquations, show: list[sp.Symbol], cite: str) -> dict:
-    """One processor's computed signals in terms of its inputs (Sec. II.D, step 2)."""
-    zs = z_equations(ce)
-    unknowns = [q.symbol for q in ce.unknowns]
-    inputs = [q.symbol for q in ce.inputs]
+def processor_relations(ledger: Ledger, computer: str, zs: list[ZEquation], unknowns: list[sp.Symbol],
+                        inputs: list[sp.Symbol], show: list[sp.Symbol], cite: str) -> dict:
+    """One processor's computed signals in terms of its inputs (Sec. II.D, step 2).
+
+    ``zs`` are its z-domain equations (Tables 11, 14), ``unknowns`` the signals it
+    computes and ``inputs`` those it reads (z-domain symbols).
+    """
     lin = [linear_part(q.equation, unknowns + inputs) for q in zs]
     return solve_linear(ledger, lin, unknowns, [q for q in show if q in unknowns],
-                        f"{ce.computer.name}: solve its z-domain equations (linear parts) for its signals "
+                        f"{computer}: solve its z-domain equations (linear parts) for its signals "
                         f"in terms of its inputs", cite)
 
 
-def plant_symbol(cfg: Configuration, path: PlantPath) -> sp.Symbol:
-    """The symbol that stands for a plant path's (GM_0)^T in the loop algebra (Eq. 15)."""
-    if len(cfg.plant) == 1:
+def plant_symbol(index: int, count: int) -> sp.Symbol:
+    """The symbol for the (GM_0)^T of plant path ``index`` of ``count`` in the loop algebra (Eq. 15)."""
+    if count == 1:
         return sp.Symbol("{(GM_0)^T}")
-    return sp.Symbol("{(G_{%d}M_0)^T}" % (cfg.plant.index(path) + 1))
+    return sp.Symbol("{(G_{%d}M_0)^T}" % (index + 1))
 
 
 def plant_discrete(ledger: Ledger, path: PlantPath, T: sp.Symbol, values: dict, cite: str,
-                   symbol: sp.Symbol) -> sp.Expr:
+                   symbol: sp.Symbol, where: str) -> sp.Expr:
     """(GM_0)^T of a plant path by residues, cross-checked with scipy's ZOH discretization.
 
     The ledger shows it in partial fractions (the layout of the seed's Case 1 result).
+    ``where`` names the path for errors (``system.toml: plant[0]``).
+
+    Raises
+    ------
+    DerivationError
+        The residues need the poles of G(s) in closed form, and sympy finds none.
     """
     from ..transforms.zoh import tf_eval, zoh_partial_fractions, zoh_residues, zoh_scipy
 
     ledger.given(f"continuous plant from {path.input} to {path.output}: {path.title}", cite,
                  sp.Eq(sp.Symbol("G(s)"), sp.factor(path.G), evaluate=False))
-    H = zoh_residues(path.G, s, z, T)
+    try:
+        H = zoh_residues(path.G, s, z, T)
+    except ValueError as exc:   # the residue engine's contract: G(s) validated, so only its poles can fail
+        raise DerivationError(where, f"(GM_0)^T by residues: {exc}") from None
     ledger.step("zero-order hold and sampler: (GM_0)^T = (1 - z^{-1}) Z{G(s)/s}, residues at the poles "
                 "of G(s)/s, in partial fractions", "Eq. 15; Fig. 12",
                 sp.Eq(symbol, sp.Add(*zoh_partial_fractions(path.G, s, z, T), evaluate=False), evaluate=False),
@@ -71,20 +83,22 @@ def plant_discrete(ledger: Ledger, path: PlantPath, T: sp.Symbol, values: dict, 
     return H
 
 
-def connect(ledger: Ledger, cfg: Configuration, signals: SignalTable, relations: dict[str, dict],
-            boundary: dict[str, list[sp.Symbol]], cut: Cut | None, T: sp.Symbol, values: dict,
-            cite: str) -> tuple[dict, dict]:
+def connect(ledger: Ledger, computers: Mapping[str, Computer], plant: tuple[PlantPath, ...], signals: SignalTable,
+            relations: dict[str, dict], boundary: dict[str, list[sp.Symbol]], cut: Cut | None, T: sp.Symbol,
+            values: dict, cite: str) -> tuple[dict, dict]:
     """Join the processors (and the plant) and solve for the boundary signals.
 
-    ``relations[computer]`` is :func:`processor_relations`' solution; ``boundary[computer]``
-    the signals that leave it (writes, wanted outputs).  Returns the solution -- every
-    boundary signal and plant output in terms of the outside inputs, the cut signal and
-    the symbols (GM_0)^T -- and the map from those symbols to their expressions in z.
+    ``computers`` and ``plant`` are the processors (their reads from one another) and
+    the continuous paths; ``relations[computer]`` is :func:`processor_relations`'
+    solution; ``boundary[computer]`` the signals that leave it (writes, wanted outputs);
+    ``T`` the common frame time and ``values`` the parameter values (report symbols).
+    Returns the solution -- every boundary signal and plant output in terms of the
+    outside inputs, the cut signal and the symbols (GM_0)^T -- and the map from those
+    symbols to their expressions in z.
     """
     from ..transforms.zoh import zoh_residues
 
-    links = [(c, rd) for c in cfg.computers.values() for rd in c.reads.values()
-             if rd.source in cfg.computers]
+    links = [(c, rd) for c in computers.values() for rd in c.reads.values() if rd.source in computers]
     if links:
         ledger.step("between synchronous computers a hold is sampled at the instants it changes: the "
                     "reader's index-n value is the writer's", "Fig. 12; Fig. 19 note",
@@ -95,24 +109,23 @@ def connect(ledger: Ledger, cfg: Configuration, signals: SignalTable, relations:
         for q in syms:
             equations.append(sp.Eq(q, relations[c][q], evaluate=False))
             unknowns.append(q)
-    for path in cfg.plant:
-        P = plant_symbol(cfg, path)
-        plants[P] = plant_discrete(ledger, path, T, values, cite, P)
+    for k, path in enumerate(plant):
+        P = plant_symbol(k, len(plant))
+        plants[P] = plant_discrete(ledger, path, T, values, cite, P, signals.where(path.key))
         if cut is not None and cut.reader == "plant" and cut.variable == path.input:
             u = signals.cut(cut).symbol
         else:
-            u = signals.computed(cfg.writer(path.input).name, path.input).symbol
+            u = signals.computed(signals.writer(path.input), path.input).symbol
         y = signals.plant(path.output).symbol
         equations.append(sp.Eq(y, P * u, evaluate=False))
         unknowns.append(y)
-    if not links and not cfg.plant:
+    if not links and not plant:
         return {q.lhs: q.rhs for q in equations}, plants
     return solve_linear(ledger, equations, unknowns, unknowns,
                         "interconnection: solve the processors' relations and the plant together", cite), plants
 
 
-def ratio(ledger: Ledger, cfg: Configuration, wanted: Wanted, solution: dict, signals: SignalTable,
-          cite: str) -> sp.Expr:
+def ratio(ledger: Ledger, wanted: Wanted, solution: dict, signals: SignalTable, cite: str) -> sp.Expr:
     """The wanted transfer function from the loop's solution (linear in the inputs).
 
     Without a cut: output/input.  With a cut at the input's variable: output/cut signal.
@@ -121,7 +134,7 @@ def ratio(ledger: Ledger, cfg: Configuration, wanted: Wanted, solution: dict, si
     """
     out = signals.output(wanted.output).symbol
     if out not in solution:
-        raise InputError(cfg.where(f"{wanted.key}.output"), f"{wanted.output} is not a signal of this loop")
+        raise InputError(signals.where(f"{wanted.key}.output"), f"{wanted.output} is not a signal of this loop")
     expr = solution[out]
     name = sp.Symbol("{%s}" % wanted.latex)
     if wanted.cut is None:
@@ -136,7 +149,7 @@ def ratio(ledger: Ledger, cfg: Configuration, wanted: Wanted, solution: dict, si
                         "only through their difference", cite, presented(name, sp.factor(H)),
                         presented(name, -sp.diff(expr, v)))
         except DerivationError:
-            raise InputError(cfg.where(f"{wanted.key}.cut"),
+            raise InputError(signals.where(f"{wanted.key}.cut"),
                              f"{wanted.output} is not a function of {wanted.input} - {wanted.cut.variable} "
                              f"alone: give input = \"{wanted.cut.variable}\" for the ratio to the cut "
                              "signal") from None

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import sympy as sp
 
-from ..core.errors import DerivationError
+from ..core.errors import NoUniqueSolution
 from ..core.algebra import generic_atoms, presented
 from ..core.ledger import Ledger
 
@@ -35,7 +35,7 @@ def solve_numeric(equations: list[sp.Eq], unknowns: list[sp.Symbol]) -> list[sp.
     try:
         solved = _domain_solve(A, b, "lu")
     except (ZeroDivisionError, DMError) as exc:
-        raise ValueError(f"the equations have no unique solution: {exc!r}") from None
+        raise NoUniqueSolution("numeric solve", f"the equations have no unique solution: {exc!r}") from None
     return [sp.cancel(v).xreplace(backward) for v in solved]
 
 
@@ -61,8 +61,8 @@ def solve_linear(ledger: Ledger, equations: list[sp.Eq], unknowns: list[sp.Symbo
 
     Raises
     ------
-    ValueError
-        The equations have no unique solution.
+    NoUniqueSolution
+        ``ledger title: action: the equations have no unique solution`` (a singular system).
     """
     residuals = [q.lhs - q.rhs for q in equations]
     forward, backward = generic_atoms(residuals)
@@ -73,8 +73,9 @@ def solve_linear(ledger: Ledger, equations: list[sp.Eq], unknowns: list[sp.Symbo
     try:
         by_lu = _domain_solve(A, b, "lu")
         by_rref = _domain_solve(A, b, "rref")
-    except (ZeroDivisionError, ValueError, DMError) as exc:
-        raise ValueError(f"the equations have no unique solution: {exc!r}") from None
+    except (ZeroDivisionError, ValueError, DMError) as exc:   # sympy's ways of saying "singular"
+        raise NoUniqueSolution(f"{ledger.title}: {action}", f"the equations have no unique solution: {exc!r}") \
+            from None
     # factored only where shown (factoring is for the reader, and costs)
     solution = {u: (sp.factor(v) if u in show else v).xreplace(backward) for u, v in zip(unknowns, by_lu)}
     check = {u: sp.cancel(v).xreplace(backward) for u, v in zip(unknowns, by_rref) if u in show}

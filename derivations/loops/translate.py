@@ -24,10 +24,10 @@ from dataclasses import dataclass
 import numpy as np
 import sympy as sp
 
-from ..program.config import Computer, Configuration, Cut
+from ..program.model import Computer, Configuration, Cut
 from ..difference.rules import ComputerEquations, difference_equations, iterate
-from ..core.errors import InputError
-from ..difference.execution import execute, execute_computer
+from ..core.errors import InputError, NoUniqueSolution
+from ..difference.execution import execute, execute_computer, parameter_floats
 from .interconnection import connect, processor_relations, ratio
 from ..core.ledger import Ledger
 from ..difference.signals import SignalTable
@@ -117,8 +117,8 @@ def _cite(*parts: str) -> str:
     return "; ".join(dict.fromkeys(q for q in parts if q))
 
 
-def _computer(cfg: Configuration, signals: SignalTable, computer: Computer) -> ComputerTranslation:
-    ce = difference_equations(cfg, computer, signals)
+def _computer(cfg: Configuration, signals: SignalTable, computer: Computer, floats: dict) -> ComputerTranslation:
+    ce = difference_equations(computer, cfg.symbols, signals)
     zs = z_equations(ce)
     ledger = Ledger(f"{computer.name}: program to difference and z-domain equations",
                     _cite("Sec. II.D", _table(cfg, "difference"), _table(cfg, "z_domain")))
@@ -132,7 +132,7 @@ def _computer(cfg: Configuration, signals: SignalTable, computer: Computer) -> C
     for sig in runs:
         drive = {} if sig is None else {sig: impulse}
         by_eq = iterate(ce, drive, FRAMES, cfg.values)
-        by_run = execute_computer(cfg, computer, {} if sig is None else {sig.name: impulse}, FRAMES)
+        by_run = execute_computer(computer, floats, {} if sig is None else {sig.name: impulse}, FRAMES)
         pairs += [(by_eq[q.signal], by_run[q.signal.name]) for q in ce.equations]
         if sig is None:
             baseline = by_eq
@@ -177,33 +177,37 @@ def _loop_title(cut: Cut | None) -> str:
     return "the closed loop" if cut is None else f"the loop opened at {cut.describe()}"
 
 
-def _cut_equations(cfg, signals, ledger, base: ComputerTranslation, cut: Cut, key: str) -> ComputerEquations:
-    ce = difference_equations(cfg, base.computer, signals, cut)
+def _cut_equations(cfg, signals, ledger, base: ComputerTranslation, cut: Cut,
+                   key: str) -> tuple[ComputerEquations, list[ZEquation]]:
+    """A processor's equations with the loop opened at ``cut``, and their z-domain form."""
+    ce = difference_equations(base.computer, cfg.symbols, signals, cut)
     if not ce.cut_used:
         raise InputError(cfg.where(f"{key}.cut"), f"subroutine {cut.reader} does not read {cut.variable}")
     read = base.computer.reads.get(cut.variable)
     original = (signals.read(base.computer.name, cut.variable) if read is not None
                 else signals.computed(base.computer.name, cut.variable)).symbol
     new = signals.cut(cut).symbol
-    changed = [(old, q) for old, q in zip(base.z_equations, z_equations(ce)) if q.source.assignment.subroutine == cut.reader
+    zs = z_equations(ce)
+    changed = [(old, q) for old, q in zip(base.z_equations, zs) if q.source.assignment.subroutine == cut.reader
                and old.equation.rhs.has(original)]
     ledger.step(f"open the loop: in {cut.reader} the reads of {cut.variable} see an independent signal",
                 "Sec. II.D step 4", [q.equation for _, q in changed],
                 [sp.Eq(old.equation.lhs, old.equation.rhs.xreplace({original: new}), evaluate=False)
                  for old, _ in changed])
-    return ce
+    return ce, zs
 
 
-def _check_against_execution(cfg, ledger, wanted, H, explicit, signals, cite):
+def _check_against_execution(cfg, ledger, wanted, H, explicit, signals, cite, floats, frame_time):
     impulse = np.zeros(FRAMES)
     impulse[0] = 1.0
     rest = np.zeros(FRAMES)
+    system = (cfg.computers, cfg.plant, floats, frame_time, FRAMES)
     if wanted.cut is None:
-        run, base = (execute(cfg, FRAMES, {wanted.input: u}) for u in (impulse, rest))
+        run, base = (execute(*system, {wanted.input: u}) for u in (impulse, rest))
     elif wanted.input == wanted.cut.variable:
-        run, base = (execute(cfg, FRAMES, {}, wanted.cut, u) for u in (impulse, rest))
+        run, base = (execute(*system, {}, wanted.cut, u) for u in (impulse, rest))
     else:
-        run, base = (execute(cfg, FRAMES, {wanted.input: u}, wanted.cut, rest) for u in (impulse, rest))
+        run, base = (execute(*system, {wanted.input: u}, wanted.cut, rest) for u in (impulse, rest))
     out = signals.output(wanted.output)
     # the response to the impulse less the response to no input (constants set an operating point)
     reference = run[(out.owner, out.name)] - base[(out.owner, out.name)]
@@ -234,7 +238,7 @@ def _closing_check(cfg, loops: dict, signals, cite):
                 v_sig = (signals.read(owner.name, cut.variable) if read is not None
                          else signals.computed(owner.name, cut.variable))
             else:
-                v_sig = signals.computed(cfg.writer(cut.variable).name, cut.variable)
+                v_sig = signals.computed(signals.writer(cut.variable), cut.variable)
             y = signals.output(w.output).symbol
             if y not in loop["solution"] or v_sig.symbol not in loop["solution"]:
                 continue
@@ -262,10 +266,17 @@ def translate(cfg: Configuration) -> "Translation":
     ------
     InputError
         A program or configuration error (``file:line: ...``, ``config.toml: key: ...``).
+    NoUniqueSolution
+        ``config.toml: computer: the z-domain equations of ... have no unique solution``.
+    DerivationError
+        A step that does not verify, or a plant whose (GM_0)^T cannot be derived.
     """
-    signals = SignalTable(cfg)
-    T = cfg.frame_time
-    computers = [_computer(cfg, signals, c) for c in cfg.computers.values()]
+    signals = SignalTable(cfg.computers, cfg.outside_inputs, [p.output for p in cfg.plant], cfg.names, cfg.name)
+    # synchronous frames (validated): one T; the timing object refuses a multirate configuration here
+    T, frame_value = cfg.timing.frame_time, cfg.timing.frame_value
+    floats = parameter_floats(cfg.parameters)
+    frame_time = float(sp.N(frame_value, 30))
+    computers = [_computer(cfg, signals, c, floats) for c in cfg.computers.values()]
     by_name = {c.computer.name: c for c in computers}
     cuts: list = []
     for w in cfg.transfer.values():
@@ -281,7 +292,7 @@ def translate(cfg: Configuration) -> "Translation":
             if cut is not None and cut.reader != "plant" and any(s.name == cut.reader for s in base.computer.calls):
                 ces[name] = _cut_equations(cfg, signals, ledger, base, cut, wanted[0].key)
             else:
-                ces[name] = base.equations
+                ces[name] = base.equations, base.z_equations
         boundary = {}
         for name, c in cfg.computers.items():
             syms = [signals.computed(name, v).symbol for v in c.writes]
@@ -291,18 +302,19 @@ def translate(cfg: Configuration) -> "Translation":
                     syms.append(out.symbol)
             boundary[name] = syms
         try:
-            relations = {name: processor_relations(ledger, ces[name], boundary[name], cite) for name in ces}
-            solution, plants = connect(ledger, cfg, signals, relations, boundary, cut, T, cfg.values, cite)
-        except (ValueError, ZeroDivisionError) as exc:
-            if isinstance(exc, InputError):
-                raise
-            raise InputError(cfg.where("computer"), f"the z-domain equations of {_loop_title(cut)} have no "
-                                                    f"unique solution ({exc})") from None
+            relations = {name: processor_relations(ledger, name, zs, [q.symbol for q in ce.unknowns],
+                                                   [q.symbol for q in ce.inputs], boundary[name], cite)
+                         for name, (ce, zs) in ces.items()}
+            solution, plants = connect(ledger, cfg.computers, cfg.plant, signals, relations, boundary, cut, T,
+                                       cfg.values, cite)
+        except NoUniqueSolution as exc:
+            raise NoUniqueSolution(cfg.where("computer"), f"the z-domain equations of {_loop_title(cut)} have "
+                                                          f"no unique solution ({exc})") from None
         H = {}
         for w in wanted:
-            H[w.name] = ratio(ledger, cfg, w, solution, signals, cite)
+            H[w.name] = ratio(ledger, w, solution, signals, cite)
             explicit = canonical(H[w.name].xreplace(plants)) if plants else H[w.name]
-            _check_against_execution(cfg, ledger, w, H[w.name], explicit, signals, cite)
+            _check_against_execution(cfg, ledger, w, H[w.name], explicit, signals, cite, floats, frame_time)
             tfs[w.name], compact[w.name] = explicit, H[w.name]
         all_plants.update(plants)
         data[cut] = {"ledger": ledger, "solution": solution, "H": H}

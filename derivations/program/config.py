@@ -72,18 +72,20 @@ from __future__ import annotations
 
 import re
 import tomllib
-from dataclasses import dataclass, field
 from decimal import Decimal
 from pathlib import Path
 
 import sympy as sp
 
 from ..core.errors import InputError
-from .fortran import FortranName, ProgramFile, Subroutine, load_program, parse_expression
+from .fortran import FortranName, ProgramFile, load_program, parse_expression
+from .model import Computer, Configuration, Cut, Parameter, PlantPath, Read, Wanted
+from .timing import Schedule, Timing
 from ..core import symbols as _symbols
 
+# the dataclasses live in .model; they are re-exported here for the readers of a configuration
 __all__ = ["Configuration", "Computer", "Read", "Parameter", "PlantPath", "Cut", "Wanted",
-           "load_configuration", "REPORT_SYMBOLS"]
+           "load_configuration", "check_latex", "REPORT_SYMBOLS"]
 
 
 #: Report symbols a parameter may name (derivations.core.symbols); others are created real.
@@ -104,147 +106,6 @@ _LATEX_COMMANDS = {
     "tilde", "widetilde", "vec", "check", "breve", "acute", "grave", "mathrm", "mathit", "mathbf",
     "mathsf", "mathtt", "prime", "frac", "left", "right", "cdot", "ast", "star", "circ", "infty"}
 _LATEX_TOKEN = re.compile(r"\\([A-Za-z]+)|\\(.)|([A-Za-z0-9_^{}()\[\]',+\-/.*|: ])|(.)", re.S)
-
-
-@dataclass(frozen=True)
-class Parameter:
-    """A FORTRAN name bound to a report symbol and an exact value (``[parameters]``)."""
-
-    name: str
-    symbol: sp.Symbol
-    value: sp.Expr
-    key: str
-
-
-@dataclass(frozen=True)
-class Read:
-    """A variable a computer reads at frame start, and where it comes from."""
-
-    variable: str
-    source: str          # "outside", "plant" or a computer's name
-    same_frame: bool
-    key: str
-
-
-@dataclass(frozen=True)
-class Computer:
-    """One digital processor: its frame, its programs and its I/O (rules (a)-(d))."""
-
-    name: str
-    title: str
-    frame_time: str
-    programs: tuple[ProgramFile, ...]
-    calls: tuple[Subroutine, ...]
-    reads: dict[str, Read]
-    writes: tuple[str, ...]
-    key: str
-
-    @property
-    def assignments(self):
-        """All assignments of one frame, in execution order."""
-        return [q for sub in self.calls for q in sub.assignments]
-
-    @property
-    def computed(self) -> dict:
-        """Variables this computer assigns, with their first assignment."""
-        out = {}
-        for q in self.assignments:
-            out.setdefault(q.target, q)
-        return out
-
-
-@dataclass(frozen=True)
-class PlantPath:
-    """A continuous path: a computer's output through a ZOH, G(s), sampled at frame start."""
-
-    title: str
-    input: str
-    output: str
-    G: sp.Expr
-    numerator: tuple      # float coefficient arrays (highest power first), the numeric route
-    denominator: tuple
-    key: str
-
-
-@dataclass(frozen=True)
-class Cut:
-    """Where a loop is opened: the reads of ``variable`` in ``reader`` (a subroutine or ``plant``)."""
-
-    reader: str
-    variable: str
-
-    def describe(self) -> str:
-        where = "the plant" if self.reader == "plant" else self.reader
-        return f"{self.variable} as read by {where}"
-
-
-@dataclass(frozen=True)
-class Wanted:
-    """A transfer function the configuration asks for (``[transfer.NAME]``)."""
-
-    name: str
-    title: str
-    latex: str
-    output: str
-    input: str
-    cut: Cut | None
-    key: str
-
-
-@dataclass
-class Configuration:
-    """A simulator set-up, validated; see the module docstring for the file layout."""
-
-    name: str
-    path: Path | None
-    title: str
-    cite: str
-    description: str
-    tables: dict
-    parameters: dict[str, Parameter]
-    names: dict[str, str]
-    computers: dict[str, Computer]
-    plant: tuple[PlantPath, ...]
-    transfer: dict[str, Wanted]
-    notes: list[dict] = field(default_factory=list)
-
-    def where(self, key: str) -> str:
-        return f"{self.name}: {key}"
-
-    @property
-    def frame_time(self) -> sp.Symbol:
-        """The common frame time T (a report symbol)."""
-        first = next(iter(self.computers.values()))
-        return self.parameters[first.frame_time].symbol
-
-    @property
-    def values(self) -> dict[sp.Symbol, sp.Expr]:
-        """Exact parameter values by report symbol."""
-        return {p.symbol: p.value for p in self.parameters.values()}
-
-    @property
-    def programs(self) -> list[ProgramFile]:
-        seen, out = set(), []
-        for c in self.computers.values():
-            for p in c.programs:
-                if p.name not in seen:
-                    seen.add(p.name)
-                    out.append(p)
-        return out
-
-    @property
-    def outside_inputs(self) -> list[str]:
-        out = []
-        for c in self.computers.values():
-            out += [r.variable for r in c.reads.values() if r.source == "outside" and r.variable not in out]
-        return out
-
-    def writer(self, variable: str) -> Computer | None:
-        """The computer that writes ``variable`` (``writes``), if any."""
-        return next((c for c in self.computers.values() if variable in c.writes), None)
-
-    def subroutine_owner(self, name: str) -> Computer | None:
-        return next((c for c in self.computers.values() if any(s.name == name for s in c.calls)), None)
 
 
 # --------------------------------------------------------------------------- reading
@@ -481,16 +342,10 @@ def _computers(r: _Reader, data: dict, base: Path) -> dict[str, Computer]:
 def _validate(r: _Reader, cfg: Configuration, used: set):
     """Cross-checks between computers, programs, plant and parameters (Sec. II.D, step 1)."""
     params = cfg.parameters
-    frame_times = {c.frame_time for c in cfg.computers.values()}
-    for c in cfg.computers.values():
-        if c.frame_time not in params:
-            r.fail(f"{c.key}.frame_time", f"unknown parameter {c.frame_time} (not in [parameters])")
-        used.add(c.frame_time)
-        if not params[c.frame_time].value > 0:
-            r.fail(f"{c.key}.frame_time", "the frame time must be positive")
-    if len(frame_times) > 1:
-        r.fail("computer", f"frame times {', '.join(sorted(frame_times))} differ: the translator handles "
-                           "common, synchronous frames (multirate needs Case 4's vector switch decomposition)")
+    if not cfg.timing.synchronous:
+        r.fail("computer", f"frame times {', '.join(sorted(cfg.timing.parameters))} differ: the translator "
+                           "handles common, synchronous frames (multirate needs Case 4's vector switch "
+                           "decomposition)")
     writers: dict[str, Computer] = {}
     plant_in = {p.input: p for p in cfg.plant}
     plant_out = {}
@@ -575,6 +430,20 @@ def _validate(r: _Reader, cfg: Configuration, used: set):
                                      " nor the cut variable")
 
 
+def _timing(r: _Reader, computers: dict[str, Computer], params: dict[str, Parameter], used: set) -> Timing:
+    """Each computer's frame schedule: its frame time a known, positive parameter (Fig. 11)."""
+    schedules = []
+    for c in computers.values():
+        if c.frame_time not in params:
+            r.fail(f"{c.key}.frame_time", f"unknown parameter {c.frame_time} (not in [parameters])")
+        used.add(c.frame_time)
+        p = params[c.frame_time]
+        if not p.value > 0:
+            r.fail(f"{c.key}.frame_time", "the frame time must be positive")
+        schedules.append(Schedule(c.name, c.frame_time, p.symbol, p.value, c.key))
+    return Timing.of(schedules)
+
+
 def _same_frame_loops(r: _Reader, cfg: Configuration):
     """A cycle of same-frame reads between computers is an algebraic loop."""
     edges = {c.name: [(rd.source, rd) for rd in c.reads.values() if rd.same_frame] for c in cfg.computers.values()}
@@ -657,11 +526,15 @@ def _parse(data: dict, name: str, path: Path | None, base: Path) -> Configuratio
             r.fail(f"note[{i}].form", 'expected "difference" or "z_domain"')
         if "variable" in note:
             note["variable"] = str(note["variable"]).upper()
+    title, cite = r.string(data, "", "title"), _optional_string(r, data, "cite")
+    description = _optional_string(r, data, "description")
+    computers = _computers(r, data, base)
+    plant = _plant(r, data, params, used)
+    transfer = _transfer(r, data)
     cfg = Configuration(
-        name=name, path=path, title=r.string(data, "", "title"), cite=_optional_string(r, data, "cite"),
-        description=_optional_string(r, data, "description"), tables=dict(tables), parameters=params, names=names,
-        computers=_computers(r, data, base), plant=_plant(r, data, params, used),
-        transfer=_transfer(r, data), notes=[dict(q) for q in notes])
+        name=name, path=path, title=title, cite=cite, description=description, tables=dict(tables),
+        parameters=params, names=names, computers=computers, plant=plant, transfer=transfer,
+        timing=_timing(r, computers, params, used), notes=[dict(q) for q in notes])
     _validate(r, cfg, used)
     return cfg
 

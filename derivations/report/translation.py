@@ -14,7 +14,8 @@ import re
 
 import sympy as sp
 
-from ..program.config import Configuration
+from ..program.model import Configuration
+from ..core.errors import UnshowableResult
 from ..core.ledger import Ledger
 from ..core.printing import Math, escape_latex
 from .render import Section, TeX
@@ -65,17 +66,29 @@ def _computer_data(tr: Translation, ct) -> dict:
         rows.append({"where": a.where, "file": a.file, "line": a.line, "subroutine": a.subroutine,
                      "fortran": " ".join(a.text.split()), "fortran_tex": _tt_statement(" ".join(a.text.split())),
                      "difference": Math.of(q.equation), "z": zq.math})
-    return {"name": c.name, "title": c.title, "frame_time": Math.of(cfg.parameters[c.frame_time].symbol),
+    return {"name": c.name, "title": c.title, "frame_time": Math.of(cfg.timing.schedules[c.name].symbol),
             "frame_time_fortran": c.frame_time, "calls": [s_.name for s_ in c.calls], "reads": reads,
             "writes": writes, "rows": rows}
 
 
-def _numeric(H, cfg: Configuration):
-    """H at the parameter values in the seed's factored notation (gain, roots, [a; b]_z)."""
+def _numeric(H, cfg: Configuration, where: str) -> Math:
+    """H at the parameter values in the seed's factored notation (gain, roots, [a; b]_z).
+
+    A zero ratio is shown as 0 (it has no factored form).
+
+    Raises
+    ------
+    UnshowableResult
+        ``config.toml: key: ...`` when H at the values is not a rational function of z.
+    """
+    at_values = canonical(H.subs(cfg.values))
+    if at_values == 0:
+        return Math.of(sp.Integer(0))
     try:
-        return seed_form(*coefficients(canonical(H.subs(cfg.values)))).math()
-    except (ValueError, TypeError, ZeroDivisionError, sp.PolynomialError):
-        return None
+        return seed_form(*coefficients(at_values)).math()
+    except (TypeError, sp.PolynomialError) as exc:
+        raise UnshowableResult(cfg.where(where), f"{sp.sstr(at_values)[:120]} has no factored form in z "
+                                                 f"at the parameter values ({exc})") from None
 
 
 def _note(tr: Translation, note: dict) -> dict:
@@ -96,16 +109,16 @@ def case_data(tr: Translation, key: str | None = None) -> dict:
     cfg = tr.configuration
     params = [{"fortran": p.name, "math": Math.of(p.symbol), "value": Math.of(p.value)} for p in cfg.parameters.values()]
     plant = []
-    for p in cfg.plant:
+    for k, p in enumerate(cfg.plant):
         from ..loops.interconnection import plant_symbol
         from ..transforms.zoh import zoh_partial_fractions
 
-        P = plant_symbol(cfg, p)
+        P = plant_symbol(k, len(cfg.plant))
         plant.append({"title": p.title, "input": p.input, "output": p.output,
                       "G": Math.of(sp.Eq(sp.Symbol("G(s)"), sp.factor(p.G), evaluate=False)),
-                      "GM0": Math.of(sp.Eq(P, sp.Add(*zoh_partial_fractions(p.G, s, z, cfg.frame_time),
+                      "GM0": Math.of(sp.Eq(P, sp.Add(*zoh_partial_fractions(p.G, s, z, cfg.timing.frame_time),
                                                      evaluate=False), evaluate=False)),
-                      "numeric": _numeric(tr.plant_symbols[P], cfg) if P in tr.plant_symbols else None})
+                      "numeric": _numeric(tr.plant_symbols[P], cfg, p.key) if P in tr.plant_symbols else None})
     tfs = []
     for name, H in tr.transfer_functions.items():
         w = cfg.transfer[name]
@@ -116,7 +129,7 @@ def case_data(tr: Translation, key: str | None = None) -> dict:
             shown = presented(label, H)
             explicit = [Math.of(q) for q in shown] if len(shown) == 1 else []   # long: compact and numeric only
         tfs.append({"name": name, "title": w.title, "math": [Math.of(q) for q in presented(label, compact)],
-                    "explicit": explicit, "numeric": _numeric(H, cfg)})
+                    "explicit": explicit, "numeric": _numeric(H, cfg, w.key)})
     corrections = [{"file": p.name, "text": t} for p in cfg.programs for t in p.corrections]
     return {
         "key": key or cfg.name.rsplit(".", 1)[0], "title": cfg.title, "cite": cfg.cite,
