@@ -232,7 +232,7 @@ def _closing_check(cfg, loops: dict, signals, cite):
         for cut, loop in loops.items():
             if cut is None:
                 continue
-            owner = cfg.subroutine_owner(cut.reader) if cut.reader != "plant" else None
+            owner = cfg.computers[cfg.owners[cut.reader]] if cut.reader != "plant" else None
             if owner is not None:
                 read = owner.reads.get(cut.variable)
                 v_sig = (signals.read(owner.name, cut.variable) if read is not None

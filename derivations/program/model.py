@@ -111,7 +111,8 @@ class Configuration:
 
     Derived once, when made: ``values`` (report symbol -> exact value), ``symbols``
     (FORTRAN parameter name -> report symbol, RK -> K), ``outside_inputs``, ``writers``
-    (variable -> the computer that writes it) and ``programs`` (each file once).
+    (variable -> the computer that writes it), ``owners`` (subroutine -> the first computer
+    that calls it) and ``programs`` (each file once).
     """
 
     name: str
@@ -131,6 +132,7 @@ class Configuration:
     symbols: dict[FortranName, sp.Symbol] = field(init=False, repr=False)
     outside_inputs: list[str] = field(init=False, repr=False)
     writers: dict[str, str] = field(init=False, repr=False)
+    owners: dict[str, str] = field(init=False, repr=False)
     programs: list[ProgramFile] = field(init=False, repr=False)
 
     def __post_init__(self):
@@ -138,10 +140,12 @@ class Configuration:
         self.symbols = {FortranName(name): p.symbol for name, p in self.parameters.items()}
         self.outside_inputs = list(dict.fromkeys(r.variable for c in self.computers.values()
                                                  for r in c.reads.values() if r.source == "outside"))
-        self.writers, programs = {}, {}
+        self.writers, self.owners, programs = {}, {}, {}
         for c in self.computers.values():
             for w in c.writes:
                 self.writers.setdefault(w, c.name)
+            for sub in c.calls:
+                self.owners.setdefault(sub.name, c.name)
             for p in c.programs:
                 programs.setdefault(p.name, p)
         self.programs = list(programs.values())
@@ -155,4 +159,6 @@ class Configuration:
         return None if name is None else self.computers[name]
 
     def subroutine_owner(self, name: str) -> Computer | None:
-        return next((c for c in self.computers.values() if any(s.name == name for s in c.calls)), None)
+        """The (first) computer that calls subroutine ``name``, if any."""
+        owner = self.owners.get(name)
+        return None if owner is None else self.computers[owner]
