@@ -178,3 +178,35 @@ def test_error_message_is_one_line(tmp_path):
     with pytest.raises(InputError) as info:
         load_configuration(write(tmp_path, BASE.replace('calls = ["PLANT"]', 'calls = ["NONE"]')))
     assert "\n" not in str(info.value) and re.match(r"^[^:]+: [^:]+: ", str(info.value))
+
+
+def test_case4_frame_times_are_scheduled_then_refused(tmp_path, monkeypatch):
+    # Case 4's 75 ms and 50 ms: the timing object knows the 150 ms period; the translator
+    # (synchronous frames only) refuses through it, with the same message as before
+    config = BASE.replace('DT = { symbol = "T", value = 0.1 }',
+                          'DT = { symbol = "T_1", value = 0.075 }\nDT2 = { symbol = "T_2", value = 0.05 }')
+    config = config.replace('frame_time = "DT"\nprograms = ["plant.f"]', 'frame_time = "DT2"\nprograms = ["plant.f"]')
+    with pytest.raises(InputError, match=r"^system\.toml: computer: frame times DT, DT2 differ: the translator "
+                                         r"handles common, synchronous frames"):
+        load_configuration(write(tmp_path, config))
+    import derivations.program.config as config_module
+
+    seen = []
+    monkeypatch.setattr(config_module, "_validate", lambda r, cfg, used: seen.append(cfg))
+    load_configuration(write(tmp_path, config))
+    timing = seen[0].timing
+    assert timing.period == sp.Rational(3, 20) and timing.phases == {"FCC": 2, "SIM": 3}
+
+
+def test_every_existing_configuration_still_loads():
+    # item 8: the format does not change -- the seed's configurations and the example load as written
+    from pathlib import Path
+
+    from derivations.seed.sources import CONFIGS_DIR
+
+    files = sorted(Path(CONFIGS_DIR).glob("*.toml")) + [Path(__file__).resolve().parents[1] / "examples"
+                                                        / "pi_euler" / "system.toml"]
+    assert len(files) == 4
+    for path in files:
+        cfg = load_configuration(path)
+        assert cfg.timing.synchronous and cfg.transfer
