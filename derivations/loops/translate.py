@@ -272,7 +272,7 @@ def translate(cfg: Configuration) -> "Translation":
         A step that does not verify, or a plant whose (GM_0)^T cannot be derived.
     """
     signals = SignalTable(cfg.computers, cfg.outside_inputs, [p.output for p in cfg.plant], cfg.names, cfg.name)
-    # synchronous frames (validated): one T; the timing object refuses a multirate configuration here
+    # synchronous frames, one T: the configuration refused others by the same timing object
     T, frame_value = cfg.timing.frame_time, cfg.timing.frame_value
     floats = parameter_floats(cfg.parameters)
     frame_time = float(sp.N(frame_value, 30))

@@ -3,8 +3,11 @@
 A configuration is the "essential system description" of Section II.D, step 1 (Table 6):
 the program instructions, the digital processor timing and, where there is one, the
 continuous plant.  It is a TOML file; the seed's Cases 1-3 are the built-ins
-``derivations/configs/case1.toml`` ... ``case3.toml``.  Every error names the file and
-the key: ``case3.toml: computer.SIM.calls: subroutine ENGNE is in none of the programs``.
+``derivations/seed/configs/case1.toml`` ... ``case3.toml``.  Every error names the file
+and the key: ``case3.toml: computer.SIM.calls: subroutine ENGNE is in none of the programs``.
+This module reads and validates; the objects it makes are the dataclasses of
+:mod:`derivations.program.model`, and the computers' frame schedules a
+:class:`~derivations.program.timing.Timing`.
 
 Layout (every key but those marked optional is required)::
 
