@@ -1,0 +1,282 @@
+"""The hybrid frequency response of a sampled-data loop, with its aliases (Eqs. 16-17).
+
+A computer samples the outside input d_c at its frame starts (d_c^T) and, through its
+programs and whatever loop it closes, produces a sequence u^T that drives a continuous
+output path P(s).  For d_c = e^{jbt} the steady-state continuous output is (Eq. 16)
+
+    d(t) = sum_i (A_i + jB_i) e^{j omega_i t},   omega_i = b + 2 pi i / T,
+
+    A_i + jB_i = [P(s)/T]_{s = j omega_i} * H(e^{jbT})                      (Eq. 17)
+
+where H(z) = u^T/d_c^T is the discrete transfer function from the sampled input to the
+driving sequence (the translator's closed loop, :func:`derivations.loops.translate.translate`)
+and P(s) is the path from that sequence to the continuous d (Poisson's summation of
+sum_n u_n p(t - nT), p the path's impulse response):
+
+``"plant"``
+    d is a plant output (Case 1, Eq. 17): u^T is what the plant's DAC holds, the value
+    its writer computed in the previous frame, written at frame start; P = G(s) M_0(s),
+    M_0(s) = (1 - e^{-sT})/s.
+``"zoh"``
+    d is a computer's variable (Cases 2-3): the continuous d is the output sequence d^T
+    itself (the value computed in the previous frame, written at frame start) held by a
+    zero-order hold -- what a display or motion base receives; P = M_0(s).
+``"impulse"``
+    the same sequence impulse-sampled, not held (P = 1): d^T as a train of impulses,
+    for a configuration that means its output unheld.
+
+For a real input sin(bt) the output is sum_i Im[(A_i + jB_i) e^{j omega_i t}], i.e.
+A_i sin(omega_i t) + B_i cos(omega_i t) with the aliases i < 0 counted as the seed's
+sum over i >= 0 folded; here i runs over -N..N and each alias is kept separately.
+
+The symbolic-to-numeric step is :func:`_compile`, once per rational function; the
+responses are then numpy arrays of shape (frequencies, aliases).
+"""
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+
+import numpy as np
+import sympy as sp
+
+from ..core.errors import InputError
+from ..core.symbols import s as _s, z as _z
+from ..program.config import Configuration, Wanted
+
+__all__ = ["HybridModel", "HybridResponse", "UnstableLoopError", "hybrid_model", "hybrid_response",
+           "closed_loop_wanted", "driving_transfer", "hold_response", "HOLDS"]
+
+#: How the continuous output is made from the driving sequence (module docstring).
+HOLDS = ("plant", "zoh", "impulse")
+#: Name of the transfer function added to a configuration for the plant's driving sequence.
+_DRIVE = "_hybrid_drive"
+
+
+class UnstableLoopError(ValueError):
+    """The closed loop has poles on or outside the unit circle: no steady state exists.
+
+    ``poles`` are all the closed-loop poles (complex), ``outside`` those with |z| >= 1.
+    """
+
+    def __init__(self, where: str, poles: np.ndarray):
+        self.where = where
+        self.poles = np.asarray(poles)
+        self.outside = self.poles[np.abs(self.poles) >= 1.0]
+        listed = ", ".join(f"{p.real:.6g}{p.imag:+.6g}j (|z| = {abs(p):.6g})" for p in self.outside)
+        super().__init__(f"{where}: the closed loop is unstable, poles on or outside the unit circle: "
+                         f"{listed}; no steady-state response")
+
+
+@dataclass(frozen=True)
+class _Rational:
+    """A numeric rational function N(x)/D(x): coefficient arrays, highest power first."""
+
+    num: np.ndarray
+    den: np.ndarray
+
+    def __call__(self, points) -> np.ndarray:
+        points = np.asarray(points, dtype=complex)
+        return np.polyval(self.num, points) / np.polyval(self.den, points)
+
+    @property
+    def poles(self) -> np.ndarray:
+        return np.roots(self.den) if len(self.den) > 1 else np.zeros(0, dtype=complex)
+
+
+def _compile(expr, var) -> _Rational:
+    """The one symbolic-to-numeric step: a numeric rational sympy expression in ``var``
+    (parameter values already substituted) as coefficient arrays (30-digit rounding of the
+    exact coefficients), evaluated over numpy arrays by Horner's rule."""
+    num, den = sp.fraction(sp.together(sp.sympify(expr)))
+    pn, pd = sp.Poly(sp.expand(num), var), sp.Poly(sp.expand(den), var)
+    if (pn.free_symbols | pd.free_symbols) - {var}:
+        raise ValueError(f"not numeric: free symbols {sorted(map(str, (pn.free_symbols | pd.free_symbols) - {var}))}")
+    lead = sp.N(pd.LC(), 30)
+    cn = np.array([complex(sp.N(c / lead, 30)) for c in pn.all_coeffs()])
+    cd = np.array([complex(sp.N(c / lead, 30)) for c in pd.all_coeffs()])
+    if not (np.any(cn.imag) or np.any(cd.imag)):
+        cn, cd = cn.real, cd.real
+    return _Rational(cn, cd)
+
+
+def closed_loop_wanted(cfg: Configuration) -> Wanted:
+    """The configuration's closed loop d/d_c: a ``[transfer.NAME]`` without a cut, preferably one
+    whose output is fed back (a variable some other wanted transfer function cuts, as Case 1's d
+    where CONTROL reads it), then one whose output is a plant output, then the first."""
+    free = [w for w in cfg.transfer.values() if w.cut is None]
+    if not free:
+        raise InputError(cfg.where("transfer"), "no closed loop: every [transfer.NAME] has a cut, so there "
+                                                "is no d/d_c to respond (add one without cut)")
+    fed_back = {w.cut.variable for w in cfg.transfer.values() if w.cut is not None and w.cut.reader != "plant"}
+    plant_outputs = {p.output for p in cfg.plant}
+    for group in (fed_back, plant_outputs):
+        for w in free:
+            if w.output in group:
+                return w
+    return free[0]
+
+
+def driving_transfer(cfg: Configuration, output: str | None = None, input: str | None = None,
+                     hold: str | None = None) -> tuple[Configuration, str, str]:
+    """Where the continuous output comes from: ``(configuration, transfer name, hold)``.
+
+    The configuration returned may carry one more wanted transfer function, from the outside
+    input to the variable the plant's DAC reads (Case 1: delta_Tc/d_c); ``hold`` is resolved
+    (``"plant"`` for a plant output, ``"zoh"`` by default for a computer's variable).
+    """
+    base = closed_loop_wanted(cfg) if output is None or input is None else None
+    output = (output or base.output).upper()
+    input = (input or base.input).upper()
+    if input not in cfg.outside_inputs:
+        raise InputError(cfg.where("transfer"), f"{input} is not an outside input "
+                                                f"({', '.join(cfg.outside_inputs) or 'none'})")
+    path = next((p for p in cfg.plant if p.output == output), None)
+    if path is not None:
+        if hold not in (None, "plant"):
+            raise InputError(cfg.where(path.key), f"{output} is a plant output (continuous); hold {hold!r} "
+                                                  "applies to a computer's variable")
+        hold, driver = "plant", path.input
+    else:
+        if not any(output in c.computed for c in cfg.computers.values()):
+            raise InputError(cfg.where("transfer"), f"{output} is computed by no computer and no plant path")
+        hold = hold or "zoh"
+        if hold not in ("zoh", "impulse"):
+            raise InputError(cfg.where("transfer"), f"hold {hold!r}: expected one of zoh, impulse for a "
+                                                    "computer's variable")
+        driver = output
+    for name, w in cfg.transfer.items():
+        if w.cut is None and w.output == driver and w.input == input:
+            return cfg, name, hold
+    extra = Wanted(_DRIVE, f"driving sequence {driver}/{input} (hybrid response)", "u", driver, input, None,
+                   f"transfer.{_DRIVE}")
+    return dataclasses.replace(cfg, transfer={**cfg.transfer, _DRIVE: extra}), _DRIVE, hold
+
+
+def hold_response(omega, T: float) -> np.ndarray:
+    """M_0(j omega) = (1 - e^{-j omega T})/(j omega) = T e^{-j omega T/2} sinc(omega T/2pi) (Eq. 17),
+    written with numpy's sinc so that omega = 0 gives T."""
+    omega = np.asarray(omega, dtype=float)
+    return T * np.exp(-0.5j * omega * T) * np.sinc(omega * T / (2 * np.pi))
+
+
+@dataclass(frozen=True)
+class HybridResponse:
+    """A_i + jB_i of Eq. 17 at test frequencies b (rows) and aliases i = -N..N (columns)."""
+
+    omega: np.ndarray          # b, rad/s, shape (F,)
+    aliases: np.ndarray        # i = -N..N, shape (2N + 1,)
+    coefficients: np.ndarray   # A_i + jB_i, shape (F, 2N + 1)
+    T: float
+    output: str
+    input: str
+    hold: str
+
+    @property
+    def frequencies(self) -> np.ndarray:
+        """omega_i = b + 2 pi i / T, shape (F, 2N + 1)."""
+        return self.omega[:, None] + 2 * np.pi * self.aliases[None, :] / self.T
+
+    @property
+    def fundamental(self) -> np.ndarray:
+        """A_0 + jB_0: the continuous output's component at the input frequency b."""
+        return self.alias(0)
+
+    def alias(self, i: int) -> np.ndarray:
+        """A_i + jB_i at every b."""
+        n = (len(self.aliases) - 1) // 2
+        if abs(i) > n:
+            raise IndexError(f"alias {i} not computed (aliases -{n}..{n})")
+        return self.coefficients[:, n + i]
+
+    @property
+    def total(self) -> np.ndarray:
+        """Eq. 16 truncated to the aliases computed (the output's value at t = 0 for e^{jbt})."""
+        return self.coefficients.sum(axis=1)
+
+
+@dataclass(frozen=True)
+class HybridModel:
+    """A configuration's hybrid response, compiled once: H(z), P(s) and the closed-loop poles."""
+
+    T: float
+    H: _Rational
+    G: _Rational | None        # the plant's G(s) (hold "plant"), else None
+    output: str
+    input: str
+    hold: str
+    poles: np.ndarray
+    where: str
+
+    @property
+    def stable(self) -> bool:
+        return bool(np.all(np.abs(self.poles) < 1.0))
+
+    def path(self, omega_i) -> np.ndarray:
+        """P(j omega_i) of the continuous output path (module docstring)."""
+        omega_i = np.asarray(omega_i, dtype=float)
+        if self.hold == "impulse":
+            return np.ones_like(omega_i, dtype=complex)
+        m0 = hold_response(omega_i, self.T)
+        return m0 if self.G is None else self.G(1j * omega_i) * m0
+
+    def discrete(self, omega) -> np.ndarray:
+        """H(e^{jbT}): the sampled input to the driving sequence."""
+        return self.H(np.exp(1j * np.asarray(omega, dtype=float) * self.T))
+
+    def response(self, omega, aliases: int = 0) -> HybridResponse:
+        """Eq. 17 at the test frequencies ``omega`` (rad/s) for aliases -N..N.
+
+        Raises
+        ------
+        UnstableLoopError
+            the loop has a pole with |z| >= 1 (there is no steady state to describe).
+        """
+        if not self.stable:
+            raise UnstableLoopError(self.where, self.poles)
+        omega = np.atleast_1d(np.asarray(omega, dtype=float))
+        if aliases < 0:
+            raise ValueError(f"aliases must be >= 0, got {aliases}")
+        idx = np.arange(-aliases, aliases + 1)
+        wi = omega[:, None] + 2 * np.pi * idx[None, :] / self.T
+        coefficients = self.path(wi) / self.T * self.discrete(omega)[:, None]
+        return HybridResponse(omega, idx, coefficients, self.T, self.output, self.input, self.hold)
+
+
+def _translation(cfg: Configuration, name: str, translation):
+    if translation is not None and name in translation.transfer_functions:
+        return translation
+    from ..loops.translate import translate  # the translator is the expensive step: only when needed
+
+    return translate(cfg)
+
+
+def hybrid_model(cfg: Configuration, output: str | None = None, input: str | None = None,
+                 hold: str | None = None, translation=None) -> HybridModel:
+    """Compile the hybrid response of ``output`` to the outside ``input`` (defaults: the
+    configuration's closed loop, :func:`closed_loop_wanted`).
+
+    ``hold``: ``None`` (``"plant"`` for a plant output, ``"zoh"`` for a computer's
+    variable) or ``"impulse"`` for an unheld computer output.  ``translation``: a
+    :class:`~derivations.loops.translate.Translation` of ``cfg`` to reuse when it has the
+    transfer function needed (otherwise the configuration is translated here).
+    """
+    work, name, hold = driving_transfer(cfg, output, input, hold)
+    tr = _translation(work, name, translation)
+    values = cfg.values
+    w = work.transfer[name]
+    H = _compile(sp.sympify(tr.transfer_functions[name]).subs(values), _z)
+    G = None
+    if hold == "plant":
+        path = next(p for p in cfg.plant if p.output == (output or closed_loop_wanted(cfg).output).upper())
+        G = _compile(path.G.subs(values), _s)
+    T = float(sp.N(cfg.frame_time.subs(values), 30))
+    target = (output or closed_loop_wanted(cfg).output).upper()
+    return HybridModel(T, H, G, target, w.input, hold, H.poles,
+                       cfg.where(f"transfer ({target}/{w.input})"))
+
+
+def hybrid_response(cfg: Configuration, omega, aliases: int = 0, *, output: str | None = None,
+                    input: str | None = None, hold: str | None = None, translation=None) -> HybridResponse:
+    """Eqs. 16-17 for a configuration: :func:`hybrid_model` then :meth:`HybridModel.response`."""
+    return hybrid_model(cfg, output, input, hold, translation).response(omega, aliases)

@@ -1,0 +1,1 @@
+"""Time-domain simulation of configurations: the independent route to the responses."""
