@@ -70,34 +70,54 @@ class UnstableLoopError(ValueError):
 
 @dataclass(frozen=True)
 class _Rational:
-    """A numeric rational function N(x)/D(x): coefficient arrays, highest power first."""
+    """A numeric rational function k prod(x - zeros)/prod(x - poles), with its coefficient arrays
+    N(x), D(x) (highest power first, D monic) for time-domain filtering."""
 
     num: np.ndarray
     den: np.ndarray
+    zeros: np.ndarray
+    poles: np.ndarray
+    gain: complex
 
     def __call__(self, points) -> np.ndarray:
-        points = np.asarray(points, dtype=complex)
-        return np.polyval(self.num, points) / np.polyval(self.den, points)
-
-    @property
-    def poles(self) -> np.ndarray:
-        return np.roots(self.den) if len(self.den) > 1 else np.zeros(0, dtype=complex)
+        # the factored form: coefficient form loses digits near z = 1, where poles crowd
+        # (tests/test_hybrid.py: 3e-10 at b = 0.1 rad/s for Case 1); the factors do not
+        x = np.asarray(points, dtype=complex)[..., None]
+        return self.gain * np.prod(x - self.zeros, axis=-1) / np.prod(x - self.poles, axis=-1)
 
 
 def _compile(expr, var) -> _Rational:
     """The one symbolic-to-numeric step: a numeric rational sympy expression in ``var``
-    (parameter values already substituted) as coefficient arrays (30-digit rounding of the
-    exact coefficients), evaluated over numpy arrays by Horner's rule."""
+    (parameter values already substituted) as zeros, poles and gain (roots of the exact
+    coefficients taken in 50-digit arithmetic, :func:`mpmath.polyroots`), evaluated over
+    numpy arrays of any shape."""
+    import mpmath
+
     num, den = sp.fraction(sp.together(sp.sympify(expr)))
     pn, pd = sp.Poly(sp.expand(num), var), sp.Poly(sp.expand(den), var)
     if (pn.free_symbols | pd.free_symbols) - {var}:
         raise ValueError(f"not numeric: free symbols {sorted(map(str, (pn.free_symbols | pd.free_symbols) - {var}))}")
-    lead = sp.N(pd.LC(), 30)
-    cn = np.array([complex(sp.N(c / lead, 30)) for c in pn.all_coeffs()])
-    cd = np.array([complex(sp.N(c / lead, 30)) for c in pd.all_coeffs()])
-    if not (np.any(cn.imag) or np.any(cd.imag)):
-        cn, cd = cn.real, cd.real
-    return _Rational(cn, cd)
+    with mpmath.workdps(50):
+        cn = [mpmath.mpmathify(sp.N(c, 50)) for c in pn.all_coeffs()]
+        cd = [mpmath.mpmathify(sp.N(c, 50)) for c in pd.all_coeffs()]
+
+        def roots(c):
+            # strip trailing zeros (roots at 0) first: polyroots converges slowly on multiple roots
+            k = 0
+            while len(c) - k > 1 and c[len(c) - 1 - k] == 0:
+                k += 1
+            head = c[:len(c) - k]
+            found = mpmath.polyroots(head, maxsteps=500, extraprec=200) if len(head) > 1 else []
+            return np.array([complex(q) for q in found] + [0j] * k, dtype=complex)
+
+        zeros, poles = roots(cn), roots(cd)
+        gain = complex(cn[0] / cd[0])
+        lead = cd[0]
+        an = np.array([complex(q / lead) for q in cn])
+        ad = np.array([complex(q / lead) for q in cd])
+    if not (np.any(an.imag) or np.any(ad.imag)):
+        an, ad = an.real, ad.real
+    return _Rational(an, ad, zeros, poles, gain)
 
 
 def closed_loop_wanted(cfg: Configuration) -> Wanted:
