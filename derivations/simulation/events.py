@@ -325,12 +325,14 @@ test_frequency.__test__ = False  # not a pytest test
 
 
 def steady_state_gain(cfg: Configuration, omega, output: str, input: str, *, settle: float,
-                      periods: int = 1, rtol: float = 1e-9) -> np.ndarray:
+                      periods: int = 1, rtol: float = 1e-9, atol: float = 1e-13) -> np.ndarray:
     """The fundamental A_0 + jB_0 of ``output``'s response to ``input`` = cos(bt) at each b.
 
     The run lasts ``settle`` seconds plus two windows of ``periods`` x q T each; the
     projection (2/W) int d(t) e^{-jbt} dt is taken over both, and if they differ by more
-    than ``rtol`` relative the run has not settled (:class:`NotSteadyError`).
+    than ``rtol`` relative plus ``atol`` (the input's amplitude is 1: far below the loop's gain, the
+    rounding of the plant's state, not the transient, sets the floor) the run has not settled
+    (:class:`NotSteadyError`).
     """
     Ts = sorted(set(frame_times(cfg).values()))
     out = []
@@ -343,7 +345,7 @@ def steady_state_gain(cfg: Configuration, omega, output: str, input: str, *, set
         W = float(W)
         res = simulate(cfg, projs[-1].stop, {input: lambda t, b=b: math.cos(b * t)}, projections=projs)
         first, second = (2 * q / W for q in res.integrals)
-        if abs(second - first) > rtol * abs(second):
+        if abs(second - first) > rtol * abs(second) + atol:
             raise NotSteadyError(f"{cfg.name}: the response at {b} rad/s changed by "
                                  f"{abs(second - first) / abs(second):.3g} relative between two windows of "
                                  f"{W:.6g} s after {float(t0):.6g} s: not a steady state")
