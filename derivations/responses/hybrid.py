@@ -82,8 +82,13 @@ class _Rational:
     def __call__(self, points) -> np.ndarray:
         # the factored form: coefficient form loses digits near z = 1, where poles crowd
         # (tests/test_hybrid.py: 3e-10 at b = 0.1 rad/s for Case 1); the factors do not
-        x = np.asarray(points, dtype=complex)[..., None]
-        return self.gain * np.prod(x - self.zeros, axis=-1) / np.prod(x - self.poles, axis=-1)
+        x = np.asarray(points, dtype=complex)
+        out = np.full(x.shape, self.gain, dtype=complex)
+        for q in self.zeros:     # one factor at a time, in place: the cost of Horner's rule
+            out *= x - q
+        for q in self.poles:
+            out /= x - q
+        return out
 
 
 def _compile(expr, var) -> _Rational:

@@ -1,0 +1,77 @@
+"""Points per second of the hybrid response (Eqs. 16-17) against plain numpy, in one run.
+
+    python benchmarks/hybrid_response.py [--case case1] [--frequencies 2000] [--aliases 10] [--repeat 20]
+
+A point is one (frequency, alias) pair: A_i + jB_i = [G(s) M_0(s)/T]_{s = j omega_i} H(e^{jbT}).
+The hybrid route is :meth:`derivations.responses.hybrid.HybridModel.response`, compiled
+once (zeros, poles and gain).  The baseline evaluates the same rational functions with
+``np.polyval`` of their coefficient arrays (Horner's rule) and the hold in closed form,
+with nothing else: no checks, no result object.  Times are the best of ``--repeat`` runs;
+the ratio hybrid/numpy (points per second) is the number to compare (goal: >= 0.5).
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import time
+from pathlib import Path
+
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
+
+import numpy as np  # noqa: E402
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from derivations.responses.hybrid import hybrid_model  # noqa: E402
+from derivations.seed.sources import builtin_configuration  # noqa: E402
+
+
+def best(f, repeat: int) -> float:
+    times = []
+    for _ in range(repeat):
+        t = time.perf_counter()
+        f()
+        times.append(time.perf_counter() - t)
+    return min(times)
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--case", default="case1")
+    ap.add_argument("--frequencies", type=int, default=2000)
+    ap.add_argument("--aliases", type=int, default=10)
+    ap.add_argument("--repeat", type=int, default=20)
+    args = ap.parse_args(argv)
+    m = hybrid_model(builtin_configuration(args.case))
+    omega = np.geomspace(0.01, np.pi / m.T, args.frequencies)
+    N, T = args.aliases, m.T
+    idx = np.arange(-N, N + 1)
+    Hn, Hd = m.H.num, m.H.den
+    Gn, Gd = (m.G.num, m.G.den) if m.G is not None else (np.array([1.0]), np.array([1.0]))
+
+    def numpy_route():
+        wi = omega[:, None] + 2 * np.pi * idx[None, :] / T
+        sj = 1j * wi
+        P = np.polyval(Gn, sj) / np.polyval(Gd, sj) * (1 - np.exp(-sj * T)) / sj
+        zb = np.exp(1j * omega * T)
+        return P / T * (np.polyval(Hn, zb) / np.polyval(Hd, zb))[:, None]
+
+    def hybrid_route():
+        return m.response(omega, N).coefficients
+
+    a, b = hybrid_route(), numpy_route()
+    agree = float(np.max(np.abs(a - b) / np.abs(b)))
+    points = omega.size * idx.size
+    t_h, t_n = best(hybrid_route, args.repeat), best(numpy_route, args.repeat)
+    print(f"{args.case}: {args.frequencies} frequencies x {idx.size} aliases = {points} points "
+          f"(hold {m.hold}, H of degree {len(Hd) - 1}, G of degree {len(Gd) - 1})")
+    print(f"hybrid response : {points / t_h:12.4g} points/s ({t_h * 1e3:.3f} ms)")
+    print(f"plain np.polyval: {points / t_n:12.4g} points/s ({t_n * 1e3:.3f} ms)")
+    print(f"ratio hybrid/numpy: {t_n / t_h:.3f}  (goal >= 0.5); largest relative difference {agree:.2e}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
