@@ -5,6 +5,7 @@
 """
 import functools
 import re
+import tempfile
 from pathlib import Path
 
 from derivations.loops.translate import translate
@@ -43,3 +44,10 @@ def scaled_gain(tmp_path: Path, case: str, factor: int) -> Path:
     path = tmp_path / f"{case}_gain_x{factor}.toml"
     path.write_text(text)
     return path
+
+
+@functools.lru_cache(maxsize=None)
+def scaled(case: str, factor: int):
+    """(configuration, translation) of ``case`` with RK x ``factor``, once per session."""
+    cfg = load_configuration(scaled_gain(Path(tempfile.mkdtemp(prefix="hybrid-")), case, factor))
+    return cfg, translate(cfg)

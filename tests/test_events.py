@@ -11,7 +11,7 @@ from derivations.program.config import load_configuration
 from derivations.simulation.events import (NotSteadyError, Projection, commensurate, frame_times, simulate,
                                            steady_state_gain, test_frequency)
 
-from hybrid_cache import NAMES, configuration, model, scaled_gain
+from hybrid_cache import NAMES, configuration, model, scaled
 
 #: b = 2 pi p/(q T): from well below the loop's bandwidth to past the Nyquist frequency
 #: (p/q = 3/5 and 7/5 put b above pi/T, where the hold and the aliases dominate)
@@ -114,7 +114,7 @@ def test_unknown_input_and_ambiguous_variable():
         simulate(configuration("case2"), 0.1, record=["FCC.D"], instants=[0.0])
 
 
-def test_unstable_loop_never_settles(tmp_path):
-    cfg = load_configuration(scaled_gain(tmp_path, "case3", 100))
+def test_unstable_loop_never_settles():
+    cfg, _ = scaled("case3", 100)
     with pytest.raises(NotSteadyError, match="not a steady state"):
         steady_state_gain(cfg, [test_frequency(1, 40, 0.05)], "D", "DC", settle=100.0)

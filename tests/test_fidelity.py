@@ -7,9 +7,8 @@ import pytest
 from derivations.core.errors import InputError
 from derivations.program.config import load_configuration
 from derivations.responses import fidelity as F
-from derivations.responses.hybrid import hybrid_model
 
-from hybrid_cache import configuration, model, scaled_gain, translation
+from hybrid_cache import configuration, model, scaled, scaled_gain, translation
 
 B = np.array([0.1, 0.3, 1.0, 3.0, 10.0])
 
@@ -97,8 +96,8 @@ def test_phase_margin_at_unit_gain():
     assert 0 < mg.phase_margin_deg < 90
 
 
-def test_unstable_configuration_is_reported_with_its_poles(tmp_path):
-    st = F.stability(load_configuration(scaled_gain(tmp_path, "case3", 100)))
+def test_unstable_configuration_is_reported_with_its_poles():
+    st = F.stability(*scaled("case3", 100))
     assert not st.stable and st.largest > 1 and len(st.outside) >= 1
     assert np.all(np.abs(st.outside) >= 1)
 

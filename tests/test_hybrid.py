@@ -5,13 +5,13 @@ import pytest
 import sympy as sp
 
 from derivations.core.errors import InputError
-from derivations.core.symbols import s, z
+from derivations.core.symbols import s
 from derivations.loops.algebra import frequency_values
 from derivations.program.config import load_configuration
 from derivations.responses.hybrid import (UnstableLoopError, closed_loop_wanted, driving_transfer, hold_response,
                                           hybrid_model)
 
-from hybrid_cache import configuration, model, scaled_gain, translation
+from hybrid_cache import configuration, model, scaled, translation
 
 B = np.array([0.1, 0.7, 3.0, 20.0, 55.0])
 
@@ -118,9 +118,9 @@ def test_no_closed_loop_is_an_input_error(tmp_path):
 
 
 @pytest.mark.parametrize("case,factor", [("case3", 100), ("case2", 1000)])
-def test_unstable_configuration_gets_no_steady_state(tmp_path, case, factor):
-    cfg = load_configuration(scaled_gain(tmp_path, case, factor))
-    m = hybrid_model(cfg)
+def test_unstable_configuration_gets_no_steady_state(case, factor):
+    cfg, tr = scaled(case, factor)
+    m = hybrid_model(cfg, translation=tr)
     assert not m.stable
     with pytest.raises(UnstableLoopError, match="unstable, poles on or outside the unit circle") as err:
         m.response(B)
@@ -128,7 +128,8 @@ def test_unstable_configuration_gets_no_steady_state(tmp_path, case, factor):
     assert np.all(np.abs(err.value.poles[np.abs(err.value.poles) < 1]) < 1)
 
 
-def test_case2_gain_x100_is_still_stable(tmp_path):
+def test_case2_gain_x100_is_still_stable():
     # Case 2's gain margin is 58 dB (tests/test_fidelity.py): K x 100 (40 dB) keeps it stable
-    m = hybrid_model(load_configuration(scaled_gain(tmp_path, "case2", 100)))
+    cfg, tr = scaled("case2", 100)
+    m = hybrid_model(cfg, translation=tr)
     assert m.stable and np.max(np.abs(m.poles)) == pytest.approx(0.99190, abs=1e-4)

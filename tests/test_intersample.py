@@ -8,13 +8,12 @@ import sympy as sp
 
 from derivations.core.errors import InputError
 from derivations.core.symbols import s, z
-from derivations.program.config import load_configuration
 from derivations.responses.hybrid import UnstableLoopError
 from derivations.responses.intersample import intersample_model, sinusoid_response
 from derivations.simulation.events import simulate
 from derivations.transforms.zoh import zoh_residues
 
-from hybrid_cache import configuration, model, scaled_gain, translation
+from hybrid_cache import configuration, model, scaled, translation
 
 N = 8
 
@@ -82,8 +81,8 @@ def test_bad_n_and_unheld_output():
         intersample_model(configuration("case2"), 4, hybrid=model("case2", hold="impulse"))
 
 
-def test_unstable_loop_has_no_steady_sinusoid(tmp_path):
-    cfg = load_configuration(scaled_gain(tmp_path, "case3", 100))
-    m = intersample_model(cfg, 4)
+def test_unstable_loop_has_no_steady_sinusoid():
+    cfg, tr = scaled("case3", 100)
+    m = intersample_model(cfg, 4, translation=tr)
     with pytest.raises(UnstableLoopError, match="unstable"):
         m.sinusoid(1.0, [0.0])

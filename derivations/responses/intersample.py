@@ -29,7 +29,6 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.signal
-import sympy as sp
 
 from ..core.errors import InputError
 from ..core.symbols import s as _s, z as _z
