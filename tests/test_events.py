@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from derivations.core.errors import InputError
-from derivations.difference.execution import execute
+from derivations.difference.execution import execute, parameter_floats
 from derivations.program.config import load_configuration
 from derivations.simulation.events import (NotSteadyError, Projection, commensurate, frame_times, simulate,
                                            steady_state_gain, test_frequency)
@@ -17,6 +17,12 @@ from hybrid_cache import NAMES, configuration, model, scaled
 #: (p/q = 3/5 and 7/5 put b above pi/T, where the hold and the aliases dominate)
 RATIOS = [(1, 1000), (1, 150), (1, 40), (1, 9), (3, 5), (7, 5)]
 SETTLE = 400.0   # s: the slowest closed-loop mode of the cases decays as 0.9928^n (Case 1 text)
+
+
+def _execute(cfg, frames, drive):
+    """The frame executor (derivations.difference.execution) on a whole configuration."""
+    return execute(cfg.computers, cfg.plant, parameter_floats(cfg.parameters), float(cfg.timing.frame_value),
+                   frames, drive)
 
 
 @pytest.mark.parametrize("name", NAMES)
@@ -60,7 +66,7 @@ def test_frame_start_values_match_the_frame_executor(name):
     T = float(frame_times(cfg)[next(iter(cfg.computers))])
     frames = 60
     u = np.sin(0.7 * np.arange(frames) * T) + 0.3
-    seq = execute(cfg, frames, {"DC": u})
+    seq = _execute(cfg, frames, {"DC": u})
     instants = [float(k * Fraction(1, 20)) for k in range(frames)]
     record = ["D", "DELTC"]
     res = simulate(cfg, instants[-1], {"DC": lambda t: float(np.sin(0.7 * t) + 0.3)}, record=record,
@@ -94,7 +100,7 @@ def test_same_frame_read_waits_for_the_writer(tmp_path):
                     instants=inst).samples["SIM.DELT"]
     first = lambda x: int(np.argmax(np.abs(x) > 0))  # noqa: E731
     assert first(same) == first(prev) - 1
-    seq = execute(cfg, 30, {"DC": np.ones(30)})
+    seq = _execute(cfg, 30, {"DC": np.ones(30)})
     assert np.allclose(same, seq[("SIM", "DELT")], rtol=1e-12, atol=1e-15)
 
 

@@ -45,7 +45,7 @@ def test_eq17_against_30_digit_evaluation(name):
         tr = translate(work)
     Hexpr = sp.sympify(tr.transfer_functions[tname]).subs(cfg.values)
     H = frequency_values(Hexpr, np.exp(1j * B * m.T))
-    T = cfg.frame_time.subs(cfg.values)
+    T = cfg.timing.frame_value
     P = (1 - sp.exp(-s * T)) / s
     if hold == "plant":
         P = P * next(p for p in cfg.plant if p.output == m.output).G.subs(cfg.values)

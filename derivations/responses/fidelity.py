@@ -297,7 +297,7 @@ def loop_margins(cfg: Configuration, translation=None) -> list[Margins]:
     subroutine whose variable is its own output and whose input is an outside input (the
     seed's G = d/(d_c - d), so that the closed loop is L/(1 + L))."""
     tr = _translate(cfg, translation)
-    T = float(sp.N(cfg.frame_time.subs(cfg.values), 30))
+    T = float(sp.N(cfg.timing.frame_value, 30))
     out = []
     for name, w in cfg.transfer.items():
         if (w.cut is None or w.cut.reader == "plant" or w.cut.variable != w.output

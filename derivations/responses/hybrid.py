@@ -295,7 +295,7 @@ def hybrid_model(cfg: Configuration, output: str | None = None, input: str | Non
     if hold == "plant":
         path = next(p for p in cfg.plant if p.output == (output or closed_loop_wanted(cfg).output).upper())
         G = _compile(path.G.subs(values), _s)
-    T = float(sp.N(cfg.frame_time.subs(values), 30))
+    T = float(sp.N(cfg.timing.frame_value, 30))
     target = (output or closed_loop_wanted(cfg).output).upper()
     return HybridModel(T, H, G, target, w.input, hold, H.poles,
                        cfg.where(f"transfer ({target}/{w.input})"))

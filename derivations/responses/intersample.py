@@ -111,7 +111,7 @@ def intersample_model(cfg: Configuration, N: int, output: str | None = None, inp
     fast = None
     if hybrid.hold == "plant":
         path = next(p for p in cfg.plant if p.output == hybrid.output)
-        T_fast = cfg.frame_time.subs(cfg.values) / N
+        T_fast = cfg.timing.frame_value / N
         fast = _compile(zoh_residues(path.G.subs(cfg.values), _s, _z, T_fast), _z)
     return IntersampleModel(hybrid, int(N), fast)
 

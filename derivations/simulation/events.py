@@ -92,7 +92,7 @@ def _time(value) -> Fraction | float:
 
 def frame_times(cfg: Configuration) -> dict[str, Fraction | float]:
     """Each computer's frame time (exact where rational)."""
-    return {name: _time(cfg.parameters[c.frame_time].value) for name, c in cfg.computers.items()}
+    return {name: _time(q.value) for name, q in cfg.timing.schedules.items()}
 
 
 def _floats(cfg: Configuration) -> dict[str, float]:
