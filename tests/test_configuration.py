@@ -149,7 +149,7 @@ def test_unknown_parameter_in_a_plant_and_a_frame_time(tmp_path):
     (('writes = ["DELTC"]', 'writes = []'), r"computer\.SIM\.reads\.DELTC: FCC does not write DELTC"),
     (('writes = ["D"]', 'writes = ["D", "E"]'), r"computer\.SIM\.writes: SIM does not compute E"),
     (('programs = ["plant.f"]', 'programs = ["plnt.f"]'), r"computer\.SIM\.programs\[0\]: no such program file"),
-    (('value = 0.1', 'value = "0.1*X"'), r"parameters\.DT\.value: a value is a constant; X is not"),
+    (('value = 0.1', 'value = "0.1*X"'), r"parameters\.DT\.value: X is neither a number nor a parameter"),
     (('symbol = "K"', 'symbol = "s"'), r"parameters\.RK\.symbol: expected a symbol name"),
     (('input = "DC"', 'input = "E"'), r"transfer\.closed\.input: E is not an outside input"),
     (('title = "two computers"', 'title = "x"\n[names]\nD = "\\\\input{x}"'),
@@ -208,5 +208,6 @@ def test_every_existing_configuration_still_loads():
                                                         / "pi_euler" / "system.toml"]
     assert len(files) == 4
     for path in files:
-        cfg = load_configuration(path)
+        # the seed's configurations name its programs in seed/programs/, beside configs/
+        cfg = load_configuration(path, allow_outside=path.parent == Path(CONFIGS_DIR))
         assert cfg.timing.synchronous and cfg.transfer

@@ -32,6 +32,7 @@ from .interconnection import connect, processor_relations, ratio
 from ..core.ledger import Ledger
 from ..difference.signals import SignalTable
 from ..core.algebra import canonical, presented
+from ..core.symbols import z
 from ..transforms.numeric import impulse_coefficients
 from ..transforms.z_domain import ZEquation, z_equations
 from .solve import linear_part, solve_numeric
@@ -187,12 +188,17 @@ def _cut_equations(cfg, signals, ledger, base: ComputerTranslation, cut: Cut,
     original = (signals.read(base.computer.name, cut.variable) if read is not None
                 else signals.computed(base.computer.name, cut.variable)).symbol
     new = signals.cut(cut).symbol
+    # the reader sees the cut signal in place of the value it read: for a frame = "same"
+    # read that value is the writer's of this frame (index n + 1, z x), for any other read x
+    seen = z * original if read is not None and read.same_frame else original
     zs = z_equations(ce)
     changed = [(old, q) for old, q in zip(base.z_equations, zs) if q.source.assignment.subroutine == cut.reader
                and old.equation.rhs.has(original)]
-    ledger.step(f"open the loop: in {cut.reader} the reads of {cut.variable} see an independent signal",
+    ledger.step(f"open the loop: in {cut.reader} the reads of {cut.variable} see an independent signal"
+                + (" (a same-frame read: the signal stands for the writer's value of this frame)"
+                   if seen != original else ""),
                 "Sec. II.D step 4", [q.equation for _, q in changed],
-                [sp.Eq(old.equation.lhs, old.equation.rhs.xreplace({original: new}), evaluate=False)
+                [sp.Eq(old.equation.lhs, old.equation.rhs.subs(original, new * original / seen), evaluate=False)
                  for old, _ in changed])
     return ce, zs
 
@@ -233,6 +239,7 @@ def _closing_check(cfg, loops: dict, signals, cite):
             if cut is None:
                 continue
             owner = cfg.computers[cfg.owners[cut.reader]] if cut.reader != "plant" else None
+            read = None
             if owner is not None:
                 read = owner.reads.get(cut.variable)
                 v_sig = (signals.read(owner.name, cut.variable) if read is not None
@@ -244,6 +251,8 @@ def _closing_check(cfg, loops: dict, signals, cite):
                 continue
             u, c = signals.outside(w.input).symbol, signals.cut(cut).symbol
             Y, V = loop["solution"][y], loop["solution"][v_sig.symbol]
+            if read is not None and read.same_frame:
+                V = z * V   # what the reader sees: the writer's value of this frame
             Yu, Yc, Vu, Vc = sp.diff(Y, u), sp.diff(Y, c), sp.diff(V, u), sp.diff(V, c)
             closed["ledger"].step(f"{w.name}: the same ratio from {_loop_title(cut)}, closed by hand: "
                                   "y/u = Y_u + Y_c V_u/(1 - V_c)", "Eq. 15; Fig. 16 ([1 + G]^{-1} G)",

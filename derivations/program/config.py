@@ -75,12 +75,14 @@ from __future__ import annotations
 
 import re
 import tomllib
+from dataclasses import replace
 from decimal import Decimal
 from pathlib import Path
 
 import sympy as sp
 
 from ..core.errors import InputError
+from ..core.text import check_text
 from .fortran import FortranName, ProgramFile, load_program, parse_expression
 from .model import Computer, Configuration, Cut, Parameter, PlantPath, Read, Wanted
 from .timing import Schedule, Timing
@@ -135,15 +137,16 @@ class _Reader:
             if k not in data:
                 self.fail(f"{key}.{k}" if key else k, "missing")
 
-    def string(self, data: dict, key: str, sub: str, default=None) -> str:
+    def string(self, data: dict, key: str, sub: str, default=None, lines: str = "one") -> str:
         if sub not in data:
             if default is None:
                 self.fail(f"{key}.{sub}" if key else sub, "missing")
             return default
         value = data[sub]
+        where = f"{key}.{sub}" if key else sub
         if not isinstance(value, str) or not value.strip():
-            self.fail(f"{key}.{sub}" if key else sub, "expected a non-empty string")
-        return value.strip()
+            self.fail(where, "expected a non-empty string")
+        return check_text(value.strip(), f"{self.name}: {where}", lines=lines)
 
     def strings(self, data: dict, key: str, sub: str, default=None) -> list[str]:
         if sub not in data:
@@ -153,7 +156,12 @@ class _Reader:
         value = data[sub]
         if not isinstance(value, list) or not all(isinstance(v, str) and v.strip() for v in value):
             self.fail(f"{key}.{sub}", "expected a list of strings")
-        return [v.strip() for v in value]
+        return [check_text(v.strip(), f"{self.name}: {key}.{sub}[{j}]") for j, v in enumerate(value)]
+
+
+#: Magnitudes a parameter may have: the results are computed in double precision too,
+#: and a frame time of 1e-308 s makes (GM_0)^T underflow to 0.
+_SMALLEST, _LARGEST = sp.Rational(1, 10**100), sp.Integer(10)**100
 
 
 def _exact(value, where: str) -> sp.Expr:
@@ -167,14 +175,57 @@ def _exact(value, where: str) -> sp.Expr:
             raise InputError(where, "not a finite number")
         return sp.Rational(str(Decimal(repr(value))))
     if isinstance(value, str):
-        return parse_expression(value, where)
+        return parse_expression(value, where, integer_division="refuse")
     raise InputError(where, "expected a number or a FORTRAN expression")
 
 
-def check_latex(text: str, where: str) -> str:
-    """Validate a report name: the allowed LaTeX subset, balanced braces."""
+def _check_magnitude(value: sp.Expr, where: str):
+    magnitude = abs(value)
+    if magnitude > _LARGEST:
+        raise InputError(where, f"{sp.N(value, 6)} is too large for the numeric routes (at most 1e100)")
+    if magnitude != 0 and magnitude < _SMALLEST:
+        raise InputError(where, f"{sp.N(value, 6)} is too small: the numeric results would underflow "
+                                "(at least 1e-100 in magnitude, or 0)")
+
+
+#: Commands that take arguments, and how many (the rest are symbols: Greek letters ...).
+_LATEX_ARITY = {"frac": 2, "dot": 1, "ddot": 1, "dddot": 1, "hat": 1, "widehat": 1, "bar": 1, "overline": 1,
+                "tilde": 1, "widetilde": 1, "vec": 1, "check": 1, "breve": 1, "acute": 1, "grave": 1,
+                "mathrm": 1, "mathit": 1, "mathbf": 1, "mathsf": 1, "mathtt": 1}
+
+
+def _argument_end(tokens, j: int) -> int | None:
+    """The index after the argument starting at token ``j``: a brace group or one token."""
+    while j < len(tokens) and tokens[j].group(3) == " ":
+        j += 1
+    if j >= len(tokens) or tokens[j].group(3) in ("}", "^", "_"):
+        return None
+    if tokens[j].group(3) != "{":
+        return j + 1
     depth = 0
-    for m in _LATEX_TOKEN.finditer(text):
+    for k in range(j, len(tokens)):
+        depth += {"{": 1, "}": -1}.get(tokens[k].group(3), 0)
+        if depth == 0:
+            return k + 1
+    return None
+
+
+def check_latex(text: str, where: str) -> str:
+    """Validate a report name against the allowed LaTeX grammar.
+
+    The grammar: letters, digits, the listed commands (each followed by its arguments),
+    braces that balance, ``\\left``/``\\right`` in pairs, at most one subscript and one
+    superscript per base, and no ``^^`` (TeX's character escape, which could spell any
+    control sequence).  Whatever passes is also converted to MathML once, so that the
+    HTML cannot fail on it later.
+    """
+    if "^^" in text:
+        raise InputError(where, "'^^' (TeX's character escape) not allowed in a name")
+    if not text.strip():
+        raise InputError(where, "empty name")
+    tokens = list(_LATEX_TOKEN.finditer(text))
+    depth, lefts, scripts = 0, [0], [set()]
+    for i, m in enumerate(tokens):
         command, escaped, plain, other = m.groups()
         if command is not None and command not in _LATEX_COMMANDS:
             raise InputError(where, f"LaTeX command \\{command} not allowed in a name")
@@ -182,22 +233,80 @@ def check_latex(text: str, where: str) -> str:
             raise InputError(where, f"LaTeX \\{escaped} not allowed in a name")
         if other is not None:
             raise InputError(where, f"character {other!r} not allowed in a name")
-        if plain == "{":
+        if command in _LATEX_ARITY:
+            j = i + 1
+            for _ in range(_LATEX_ARITY[command]):
+                j = _argument_end(tokens, j)
+                if j is None:
+                    raise InputError(where, f"\\{command} needs {_LATEX_ARITY[command]} argument(s)")
+        if command == "left":
+            lefts[-1] += 1
+        elif command == "right":
+            lefts[-1] -= 1
+            if lefts[-1] < 0:
+                raise InputError(where, "\\right without \\left")
+        if plain in ("_", "^"):
+            if plain in scripts[-1]:
+                raise InputError(where, f"double {'subscript' if plain == '_' else 'superscript'}: "
+                                        "brace the first one")
+            scripts[-1].add(plain)
+        elif plain == "{":
             depth += 1
+            lefts.append(0)
+            scripts.append(set())
         elif plain == "}":
             depth -= 1
             if depth < 0:
                 raise InputError(where, "unbalanced braces")
+            if lefts.pop():
+                raise InputError(where, "\\left without \\right")
+            scripts.pop()
+        elif plain not in (None, " ") or (command is not None and command not in ("left", "right")):
+            # a new base: the scripts of the previous one are closed, unless this token
+            # is the script's own argument
+            previous = tokens[i - 1].group(3) if i else None
+            if previous not in ("_", "^"):
+                scripts[-1] = set()
     if depth:
         raise InputError(where, "unbalanced braces")
-    if not text.strip():
-        raise InputError(where, "empty name")
+    if lefts[-1]:
+        raise InputError(where, "\\left without \\right")
+    from ..core.printing import to_mathml
+
+    try:
+        to_mathml(text)
+    except Exception as exc:  # latex2mathml raises many kinds: any of them means "cannot show"
+        raise InputError(where, f"the HTML's MathML converter cannot read it ({type(exc).__name__})") from None
     return text
+
+
+def _resolve(r: _Reader, raw: dict[str, sp.Expr]) -> dict[str, sp.Expr]:
+    """Parameter values with references to other parameters substituted (``2*PI*F``)."""
+    done: dict[str, sp.Expr] = {}
+
+    def value(name, chain):
+        if name in done:
+            return done[name]
+        if name in chain:
+            cycle = " -> ".join(chain[chain.index(name):] + [name])
+            r.fail(f"parameters.{chain[-1]}.value", f"parameters defined in a circle: {cycle}")
+        expr = raw[name]
+        refs = {}
+        for q in sorted(expr.free_symbols, key=lambda q: q.name):
+            if q.name not in raw:
+                r.fail(f"parameters.{name}.value", f"{q.name} is neither a number nor a parameter")
+            refs[q] = value(q.name, chain + [name])
+        done[name] = expr.xreplace(refs) if refs else expr
+        return done[name]
+
+    for name in raw:
+        value(name, [])
+    return done
 
 
 def _parameters(r: _Reader, data: dict) -> dict[str, Parameter]:
     table = r.table(data.get("parameters", {}), "parameters")
-    out, by_symbol = {}, {}
+    specs, raw = {}, {}
     for name, spec in table.items():
         key = f"parameters.{name}"
         if not _FORTRAN_NAME.match(name):
@@ -206,28 +315,35 @@ def _parameters(r: _Reader, data: dict) -> dict[str, Parameter]:
         if not isinstance(spec, dict):
             r.fail(key, 'expected { symbol = "...", value = ... }')
         r.keys(spec, key, {"symbol", "value", "positive"}, {"symbol", "value"})
+        if upper in specs:
+            r.fail(key, "defined twice")
+        specs[upper] = (key, spec)
+        raw[upper] = _exact(spec["value"], f"{r.name}: {key}.value")
+    values = _resolve(r, raw)
+    out, by_symbol = {}, {}
+    for upper, (key, spec) in specs.items():
         sym_name = r.string(spec, key, "symbol")
         if not _SYMBOL_NAME.match(sym_name) or sym_name in _RESERVED:
             r.fail(f"{key}.symbol", "expected a symbol name like K, T_L or omega_n (not s, z, n, p)")
-        value = _exact(spec["value"], f"{r.name}: {key}.value")
-        names = sorted(q.name for q in value.free_symbols)
-        if names:
-            r.fail(f"{key}.value", f"a value is a constant; {names[0]} is not")
+        value = values[upper]
         if not value.is_real:
             r.fail(f"{key}.value", "not a real number")
-        if sym_name in REPORT_SYMBOLS:
-            symbol = REPORT_SYMBOLS[sym_name]
+        _check_magnitude(value, f"{r.name}: {key}.value")
+        positive = spec.get("positive")
+        if positive is not None and not isinstance(positive, bool):
+            r.fail(f"{key}.positive", "expected true or false")
+        report = REPORT_SYMBOLS.get(sym_name)
+        if report is not None and (positive is None or bool(positive) == bool(report.is_positive)) \
+                and (value > 0 or not report.is_positive):
+            symbol = report
         else:
-            positive = spec.get("positive", False)
-            if not isinstance(positive, bool):
-                r.fail(f"{key}.positive", "expected true or false")
+            # a symbol is positive only when the configuration says so: choosing the name
+            # of a positive report symbol (K) does not forbid a negative value
             symbol = sp.Symbol(sym_name, positive=True) if positive else sp.Symbol(sym_name, real=True)
         if symbol.is_positive and not value > 0:
             r.fail(f"{key}.value", f"{sym_name} is a positive symbol; {value} is not positive")
         if symbol in by_symbol:
             r.fail(f"{key}.symbol", f"{sym_name} is also the symbol of {by_symbol[symbol]}")
-        if upper in out:
-            r.fail(key, "defined twice")
         by_symbol[symbol] = upper
         out[upper] = Parameter(upper, symbol, value, key)
     return out
@@ -288,7 +404,30 @@ def _plant(r: _Reader, data: dict, params, used) -> tuple[PlantPath, ...]:
     return tuple(out)
 
 
-def _computers(r: _Reader, data: dict, base: Path) -> dict[str, Computer]:
+def _program_path(r: _Reader, key: str, rel: str, base: Path, allow_outside: bool) -> Path:
+    """A program file named relative to the configuration, kept under its directory."""
+    path = (base / rel).resolve()
+    if not allow_outside and not path.is_relative_to(base.resolve()):
+        r.fail(key, f"{rel} is outside the configuration's directory ({base.name}/); move it there, "
+                    "or pass --allow-outside")
+    if not path.is_file():
+        r.fail(key, f"no such program file: {rel}")
+    return path
+
+
+def _source(r: _Reader, rkey: str, src: str, computers) -> str:
+    """A read's source, matched as FORTRAN would: ``Plant`` is ``plant``, ``fcc`` is ``FCC``."""
+    if src.lower() in ("outside", "plant"):
+        return src.lower()
+    if src in computers:
+        return src
+    matches = [c for c in computers if c.lower() == src.lower()]
+    if len(matches) == 1:
+        return matches[0]
+    r.fail(rkey, f"unknown source {src!r}: expected outside, plant or one of {', '.join(computers)}")
+
+
+def _computers(r: _Reader, data: dict, base: Path, allow_outside: bool = False) -> dict[str, Computer]:
     table = r.table(data["computer"], "computer")
     if not table:
         r.fail("computer", "at least one [computer.NAME] is needed")
@@ -303,10 +442,8 @@ def _computers(r: _Reader, data: dict, base: Path) -> dict[str, Computer]:
                {"frame_time", "programs", "calls"})
         programs = []
         for j, rel in enumerate(r.strings(spec, key, "programs")):
-            path = (base / rel).resolve()
+            path = _program_path(r, f"{key}.programs[{j}]", rel, base, allow_outside)
             if path not in loaded:
-                if not path.is_file():
-                    r.fail(f"{key}.programs[{j}]", f"no such program file: {rel}")
                 loaded[path] = load_program(path)
             programs.append(loaded[path])
         available = {}
@@ -335,8 +472,11 @@ def _computers(r: _Reader, data: dict, base: Path) -> dict[str, Computer]:
                 src = src["from"]
             if not isinstance(src, str) or not src:
                 r.fail(rkey, 'expected "outside", "plant", a computer\'s name or { from = ..., frame = ... }')
-            reads[var.upper()] = Read(var.upper(), src, same, rkey)
+            reads[var.upper()] = Read(var.upper(), _source(r, rkey, src, table), same, rkey)
         writes = [w.upper() for w in r.strings(spec, key, "writes", default=[])]
+        if isinstance(spec.get("frame_time"), (int, float)) and not isinstance(spec["frame_time"], bool):
+            r.fail(f"{key}.frame_time", f"expected the name of a parameter, e.g. frame_time = \"DT\" with "
+                                        f"DT = {{ symbol = \"T\", value = {spec['frame_time']} }} in [parameters]")
         out[name] = Computer(name, r.string(spec, key, "title", default=name), r.string(spec, key, "frame_time").upper(),
                              tuple(programs), tuple(calls), reads, tuple(writes), key)
     return out
@@ -421,16 +561,32 @@ def _validate(r: _Reader, cfg: Configuration, used: set):
         if w.output not in computed_any:
             r.fail(f"{w.key}.output", f"{w.output} is computed by no computer and no plant path")
         if w.cut is not None:
+            w = _cut_at_subroutine(r, cfg, w)
             if w.cut.reader == "plant":
                 if w.cut.variable not in plant_in:
                     r.fail(f"{w.key}.cut", f"no [[plant]] path has input {w.cut.variable}")
             elif cfg.subroutine_owner(w.cut.reader) is None:
-                r.fail(f"{w.key}.cut.reader", f"subroutine {w.cut.reader} is called by no computer")
+                subs = [q.name for c in cfg.computers.values() for q in c.calls]
+                r.fail(f"{w.key}.cut.reader", f"subroutine {w.cut.reader} is called by no computer (expected one "
+                                              f"of {', '.join(subs + list(cfg.computers))} or plant)")
             elif sum(any(q.name == w.cut.reader for q in c.calls) for c in cfg.computers.values()) > 1:
                 r.fail(f"{w.key}.cut.reader", f"subroutine {w.cut.reader} is called by more than one computer")
         if w.input not in outside and not (w.cut and w.input == w.cut.variable):
             r.fail(f"{w.key}.input", f"{w.input} is not an outside input ({', '.join(sorted(outside)) or 'none'})"
                                      " nor the cut variable")
+
+
+def _cut_at_subroutine(r: _Reader, cfg: Configuration, w: Wanted) -> Wanted:
+    """A cut that names a computer means the one subroutine of it that reads the variable."""
+    computer = next((c for name, c in cfg.computers.items() if name.upper() == w.cut.reader), None)
+    if computer is None or any(q.name == w.cut.reader for q in computer.calls):
+        return w
+    readers = [q.name for q in computer.calls if any(w.cut.variable in a.reads for a in q.assignments)]
+    if len(readers) != 1:
+        r.fail(f"{w.key}.cut.reader", f"computer {computer.name} has {len(readers) or 'no'} subroutines that read "
+                                      f"{w.cut.variable}{': ' + ', '.join(readers) if readers else ''}; name one")
+    cfg.transfer[w.name] = w = replace(w, cut=replace(w.cut, reader=readers[0]))
+    return w
 
 
 def _timing(r: _Reader, computers: dict[str, Computer], params: dict[str, Parameter], used: set) -> Timing:
@@ -489,14 +645,14 @@ def _transfer(r: _Reader, data: dict) -> dict[str, Wanted]:
     return out
 
 
-def _optional_string(r: _Reader, data: dict, key: str) -> str:
+def _optional_string(r: _Reader, data: dict, key: str, lines: str = "one") -> str:
     value = data.get(key, "")
     if not isinstance(value, str):
         r.fail(key, "expected a string")
-    return value
+    return check_text(value, f"{r.name}: {key}", lines=lines)
 
 
-def _parse(data: dict, name: str, path: Path | None, base: Path) -> Configuration:
+def _parse(data: dict, name: str, path: Path | None, base: Path, allow_outside: bool = False) -> Configuration:
     r = _Reader(name)
     r.keys(data, "", {"title", "cite", "description", "tables", "parameters", "names", "computer", "plant",
                       "transfer", "note"}, {"title", "computer", "transfer"})
@@ -524,14 +680,14 @@ def _parse(data: dict, name: str, path: Path | None, base: Path) -> Configuratio
         r.keys(note, f"note[{i}]", {"where", "printed", "variable", "computer", "form", "text"}, {"where", "text"})
         for k in ("where", "printed", "text", "computer", "variable"):
             if k in note:
-                r.string(note, f"note[{i}]", k)
+                r.string(note, f"note[{i}]", k, lines="paragraph" if k == "text" else "one")
         if note.get("form", "z_domain") not in ("difference", "z_domain"):
             r.fail(f"note[{i}].form", 'expected "difference" or "z_domain"')
         if "variable" in note:
             note["variable"] = str(note["variable"]).upper()
     title, cite = r.string(data, "", "title"), _optional_string(r, data, "cite")
-    description = _optional_string(r, data, "description")
-    computers = _computers(r, data, base)
+    description = _optional_string(r, data, "description", lines="paragraph")
+    computers = _computers(r, data, base, allow_outside)
     plant = _plant(r, data, params, used)
     transfer = _transfer(r, data)
     cfg = Configuration(
@@ -542,8 +698,11 @@ def _parse(data: dict, name: str, path: Path | None, base: Path) -> Configuratio
     return cfg
 
 
-def load_configuration(path) -> Configuration:
+def load_configuration(path, allow_outside: bool = False) -> Configuration:
     """Read and validate a configuration file (TOML); program paths are relative to it.
+
+    Program files must lie under the configuration's directory unless ``allow_outside``
+    (``--allow-outside``): an error quotes a line of the file it names.
 
     Raises
     ------
@@ -553,12 +712,18 @@ def load_configuration(path) -> Configuration:
     """
     path = Path(path)
     try:
-        text = path.read_text()
+        raw = path.read_bytes()
     except OSError as exc:
         raise InputError(path.name, f"cannot read configuration: {exc.strerror}") from None
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        line = raw[:exc.start].count(b"\n") + 1
+        raise InputError(path.name, f"not UTF-8 text (byte 0x{raw[exc.start]:02x} on line {line}); "
+                                    "TOML files are UTF-8") from None
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise InputError(path.name, f"not valid TOML: {exc}") from None
-    return _parse(data, path.name, path, path.resolve().parent)
+    return _parse(data, path.name, path, path.resolve().parent, allow_outside)
 

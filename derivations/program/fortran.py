@@ -215,7 +215,7 @@ class _Walker:
 
     def __init__(self, where: str):
         self.where = where
-        self.notes: list[str] = []
+        self.notes: list[str] = []   # what the compiler does that the eye may not expect
         self.names: list[str] = []   # every name read, even where terms cancel
 
     def refuse(self, node, why: str = "expression not supported"):
@@ -251,8 +251,8 @@ class _Walker:
             if ia and ib:  # both INTEGER: FORTRAN truncates toward zero
                 truncated = sp.Integer(int(a / b))
                 if truncated != a / b:
-                    self.notes.append(f"{self.where}: integer division {a}/{b} truncates to {truncated} "
-                                      "(FORTRAN; write a real literal such as 1./2. for the quotient)")
+                    self.notes.append(f"integer division {a}/{b} truncates to {truncated} (FORTRAN; write "
+                                      f"a real literal such as {a}./{b}. for the quotient)")
                 return truncated, True
             return a / b, False
         if isinstance(node, F.Mult_Operand) and node.items[1] == "**":
@@ -292,11 +292,14 @@ class _Walker:
         return FortranName(upper)
 
 
-def parse_expression(text: str, where: str) -> sp.Expr:
+def parse_expression(text: str, where: str, integer_division: str = "truncate") -> sp.Expr:
     """One FORTRAN expression (a configuration's coefficient or value) parsed to sympy.
 
     Used for numbers and parameter expressions in configuration files (``-A*ZDT``,
-    ``0.3**2*SQRT(2.)``) so that they, too, are parsed and never evaluated.
+    ``0.3**2*SQRT(2.)``) so that they, too, are parsed and never evaluated.  FORTRAN's
+    integer division truncates (``1/25`` is 0); with ``integer_division="refuse"`` a
+    division that truncates is an error that says so, since a configuration's value is
+    never meant to be 0 that way.
     """
     from fparser.two import Fortran2003 as F
     from fparser.two.utils import FparserException
@@ -308,7 +311,14 @@ def parse_expression(text: str, where: str) -> sp.Expr:
         node = None
     if node is None:
         raise InputError(where, f"not a FORTRAN expression: {text!r}")
-    return _Walker(where)(node)[0]
+    walker = _Walker(where)
+    try:
+        value = walker(node)[0]
+    except RecursionError:
+        raise InputError(where, "the expression nests too deeply") from None
+    if walker.notes and integer_division == "refuse":
+        raise InputError(where, walker.notes[0])
+    return value
 
 
 def _statement_text(lines: list[str], span: tuple[int, int]) -> str:
@@ -404,7 +414,7 @@ def parse_program(text: str, name: str, free: bool = False) -> ProgramFile:
                 except RecursionError:
                     raise InputError(here, "the statement nests too deeply: split it into shorter "
                                            "statements") from None
-                notes += walker.notes
+                notes += [f"{here}: {q}" for q in walker.notes]
                 names = tuple(dict.fromkeys(walker.names))
                 assignments.append(Assignment(walker.name(str(target)).name, value, name, span[0], span[1],
                                               _statement_text(lines, span), sub_name, names))

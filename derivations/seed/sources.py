@@ -29,4 +29,5 @@ def builtin_configuration(name: str) -> Configuration:
     """One of the seed's cases: ``"case1"``, ``"case2"`` or ``"case3"``."""
     if name not in BUILTIN:
         raise InputError(name, f"no built-in configuration (available: {', '.join(BUILTIN)})")
-    return load_configuration(CONFIGS_DIR / f"{name}.toml")
+    # the seed keeps its programs beside its configurations, in seed/programs/
+    return load_configuration(CONFIGS_DIR / f"{name}.toml", allow_outside=True)
