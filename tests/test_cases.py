@@ -16,7 +16,8 @@ from derivations.seed import case3
 from derivations.seed.hand_equations import G_case2, G_case3
 from derivations.seed.parameters import numeric, seed_parameters
 from derivations.core.notation import coefficients
-from derivations.core.symbols import K, T, T_L, Z_dT, Z_w, a
+from derivations.core.errors import DerivationError
+from derivations.core.symbols import K, T, T_L, Z_dT, Z_w, a, s
 
 
 @pytest.fixture(scope="module")
@@ -98,9 +99,44 @@ def test_case3_has_one_more_frame_of_delay(results):
     assert f3.poles == pytest.approx(f2.poles)
 
 
-def test_every_derivation_step_is_verified(results):
+def test_every_ledger_records_a_verified_step(results):
     for result in results.values():
         for ledger in result.ledgers:
-            assert ledger.steps
             assert {q.check for q in ledger.steps} <= {"given", "exact", "numeric", "cross-check"}
             assert any(q.check != "given" for q in ledger.steps)
+
+
+_RIGHT_PLANT = case1.plant_G
+
+
+def _wrong_plant():
+    # G(s) with an extra lead factor: a plausible slip, not a crash
+    return _RIGHT_PLANT() * (1 + s / 1000)
+
+
+@pytest.mark.parametrize("kind", ["exact", "numeric", "cross-check"])
+def test_a_wrong_step_in_a_real_derivation_is_refused(monkeypatch, kind):
+    """Inject a wrong step into Case 1 and see each kind of verification refuse it."""
+    import derivations.core.ledger as ledger_module
+    from derivations.transforms import zoh
+
+    if kind in ("exact", "numeric"):
+        if kind == "numeric":  # exact simplification "out of reach": only the seeded random points decide
+            monkeypatch.setattr(ledger_module, "_exactly_zero", lambda diff: False)
+        monkeypatch.setattr(case1, "plant_G", _wrong_plant)
+        match = r"Engine and airframe: G\(s\) = d/delta_Tc: step 3 \(eliminate delta_T.*does not verify"
+    else:
+        scipy_route = zoh.zoh_scipy
+        monkeypatch.setattr(zoh, "zoh_scipy", lambda *a: tuple(np.asarray(c) * (1 + 1e-6) for c in scipy_route(*a)))
+        match = r"scipy.signal.cont2discrete disagrees, max rel. difference 1.00e-06"
+    with pytest.raises(DerivationError, match=match):
+        case1.derive()
+
+
+def test_the_numeric_route_accepts_the_right_steps(monkeypatch):
+    """The refusal above is the check's doing: with the numeric route alone the right Case 1 passes."""
+    import derivations.core.ledger as ledger_module
+
+    monkeypatch.setattr(ledger_module, "_exactly_zero", lambda diff: False)
+    checks = {q.check for L in case1.derive().ledgers for q in L.steps}
+    assert "numeric" in checks and "exact" not in checks

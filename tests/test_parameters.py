@@ -1,6 +1,7 @@
 """derivations.seed.parameters: the stated values, and T_L inferred from printed zeros."""
 import math
 
+import pytest
 import sympy as sp
 
 from derivations.seed.parameters import infer_T_L, seed_parameters
@@ -19,3 +20,46 @@ def test_T_L_inference_brackets_one_second():
     # a zero the seed did not print would not bracket 1 s
     _, (row,) = infer_T_L(["0.95300"])
     assert not row[1] < 1.0 < row[2]
+
+
+def test_the_values_are_case1s_configuration(monkeypatch):
+    from derivations.seed.sources import builtin_configuration
+
+    case1 = builtin_configuration("case1")
+    values = seed_parameters()
+    assert set(values) == set(case1.values) and values[T] == case1.values[T]
+    assert values[K] != case1.values[K] and float(values[K]) == float(case1.values[K])  # K: nearest double
+
+
+def test_a_case_that_disagrees_on_a_parameter_is_refused(monkeypatch):
+    import dataclasses
+
+    import derivations.seed.parameters as parameters
+    from derivations.core.errors import InputError
+    from derivations.seed.sources import builtin_configuration
+
+    def altered(name):
+        cfg = builtin_configuration(name)
+        if name != "case3":
+            return cfg
+        rk = dataclasses.replace(cfg.parameters["RK"], value=sp.Rational(127, 1000))
+        return dataclasses.replace(cfg, parameters={**cfg.parameters, "RK": rk})
+
+    monkeypatch.setattr(parameters, "builtin_configuration", altered)
+    parameters._values.cache_clear()
+    try:
+        with pytest.raises(InputError, match=r"case3.*parameters\.RK\.value: 127/1000 differs from case1"):
+            seed_parameters()
+    finally:
+        parameters._values.cache_clear()
+
+
+def test_the_printed_zeros_are_read_from_the_registry(monkeypatch, tmp_path):
+    import derivations.seed.parameters as parameters
+
+    assert parameters.printed_controller_zeros() == ["0.95238", "0.952381"]
+    text = (parameters.REGISTRY_DIR / "cases_1_3.toml").read_text()
+    (tmp_path / "cases_1_3.toml").write_text(text.replace('printed = "(z - 0.952381)"', 'printed = "(z - 0.95300)"'))
+    monkeypatch.setattr(parameters, "REGISTRY_DIR", tmp_path)
+    _, rows = infer_T_L()
+    assert [r[0] for r in rows] == ["0.95238", "0.95300"] and not rows[1][1] < 1.0 < rows[1][2]

@@ -26,12 +26,12 @@ from decimal import Decimal
 from pathlib import Path
 
 from ..core.errors import InputError
+from .status import Status
 
 __all__ = ["Published", "CheckResult", "load_registry", "check", "check_all", "check_formula", "parse_printed",
            "misreadings"]
 
 KINDS = ("number", "factor", "pair")
-STATUSES = ("agrees", "transcription", "disagrees")
 
 # Digits OCR mistakes for one another in this transcription's typeface.
 _CONFUSABLE = {"0": "689", "1": "7", "3": "8", "5": "6", "6": "058", "7": "1", "8": "0369", "9": "08"}
@@ -59,13 +59,17 @@ class CheckResult:
     quantity: str
     published: str
     computed: str
-    status: str
+    status: Status
     note: str
     #: for formula checks, the (printed, derived) sympy objects, for the report to typeset
     formulas: tuple | None = None
 
+    def __post_init__(self):
+        object.__setattr__(self, "status", Status(self.status))  # a word outside Status is refused here
+
     def to_json(self) -> dict:
-        return {k: getattr(self, k) for k in ("id", "where", "quantity", "published", "computed", "status", "note")}
+        return {k: str(getattr(self, k)) if k == "status" else getattr(self, k)
+                for k in ("id", "where", "quantity", "published", "computed", "status", "note")}
 
 
 def load_registry(path: Path) -> list[Published]:
@@ -189,7 +193,7 @@ def check(entry: Published, computed: dict) -> CheckResult:
     ok, best, units = _agreement(entry.printed, entry.kind, candidates)
     base = dict(id=entry.id, where=entry.where, quantity=entry.quantity, published=entry.printed)
     if ok:
-        return CheckResult(**base, computed=_format(best), status="agrees", note=entry.note)
+        return CheckResult(**base, computed=_format(best), status=Status.AGREES, note=entry.note)
     for text, why in [*entry.readings, *misreadings(entry.printed)]:
         try:
             ok_alt, best_alt, _ = _agreement(text, entry.kind, candidates)
@@ -197,7 +201,7 @@ def check(entry: Published, computed: dict) -> CheckResult:
             continue
         if ok_alt:
             note = f"agrees if read as {text!r} ({why})"
-            return CheckResult(**base, computed=_format(best_alt), status="transcription",
+            return CheckResult(**base, computed=_format(best_alt), status=Status.TRANSCRIPTION,
                                note="; ".join(filter(None, [note, entry.note])))
     note = f"differs by {float(units):.3g} units of the last printed digit"
     polynomial = computed.get(f"{entry.source}:polynomial")
@@ -205,7 +209,7 @@ def check(entry: Published, computed: dict) -> CheckResult:
         needed = _coefficient_error(polynomial, float(best), float(parse_printed(entry.printed, "factor")[0][0]))
         note += (f"; moving the root that far takes a relative error of {needed:.1e} in the polynomial's "
                  f"coefficients (single precision on the PDP-10 is about 1.5e-08)")
-    return CheckResult(**base, computed=_format(best), status="disagrees",
+    return CheckResult(**base, computed=_format(best), status=Status.DISAGREES,
                        note="; ".join(filter(None, [note, entry.note])))
 
 
@@ -244,11 +248,11 @@ def check_formula(id: str, where: str, quantity: str, printed, derived,
     base = dict(id=id, where=where, quantity=quantity, published=_sstr(printed), computed=_sstr(derived),
                 formulas=(printed, derived))
     if identical(printed, derived, seed=id):
-        return CheckResult(**base, status="agrees", note="")
+        return CheckResult(**base, status=Status.AGREES, note="")
     for expr, why in readings:
         if identical(expr, derived, seed=id):
-            return CheckResult(**base, status="transcription", note=f"identical to the derived formula if read so: {why}")
-    return CheckResult(**base, status="disagrees", note="the printed formula is not identical to the derived one")
+            return CheckResult(**base, status=Status.TRANSCRIPTION, note=f"identical to the derived formula if read so: {why}")
+    return CheckResult(**base, status=Status.DISAGREES, note="the printed formula is not identical to the derived one")
 
 
 def _sstr(expr) -> str:

@@ -113,7 +113,11 @@ def _numerically_zero(diff: sp.Expr, scale: sp.Expr, seed: str) -> tuple[bool, s
     for _ in range(_POINTS):
         point = {q: _sample(q, rng) for q in symbols}
         d = abs(sp.N(diff.subs(point), _DIGITS))
-        m = max(abs(sp.N(scale.subs(point), _DIGITS)), sp.Float(1))
+        # an equation's label side (G(s)) has no value; it scales nothing
+        scaled = abs(sp.N(scale.subs(point), _DIGITS))
+        m = max(scaled, sp.Float(1)) if scaled.is_number else sp.Float(1)
+        if not d.is_number:
+            return False, "not a number at a sample point"
         if not d.is_finite:
             return False, "not finite at a sample point"
         worst = max(worst, d / m)

@@ -23,6 +23,7 @@ import numpy as np
 
 from . import integration_figures as figs
 from ..checks.registry import CheckResult
+from ..checks.status import Status, count_statuses
 from ..responses.integration import fortran_statement, integration_recursion, table1_rows
 from .integration_ledgers import all_ledgers
 from ..responses.integration_response import (AMPLITUDE_DB, CASES, PHASE_DEG, SENSITIVITY, THETA_MAX, band, band_grid,
@@ -36,7 +37,6 @@ __all__ = ["section", "computed_values", "extra_checks", "optima", "FIGURE_STEMS
 
 _COLUMN_LABELS = {"amplitude": "Amplitude", "phase_no_delay": "Phase, no delay",
                   "phase_delay": "Phase, T delay", "suitability": "Suitability"}
-_STATUS_ORDER = ("agrees", "transcription", "disagrees")
 #: Figure file stems (figures/<stem>.pdf, .svg, .csv), in the seed's order.
 FIGURE_STEMS = {"euler": "ad-fig2a", "trap": "ad-fig2b", "eq13": "ad-fig2c", "rect": "ad-fig2d",
                 "adams": "ad-fig2e", "adams_trap": "ad-fig3a", "rect_eq13": "ad-fig3b"}
@@ -75,7 +75,7 @@ def _table1() -> list[dict]:
         out.append({"delta": Math.of(row["delta"]), "recursion": Math.of(row["recursion"]),
                     "statement": row["statement"], "printed": row["printed"] or "(not in Table 1; Eq. 13)",
                     "name": row["name"] or "—",
-                    "check": {True: "agrees", False: "disagrees", None: ""}[row["matches"]]})
+                    "check": {True: Status.AGREES, False: Status.DISAGREES, None: ""}[row["matches"]]})
     return out
 
 
@@ -143,9 +143,11 @@ def _optima_rows() -> list[dict]:
     return rows
 
 
-def _figures() -> tuple[list[dict], list]:
+def _figures() -> tuple[dict[str, list[dict]], list]:
+    """The figures, grouped as the section shows them: ``regenerated`` (Figs. 2-3, after Table 1) and
+    ``beyond`` (the band figures, after the optima); and their artifacts."""
     L = table2_limits()
-    out, arts = [], []
+    out, beyond, arts = [], [], []
     letters = {c.key: f"{'2' if not c.double else '3'}{letter}" for group in
                ([c for c in CASES if not c.double], [c for c in CASES if c.double])
                for c, letter in zip(group, "abcde")}
@@ -180,7 +182,7 @@ def _figures() -> tuple[list[dict], list]:
                                                for k in ("single_no_delay", "single_delay")})
     arts += figs.artifacts(fig, "ad-band-single", ["delta", "band_no_delay", "band_T_delay"],
                            [single["delta"], single["band_no_delay"], single["band_delay"]])
-    out.append({"pdf": "figures/ad-band-single.pdf", "svg": "figures/ad-band-single.svg",
+    beyond.append({"pdf": "figures/ad-band-single.pdf", "svg": "figures/ad-band-single.svg",
                 "csv": "figures/ad-band-single.csv", "width": "0.72",
                 "caption": "Beyond the seed: the ωT band within both 6 dB and 45 deg against the advance ratio Δ, "
                            "single integration without (solid) and with (dashed) the one-frame delay. Dotted "
@@ -191,23 +193,33 @@ def _figures() -> tuple[list[dict], list]:
     g1, g2 = np.meshgrid(_DOUBLE_GRID, _DOUBLE_GRID, indexing="ij")
     arts += figs.artifacts(fig, "ad-band-double", ["delta1", "delta2", "band_T_delay"],
                            [g1.ravel(), g2.ravel(), B.ravel()])
-    out.append({"pdf": "figures/ad-band-double.pdf", "svg": "figures/ad-band-double.svg",
+    beyond.append({"pdf": "figures/ad-band-double.pdf", "svg": "figures/ad-band-double.svg",
                 "csv": "figures/ad-band-double.csv", "width": "0.6",
                 "caption": "Beyond the seed: the double-integration band (with delay, Eq. 14) over (Δ1, Δ2), on a "
                            "0.05 grid. Crosses: the seed's pairs (1.5, 0.5) and (1, 0.5 + 1/π); circle: the "
                            "optimum; contour: band = π (the whole band below the folding frequency)."})
-    return out, arts
+    return {"regenerated": out, "beyond": beyond}, arts
 
 
-def _reading() -> list[str]:
+def _printed(checks: list[CheckResult]) -> dict[str, str]:
+    """Each Table 2 cell as printed, or as read when the registry states a reading of its glyph."""
+    glyphs = {g.id: g for g in load_glyphs()}
+    return {c.id: glyphs[c.id].readings[0][0] if c.id in glyphs and glyphs[c.id].readings else c.published
+            for c in checks}
+
+
+def _reading(checks: list[CheckResult]) -> list[str]:
+    P = _printed(checks)
     return [
         "Amplitude: |20 log10 |ratio|| against 6 dB exactly (not 20 log10 2 = 6.02 dB), where ratio = "
         "(1/T)G(exp(jωT), Δ) divided by the ideal integrator scaled alike, 1/(jωT); the delay does not change it.",
         "Phase: |arg ratio| (principal value) against 45 deg. With the T delay the delay's own phase, -ωT, is "
-        "included and the reference is the undelayed ideal integrator: the printed trapezoidal 0.8 (= π/4) and "
-        "rectangular 1.6 (= π/2) both require this.",
-        "Since G(z, 1) z^-1 = G(z, 0), 'rectangular with T delay' is Euler without delay (both 1.6), while Euler "
-        "with T delay lags by 3ωT/2 and reaches 45 deg at ωT = π/6.",
+        f"included and the reference is the undelayed ideal integrator: the printed trapezoidal {P['t2.trap.phT']} "
+        f"(= π/4) and rectangular {P['t2.rect.phT']} (= π/2) both require this.",
+        "Since G(z, 1) z^-1 = G(z, 0), 'rectangular with T delay' is Euler without delay ("
+        + (f"both {P['t2.rect.phT']}" if P['t2.rect.phT'] == P['t2.euler.ph']
+           else f"printed {P['t2.rect.phT']} and {P['t2.euler.ph']}")
+        + "), while Euler with T delay lags by 3ωT/2 and reaches 45 deg at ωT = π/6.",
         f"Each limit is the first ωT in (0, {THETA_MAX:g}] at which the deviation reaches its threshold: a scan at "
         f"spacing {THETA_MAX / 20000:g} brackets the first crossing (sampled near-threshold maxima are maximized "
         "first, so a dip that just touches the threshold is not missed) and brentq refines it. The range ends at "
@@ -223,10 +235,22 @@ def _reading() -> list[str]:
     ]
 
 
+def _at_printed_precision(value: float, printed: str) -> str:
+    """``value`` rounded to as many decimals as ``printed`` shows (what the cell would have printed)."""
+    return f"{value:.{len(printed.partition('.')[2])}f}"
+
+
 def _findings(checks: list[CheckResult]) -> list[str]:
     L, opts = table2_limits(), optima()
     lim = lambda key, col: L[(key, col)].value  # noqa: E731
-    disagree = [c for c in checks if c.status == "disagrees"]
+    P, status = _printed(checks), {c.id: c.status for c in checks}
+    disagree = [c for c in checks if c.status is Status.DISAGREES]
+    euler_phT = lim('euler', 'phase_delay')
+    euler_verdict = (f"which no single OCR confusion turns into {_at_printed_precision(euler_phT, P['t2.euler.phT'])}"
+                     if status["t2.euler.phT"] is Status.DISAGREES else f"which the checks classify as {status['t2.euler.phT']}")
+    damaged = next(g for g in load_glyphs() if g.id == "t2.adams_trap.phT").readings
+    damaged_verdict = ("is close" if status["t2.adams_trap.phT"] is Status.DISAGREES
+                       else f"fails ({status['t2.adams_trap.phT']})")
     return [
         "Eq. 9 is the advanced z-transform in the literal sense (samples of the advanced held-pulse response) only "
         "for 0 ≤ Δ ≤ 1. For 1 < Δ < 2 the literal transform is z G(z, Δ - 1) = Tz/(z - 1) + (Δ - 1)Tz, which needs "
@@ -234,19 +258,20 @@ def _findings(checks: list[CheckResult]) -> list[str]:
         "response, which extrapolates the last frame with the present input. Both are derived above.",
         f"Table 2 as printed: {len(disagree)} of the section's check rows disagree with the regenerated limits "
         f"({', '.join(c.id for c in disagree)}). The amplitude limits beyond π "
-        f"(Euler and rectangular {lim('euler', 'amplitude'):.3g}, printed 3.7; Δ = 0.5 + 1/π "
-        f"{lim('eq13', 'amplitude'):.3g}, read 4.4; double {lim('rect_eq13', 'amplitude'):.3g}, printed "
-        "3.4) and Adams' 2.0 and 1.0 deviate by about one printed digit either way, as if read off plotted curves; "
-        "the deviation at the printed ωT is listed for each cell.",
-        f"Euler with T delay: computed π/6 = {lim('euler', 'phase_delay'):.3g}; the transcription prints 9.0, which "
-        "no single OCR confusion turns into 0.5.",
+        f"(Euler and rectangular {lim('euler', 'amplitude'):.3g}, printed {P['t2.euler.amp']}; Δ = 0.5 + 1/π "
+        f"{lim('eq13', 'amplitude'):.3g}, read {P['t2.eq13.amp']}; double {lim('rect_eq13', 'amplitude'):.3g}, printed "
+        f"{P['t2.rect_eq13.amp']}) and Adams' {P['t2.adams.amp']} and {P['t2.adams.ph']} deviate by about one printed "
+        "digit either way, as if read off plotted curves; the deviation at the printed ωT is listed for each cell.",
+        f"Euler with T delay: computed π/6 = {euler_phT:.3g}; the transcription prints {P['t2.euler.phT']}, "
+        f"{euler_verdict}.",
         f"Trapezoidal, phase without delay: the phase difference is exactly 0 below π, but the amplitude passes "
         f"through zero at ωT = π and the phase jumps by 180 deg; the first 45 deg limit is therefore π "
-        f"({lim('trap', 'phase_no_delay'):.3g}). The printed '8' read as ∞ holds only if the search stops at "
+        f"({lim('trap', 'phase_no_delay'):.3g}). The printed '{next(c.published for c in checks if c.id == 't2.trap.ph')}' "
+        f"read as {P['t2.trap.ph']} holds only if the search stops at "
         "the folding frequency, which the seed's amplitude limits beyond π say it did not.",
         f"Adams plus trapezoidal, phase with T delay: the trapezoidal factor adds no phase below π, so the limit "
         f"equals single Adams' {lim('adams_trap', 'phase_delay'):.3g}; neither reading of the damaged cell "
-        "(2.5, or 2.4 from the row's Suitability) is close.",
+        f"({damaged[0][0]}, or {damaged[1][0]} from the row's Suitability) {damaged_verdict}.",
         f"Beyond the seed: without delay the best single advance is Δ = {opts['single_no_delay'].deltas[0]:.4f} "
         f"(or its mirror {opts['single_no_delay'].equivalent[0][0]:.4f}), band {opts['single_no_delay'].band:.3g} "
         f"against trapezoidal's {min(lim('trap', 'amplitude'), lim('trap', 'phase_no_delay')):.3g}; "
@@ -264,7 +289,7 @@ def section() -> Section:
     """Section II.A.3 with its ledgers, Tables 1-2, figures and optimal advance ratios."""
     checks = table2_checks()
     figures, artifacts = _figures()
-    counts = {s: sum(c.status == s for c in checks) for s in _STATUS_ORDER}
+    counts = count_statuses(c.status for c in checks)
     data = {
         "intro": "The integrator G(s) = 1/s behind a zero-order hold, advanced by ΔT, sampled: the advanced "
                  "z-transform G(z, Δ) is derived for any proper rational G(s) by residues and checked by "
@@ -272,7 +297,7 @@ def section() -> Section:
                  "Table 2 are regenerated from it.",
         "ledgers": [L.to_data() for L in all_ledgers()],
         "table1": _table1(),
-        "reading": _reading(),
+        "reading": _reading(checks),
         "table2": _table2_rows(checks),
         "checks": [c.to_json() for c in checks],
         "counts": counts, "total": len(checks),
@@ -280,6 +305,7 @@ def section() -> Section:
         "figures": figures,
         "findings": _findings(checks),
         "thresholds": f"{AMPLITUDE_DB:g} dB and {PHASE_DEG:g} deg",
+        "sensitivity": f"{SENSITIVITY:g}",
         "names_note": "Common names are Table 1's conventions, looked up by Δ; Δ = 0.5 + 1/π has none.",
     }
     return Section("algorithmic_delay", "II.A.3 Algorithmic Delay", "Eqs. 8–14, Tables 1–2, Figs. 2–3",

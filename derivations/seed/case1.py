@@ -109,6 +109,6 @@ def derive() -> CaseResult:
     ledger.cross_check("frequency response: G_1 and scipy's (GM_0)^T combined pointwise", "Eq. 15", S,
                        1 / (1 + loop), frequency_values(S), 1e-10, "numpy + scipy.signal.cont2discrete")
     result.ledgers.append(ledger)
-    result.add_form("sens", "[1 + G_1^T (GM_0)^T]^{-1}", *coefficients(S))
+    result.add_form("sens", "[1 + G_1^T (GM_0)^T]^{-1}", *coefficients(S), closed_loop=True)
     result.expressions.update(G1=G1, GM0=gm0, S=S)
     return result

@@ -20,11 +20,18 @@ class CaseResult:
     computed: dict = field(default_factory=dict)
     formula_checks: list[CheckResult] = field(default_factory=list)
     expressions: dict = field(default_factory=dict)
+    #: ``(name, label)`` of the closed loop the case derives, as given to :meth:`add_form`
+    closed_loop: tuple[str, str] | None = None
 
-    def add_form(self, name: str, label: str, num, den) -> None:
-        """Factor ``num/den`` and record the quantities the registry's ``source`` keys name."""
+    def add_form(self, name: str, label: str, num, den, closed_loop: bool = False) -> None:
+        """Factor ``num/den`` and record the quantities the registry's ``source`` keys name.
+
+        ``closed_loop`` marks the form as the case's closed loop (its pole-zero figure).
+        """
         form = seed_form(num, den)
         self.forms[label] = form
+        if closed_loop:
+            self.closed_loop = (name, label)
         self.computed.update(computed_from_form(f"{self.key}.{name}", form, num, den))
 
 

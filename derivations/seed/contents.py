@@ -25,6 +25,7 @@ from . import translation as seed_translation
 from .case_result import CaseResult
 from .sources import REGISTRY_DIR
 from ..checks.registry import CheckResult, check_all, load_registry
+from ..checks.status import Status, count_statuses
 from .formulation import control_ledger
 from ..report.output import Artifact
 from .parameters import infer_T_L, seed_parameters
@@ -32,7 +33,7 @@ from ..report.pole_zero import pole_zero_artifacts
 from ..core.printing import Math
 from ..report.render import Section, json_bytes
 
-__all__ = ["seed_sections", "META", "STATUS_ORDER"]
+__all__ = ["seed_sections", "META"]
 
 META = {
     "title": "The Analysis of Delays in Simulator Digital Computing Systems, Volume One — regenerated",
@@ -44,17 +45,12 @@ META = {
                 "number by an independent route, and every number the report prints is compared at its "
                 "printed precision. Disagreements are listed as errata, never tuned away.",
 }
-STATUS_ORDER = ("agrees", "transcription", "disagrees")
-
-
-_CLOSED_LOOPS = {"case1": ("sens", "[1 + G_1^T (GM_0)^T]^{-1}"), "case2": ("CL", "G(z)/[1 + G(z)]"),
-                 "case3": ("CL", "G(z)/[1 + G(z)]")}
 
 
 def _case_section(result: CaseResult, title: str, cite: str, checks: list[CheckResult], intro: str,
                   entries: list) -> Section:
     rows = [c for c in checks if c.id.startswith(result.key + ".")]
-    name, label = _CLOSED_LOOPS[result.key]
+    name, label = result.closed_loop  # named where the case derives it
     figure, artifacts = pole_zero_artifacts(
         result.forms[label], entries, f"{result.key}.{name}",
         f"{title.split(':')[0]}: poles and zeros of {label}, computed (blue) and as printed (red)",
@@ -71,7 +67,7 @@ def _case_section(result: CaseResult, title: str, cite: str, checks: list[CheckR
 
 
 def _parameters_section() -> Section:
-    ledger, rows = infer_T_L(["0.95238", "0.952381"])
+    ledger, rows = infer_T_L()  # the printed zeros, from the registry
     values = seed_parameters()
     return Section("parameters", "Parameters of the central example", "Sec. III, Case 1; Fig. 6", {
         "values": [{"symbol": Math.of(sym), "value": f"{float(val):.17g}"} for sym, val in values.items()],
@@ -89,7 +85,7 @@ def _row(check: CheckResult) -> dict:
 
 
 def _summary(checks: list[CheckResult]) -> dict:
-    counts = {s: sum(c.status == s for c in checks) for s in STATUS_ORDER}
+    counts = count_statuses(c.status for c in checks)
     return {"counts": counts, "total": len(checks)}
 
 
@@ -127,6 +123,6 @@ def seed_sections(progress: Callable[[str], None] = lambda m: None) -> tuple[lis
         "summary": _summary(checks), "rows": [_row(c) for c in checks if not c.formulas],
         "formula_checks": [_row(c) for c in checks if c.formulas]}))
     sections.append(Section("errata", "Errata", "findings", {
-        "rows": [_row(c) for c in checks if c.status != "agrees" and not c.formulas],
-        "formula_checks": [_row(c) for c in checks if c.status != "agrees" and c.formulas]}))
+        "rows": [_row(c) for c in checks if c.status is not Status.AGREES and not c.formulas],
+        "formula_checks": [_row(c) for c in checks if c.status is not Status.AGREES and c.formulas]}))
     return sections, [Artifact("checks.json", json_bytes([c.to_json() for c in checks]))]

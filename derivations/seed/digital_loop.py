@@ -47,6 +47,6 @@ def derive_unity_loop(key: str, title: str, factors: list[tuple[str, sp.Expr]], 
                        g / (1 + g), frequency_values(CL), 1e-12, "numpy, factor by factor")
     result.ledgers.append(ledger)
     result.add_form("G", "G(z)", *coefficients(G_num))
-    result.add_form("CL", "G(z)/[1 + G(z)]", *coefficients(CL))
+    result.add_form("CL", "G(z)/[1 + G(z)]", *coefficients(CL), closed_loop=True)
     result.expressions.update(G=G, G_numeric=G_num, closed_loop=CL)
     return result

@@ -2,7 +2,7 @@
 
 Everything the 1980 report supplies lives under ``derivations/seed/``: the FORTRAN of
 Fig. 10 and Tables 9 and 12 (``programs/``), Cases 1-3 as configurations of the toolkit
-(``configs/``), the parameters (``data/seed.toml``) and every printed number with its
+(``configs/``; Case 1 holds the parameters) and every printed number with its
 reading of the OCR text (``data/published/``).
 """
 from __future__ import annotations

@@ -29,6 +29,7 @@ import numpy as np
 
 from .sources import REGISTRY_DIR
 from ..checks.registry import CheckResult, Published, check, check_all, load_registry
+from ..checks.status import Status
 from ..responses.integration import DELTA_EQ13
 from ..responses.integration_response import CASES, COLUMNS, THETA_MAX, deviation_function, table2_limits
 
@@ -151,7 +152,7 @@ def _holds(text: str, value: float, entry: Glyph) -> tuple[bool | None, str]:
                     {entry.source: value})
     except ValueError:
         return None, ""
-    return res.status == "agrees", res.note
+    return res.status is Status.AGREES, res.note
 
 
 def check_glyph(entry: Glyph, computed: dict) -> CheckResult:
@@ -162,11 +163,11 @@ def check_glyph(entry: Glyph, computed: dict) -> CheckResult:
                 else f"{value:.8g}")
     ok, detail = _holds(entry.printed, value, entry)
     if ok:
-        return CheckResult(**base, status="agrees", note=latex_safe(entry.note))
+        return CheckResult(**base, status=Status.AGREES, note=latex_safe(entry.note))
     for text, why in entry.readings:
         if _holds(text, value, entry)[0]:
             note = f"agrees if read as '{text}' ({why})"
-            return CheckResult(**base, status="transcription",
+            return CheckResult(**base, status=Status.TRANSCRIPTION,
                                note=latex_safe("; ".join(filter(None, [note, entry.note]))))
     tried = ", ".join(f"'{t}'" for t, _ in entry.readings) or "none stated"
     why = f"holds neither as printed nor under the stated readings ({tried})"
@@ -176,7 +177,7 @@ def check_glyph(entry: Glyph, computed: dict) -> CheckResult:
     limit = table2_limits().get(parsed) if parsed else None
     jump = (f"the computed limit {value:.4g} is a jump of the deviation past its threshold, not a crossing"
             if limit is not None and limit.kind == "jump" else "")
-    return CheckResult(**base, status="disagrees",
+    return CheckResult(**base, status=Status.DISAGREES,
                        note=latex_safe("; ".join(filter(None, [why, detail, jump, entry.note]))))
 
 
@@ -185,7 +186,7 @@ def check_mark(entry: Glyph, computed: dict) -> CheckResult:
     value = computed[entry.source]
     ok = value == entry.printed
     return CheckResult(entry.id, entry.where, entry.quantity, entry.printed, value,
-                       "agrees" if ok else "disagrees",
+                       Status.AGREES if ok else Status.DISAGREES,
                        "" if ok else "another case of the same group has the larger computed band")
 
 
