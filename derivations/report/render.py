@@ -8,6 +8,7 @@ cannot break either document.
 """
 from __future__ import annotations
 
+import importlib.resources
 import json
 import os
 import re
@@ -27,7 +28,21 @@ from ..core.printing import Math, escape_latex
 __all__ = ["Section", "TeX", "latex_environment", "html_environment", "render", "build_report",
            "ReportBuildError", "TEX_INSTALL_HINT"]
 
-TEMPLATES = Path(__file__).resolve().parents[2] / "templates"
+
+
+def _templates() -> Path:
+    """The Jinja2 templates: ``templates/`` at the repository's top level.
+
+    A wheel ships them as ``derivations/templates`` (pyproject maps that package onto
+    ``templates/``); the source tree and an editable install read them where they are.
+    """
+    shipped = importlib.resources.files("derivations") / "templates"
+    if shipped.is_dir():
+        return Path(str(shipped))
+    return Path(__file__).resolve().parents[2] / "templates"
+
+
+TEMPLATES = _templates()
 TEX_PACKAGES = "latexmk texlive-latex-base texlive-latex-recommended texlive-fonts-recommended"
 TEX_INSTALL_HINT = f"apt-get install {TEX_PACKAGES}"
 
