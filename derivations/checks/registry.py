@@ -112,6 +112,13 @@ def parse_printed(printed: str, kind: str) -> list[tuple[Decimal, Decimal]]:
     ``number``: ``"2.4442e-4"`` (the seed's ``2.4442 × 10^-4``); ``factor``: ``"(z + 3.6720)"``,
     a real root (here -3.6720); ``pair``: ``"[-0.99987; 0.99275]"``, the seed's
     ``[a; b]_z = z^2 + 2ab z + b^2``.
+
+    Examples
+    --------
+    >>> parse_printed("2.4442e-4", "number")
+    [(Decimal('0.00024442'), Decimal('5E-9'))]
+    >>> parse_printed("(z + 3.6720)", "factor")
+    [(Decimal('-3.6720'), Decimal('0.00005'))]
     """
     text = printed.replace(" ", "")
     if kind == "number" and _NUMBER.fullmatch(text):
@@ -127,7 +134,15 @@ def parse_printed(printed: str, kind: str) -> list[tuple[Decimal, Decimal]]:
 
 
 def misreadings(printed: str) -> list[tuple[str, str]]:
-    """The fixed list of plausible misreadings of a printed text, in a fixed order."""
+    """The fixed list of plausible misreadings of a printed text, in a fixed order.
+
+    Examples
+    --------
+    >>> misreadings("(z - 0.5)")[0]
+    ('(z + 0.5)', 'sign lost')
+    >>> [text for text, why in misreadings("1.6") if why.startswith("OCR")]
+    ['7.6', '1.0', '1.5', '1.8']
+    """
     out = []
     signs = [m.start() for m in re.finditer(r"[+-]", printed) if not printed[max(m.start() - 1, 0)] == "e"]
     for i in signs:
@@ -185,6 +200,14 @@ def check(entry: Published, computed: dict) -> CheckResult:
 
     ``computed[source]`` is a number (``number``), a list of real roots (``factor``) or a list
     of ``(a, b)`` pairs (``pair``); factors and pairs are matched to the nearest candidate.
+
+    Examples
+    --------
+    >>> entry = Published("x", "Case 2: G(z)", "zero of G(z)", "(z - 0.95238)", "factor", "zeros")
+    >>> check(entry, {"zeros": [0.5, 0.952381]}).status
+    <Status.AGREES: 'agrees'>
+    >>> check(entry, {"zeros": [0.9]}).note
+    'differs by 5.24e+03 units of the last printed digit'
     """
     if entry.source not in computed:
         raise KeyError(f"{entry.id}: no computed quantity {entry.source!r}")

@@ -143,7 +143,22 @@ def identical(result, expected, seed: str = "identical") -> tuple[str, str] | No
 
 @dataclass
 class Ledger:
-    """A derivation as data: a title, the report's place it regenerates, and its steps."""
+    """A derivation as data: a title, the report's place it regenerates, and its steps.
+
+    Examples
+    --------
+    >>> from derivations.core.symbols import z
+    >>> ledger = Ledger("demo", "Eq. 1")
+    >>> premise = ledger.given("premise", "Eq. 1", (z - 1) * (z + 1))
+    >>> ledger.step("expand", "algebra", z**2 - 1, premise)
+    z**2 - 1
+    >>> ledger.steps[-1].check
+    'exact'
+    >>> ledger.step("expand", "algebra", z**2 + 1, premise)
+    Traceback (most recent call last):
+    ...
+    derivations.core.errors.DerivationError: demo: step 3 (expand, algebra) does not verify: z**2 + 1 != (z - 1)*(z + 1)
+    """
 
     title: str
     cite: str = ""
