@@ -183,3 +183,12 @@ def test_pyproject_lists_every_package():
     packages = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]["packages"]
     on_disk = {_name(p.parent) for p in PACKAGE.rglob("*.py")}
     assert set(packages) == on_disk | {"derivations.templates"}
+
+
+def test_the_contents_table_names_real_modules():
+    """derivations/seed/contents.py maps report sections to modules: every one named exists."""
+    import re
+
+    doc = ast.get_docstring(_tree(PACKAGE / "seed" / "contents.py"))
+    named = re.findall(r":mod:`(derivations[.\w]*)`", doc)
+    assert named and [m for m in named if _source(m) is None] == []

@@ -9,6 +9,8 @@ import build
 from derivations.core.printing import Math, escape_latex
 from derivations.report.render import ReportBuildError, Section, html_environment, latex_environment
 
+EXAMPLE = Path(__file__).resolve().parent.parent / "examples" / "pi_euler" / "system.toml"
+
 
 @pytest.fixture(scope="module")
 def built(tmp_path_factory):
@@ -31,6 +33,7 @@ class _Tables(HTMLParser):
         self.rows += tag == "tr"
 
 
+@pytest.mark.slow  # a full report build
 def test_pdf_has_the_sections_and_check_table(built):
     from pypdf import PdfReader
 
@@ -42,6 +45,7 @@ def test_pdf_has_the_sections_and_check_table(built):
         assert phrase in text
 
 
+@pytest.mark.slow  # a full report build
 def test_html_is_offline_and_holds_the_check_table(built):
     html = (built / "report.html").read_text()
     parser = _Tables()
@@ -52,6 +56,7 @@ def test_html_is_offline_and_holds_the_check_table(built):
     assert "https://" not in html
 
 
+@pytest.mark.slow  # a full report build
 def test_checks_json_rows(built):
     rows = json.loads((built / "checks.json").read_text())
     assert {tuple(sorted(r)) for r in rows} == {("computed", "id", "note", "published", "quantity", "status", "where")}
@@ -60,6 +65,7 @@ def test_checks_json_rows(built):
     assert len(ids) == len(set(ids)) and "case3.CL.pair1" in ids
 
 
+@pytest.mark.slow  # a full report build
 def test_rebuild_gives_the_same_bytes(built, tmp_path):
     again = tmp_path / "report"
     assert build.main(["--out", str(again)]) == 0
@@ -78,7 +84,7 @@ def test_failed_build_leaves_the_report_untouched(tmp_path, monkeypatch, capsys)
 
     monkeypatch.setattr(report, "_compile_pdf", fail)
     monkeypatch.setattr(report.shutil, "which", lambda name: "/usr/bin/latexmk")
-    assert build.main(["--out", str(out)]) == 1
+    assert build.main(["--config", str(EXAMPLE), "--out", str(out)]) == 1  # the small example: same pipeline
     assert (out / "report.html").read_text() == "old" and sorted(p.name for p in out.iterdir()) == ["report.html"]
     assert "left untouched" in capsys.readouterr().err
 
@@ -88,7 +94,7 @@ def test_without_latexmk_html_is_written_and_one_line_says_why(tmp_path, monkeyp
 
     monkeypatch.setattr(report.shutil, "which", lambda name: None)
     out = tmp_path / "report"
-    assert build.main(["--out", str(out)]) == 0
+    assert build.main(["--config", str(EXAMPLE), "--out", str(out)]) == 0
     assert (out / "report.html").exists() and not (out / "report.pdf").exists()
     err = capsys.readouterr().err
     assert "latexmk not found" in err and "apt-get install latexmk" in err and "Traceback" not in err

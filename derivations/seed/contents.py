@@ -1,17 +1,22 @@
 """The report's contents, in the seed's order: which module derives which section.
 
-=====================================  ==========================================
+=====================================  ==================================================
 Report part                            Derived in
-=====================================  ==========================================
-II.A.3 algorithmic delay, Tables 1-2   :mod:`derivations.seed.algorithmic_delay`
+=====================================  ==================================================
+II.A.3 algorithmic delay, Tables 1-2   :mod:`derivations.seed.algorithmic_delay` (its own
+                                       table lists the modules it draws on)
 II.D formulation (Fig. 10, G_1)        :mod:`derivations.seed.formulation`
-II.D mechanical translation            :mod:`derivations.report.translation`
+II.D mechanical translation            :mod:`derivations.seed.translation`, translated by
+                                       :mod:`derivations.loops.translate`, shown by
+                                       :mod:`derivations.report.translation`
 Parameters, T_L inference (Fig. 6)     :mod:`derivations.seed.parameters`
 Case 1 (Table 8, Eq. 15)               :mod:`derivations.seed.case1`
 Case 2 (Tables 9-11)                   :mod:`derivations.seed.case2`
 Case 3 (Tables 12-14)                  :mod:`derivations.seed.case3`
-Published vs regenerated, errata       :mod:`derivations.checks.registry`
-=====================================  ==========================================
+Pole-zero figures of the closed loops  :mod:`derivations.report.pole_zero`
+Published vs regenerated, errata       :mod:`derivations.checks.registry`,
+                                       :mod:`derivations.checks.status`
+=====================================  ==================================================
 """
 from __future__ import annotations
 
@@ -30,6 +35,7 @@ from .formulation import control_ledger
 from ..report.output import Artifact
 from .parameters import infer_T_L, seed_parameters
 from ..report.pole_zero import pole_zero_artifacts
+from ..core import symbols
 from ..core.printing import Math
 from ..report.render import Section, json_bytes
 
@@ -66,13 +72,18 @@ def _case_section(result: CaseResult, title: str, cite: str, checks: list[CheckR
     })
 
 
-def _parameters_section() -> Section:
+def _parameters_section(entries: list) -> Section:
     ledger, rows = infer_T_L()  # the printed zeros, from the registry
     values = seed_parameters()
+    T_L = values[symbols.T_L]
     return Section("parameters", "Parameters of the central example", "Sec. III, Case 1; Fig. 6", {
         "values": [{"symbol": Math.of(sym), "value": f"{float(val):.17g}"} for sym, val in values.items()],
         "ledger": ledger.to_data(),
         "intervals": [{"printed": p, "low": f"{lo:.6f}", "high": f"{hi:.6f}"} for p, lo, hi in rows],
+        "K_printed": next(e.printed for e in entries if e.source == "case1.K"),
+        "T_L": f"{float(T_L):.1f}",
+        "all_intervals": "Both intervals" if len(rows) == 2 else f"All {len(rows)} intervals",
+        "T_L_bracketed": all(lo < T_L < hi for _, lo, hi in rows),
     })
 
 
@@ -102,7 +113,8 @@ def seed_sections(progress: Callable[[str], None] = lambda m: None) -> tuple[lis
                             {"ledger": control_ledger().to_data()}))
     progress("translating the seed's FORTRAN (Sec. II.D, Tables 10, 11, 13, 14)")
     sections.append(seed_translation.seed_translation_section())
-    sections.append(_parameters_section())
+    entries = [e for name in ("cases_1_3.toml", "table2.toml") for e in load_registry(REGISTRY_DIR / name)]
+    sections.append(_parameters_section(entries))
     results = []
     for module, title, cite, intro in (
             (case1, "Case 1: the system to be simulated", "Table 8; Fig. 13; Eq. 15",
@@ -116,7 +128,6 @@ def seed_sections(progress: Callable[[str], None] = lambda m: None) -> tuple[lis
         results.append((result, title, cite, intro))
         computed.update(result.computed)
         extra_checks += result.formula_checks
-    entries = [e for name in ("cases_1_3.toml", "table2.toml") for e in load_registry(REGISTRY_DIR / name)]
     checks = check_all(entries, computed) + extra_checks + algorithmic_delay.extra_checks()
     sections += [_case_section(r, t, c, checks, i, entries) for r, t, c, i in results]
     sections.append(Section("checks", "Published values against regenerated values", "all printed numbers", {
