@@ -246,3 +246,25 @@ def test_section_renders_in_both_formats(section):
     assert r"\begin{longtable}" in body and "Y = Y + T * (3*X/2 - XPAST/2)" in body
     assert "<h2>II.A.3 Algorithmic Delay</h2>" in html and "<math" in html
     assert "ተ" not in tex
+
+
+def test_findings_are_formatted_from_the_checks(checks):
+    """A verdict in the prose follows the check's status, a number its printed cell."""
+    import dataclasses
+
+    from derivations.checks.status import Status
+
+    euler = next(f for f in ad._findings(checks) if f.startswith("Euler with T delay"))
+    assert "no single OCR confusion" in euler
+    flipped = [dataclasses.replace(c, status=Status.AGREES) if c.id == "t2.euler.phT" else c for c in checks]
+    euler = next(f for f in ad._findings(flipped) if f.startswith("Euler with T delay"))
+    assert "no single OCR confusion" not in euler and "classify as agrees" in euler
+    reprinted = [dataclasses.replace(c, published="4.1") if c.id == "t2.euler.amp" else c for c in checks]
+    table = next(f for f in ad._findings(reprinted) if f.startswith("Table 2 as printed"))
+    assert "printed 4.1" in table and "either way" in table and "about one printed digit" not in table
+
+
+def test_digits_off_measures_in_units_of_the_last_printed_digit():
+    P = {id: "1.0" for id, _ in ad._CURVE_READINGS}
+    assert ad._digits_off(P, lambda *limit: 1.1) == "about one printed digit high"
+    assert ad._digits_off(P, lambda *limit: 0.7) == "3.0 to 3.0 printed digits low"

@@ -42,7 +42,6 @@ COVERED_BY = {
     "derivations.program.config": ("test_configuration.py",),
     "derivations.program.fortran": ("test_program_text.py",),
     "derivations.report.output": ("test_report.py",),
-    "derivations.report.pole_zero": ("test_report.py",),
     "derivations.report.render": ("test_report.py",),
     "derivations.report.translation": ("test_translation_report.py",),
     "derivations.report.user": ("test_build.py",),

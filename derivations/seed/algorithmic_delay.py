@@ -20,6 +20,7 @@ import math
 from functools import lru_cache
 
 import numpy as np
+import sympy as sp
 
 from . import integration_figures as figs
 from ..checks.registry import CheckResult
@@ -194,10 +195,11 @@ def _figures() -> tuple[dict[str, list[dict]], list]:
     arts += figs.artifacts(fig, "ad-band-double", ["delta1", "delta2", "band_T_delay"],
                            [g1.ravel(), g2.ravel(), B.ravel()])
     beyond.append({"pdf": "figures/ad-band-double.pdf", "svg": "figures/ad-band-double.svg",
-                "csv": "figures/ad-band-double.csv", "width": "0.6",
-                "caption": "Beyond the seed: the double-integration band (with delay, Eq. 14) over (Δ1, Δ2), on a "
-                           "0.05 grid. Crosses: the seed's pairs (1.5, 0.5) and (1, 0.5 + 1/π); circle: the "
-                           "optimum; contour: band = π (the whole band below the folding frequency)."})
+                   "csv": "figures/ad-band-double.csv", "width": "0.6",
+                   "caption": "Beyond the seed: the double-integration band (with delay, Eq. 14) over (Δ1, Δ2), on a "
+                              f"{_DOUBLE_GRID[1] - _DOUBLE_GRID[0]:.2g} grid. Crosses: the seed's pairs "
+                              + " and ".join(_pair_text(c) for c in CASES if c.double) + "; circle: the "
+                              "optimum; contour: band = π (the whole band below the folding frequency)."})
     return {"regenerated": out, "beyond": beyond}, arts
 
 
@@ -223,9 +225,9 @@ def _reading(checks: list[CheckResult]) -> list[str]:
         f"Each limit is the first ωT in (0, {THETA_MAX:g}] at which the deviation reaches its threshold: a scan at "
         f"spacing {THETA_MAX / 20000:g} brackets the first crossing (sampled near-threshold maxima are maximized "
         "first, so a dip that just touches the threshold is not missed) and brentq refines it. The range ends at "
-        "10 because the seed's '> 10' says its curves did; beyond the folding frequency ωT = π the sampled "
-        "response aliases, and the formula is evaluated there as the seed evidently did (its 3.7, 4.4, 3.4). "
-        "Limits beyond π are flagged.",
+        f"{THETA_MAX:g} because the seed's '{P['t2.rect_eq13.phT']}' says its curves did; beyond the folding "
+        "frequency ωT = π the sampled response aliases, and the formula is evaluated there as the seed evidently "
+        f"did (its {P['t2.euler.amp']}, {P['t2.eq13.amp']}, {P['t2.rect_eq13.amp']}). Limits beyond π are flagged.",
         "Double integration follows Eq. 14 with the delay; its amplitude is the same without it. Eq. 14 prints "
         "1/T; comparing with 1/(jωT)^2 needs (1/T)^2 (one 1/T per integrator), and either normalization gives the "
         "same ratio (ledger below).",
@@ -238,6 +240,32 @@ def _reading(checks: list[CheckResult]) -> list[str]:
 def _at_printed_precision(value: float, printed: str) -> str:
     """``value`` rounded to as many decimals as ``printed`` shows (what the cell would have printed)."""
     return f"{value:.{len(printed.partition('.')[2])}f}"
+
+
+#: The cells the findings describe as read off plotted curves: (cell id, Table 2 limit).
+_CURVE_READINGS = (("t2.euler.amp", ("euler", "amplitude")), ("t2.eq13.amp", ("eq13", "amplitude")),
+                   ("t2.rect_eq13.amp", ("rect_eq13", "amplitude")), ("t2.adams.amp", ("adams", "amplitude")),
+                   ("t2.adams.ph", ("adams", "phase_no_delay")))
+
+
+def _digits_off(P: dict[str, str], lim) -> str:
+    """How far the computed limits lie from the printed cells, in units of the last printed digit."""
+    units = [(lim(*limit) - float(P[id])) * 10 ** len(P[id].partition(".")[2]) for id, limit in _CURVE_READINGS]
+    size = ("about one printed digit" if all(0.5 <= abs(u) < 1.5 for u in units)
+            else f"{min(map(abs, units)):.1f} to {max(map(abs, units)):.1f} printed digits")
+    return size + (" either way" if min(units) < 0 < max(units) else " high" if min(units) > 0 else " low")
+
+
+def _delta_text(delta: sp.Expr) -> str:
+    """Δ as the section writes it: a decimal, or 0.5 + 1/π for Eq. 13's root."""
+    if delta.is_Rational:
+        return f"{float(delta):g}"
+    rest = sp.nsimplify(delta - 1 / sp.pi)
+    return f"{float(rest):g} + 1/π" if rest.is_Rational else f"{float(delta):.4f}"
+
+
+def _pair_text(case) -> str:
+    return "(" + ", ".join(_delta_text(d) for d in case.deltas) + ")"
 
 
 def _findings(checks: list[CheckResult]) -> list[str]:
@@ -260,8 +288,8 @@ def _findings(checks: list[CheckResult]) -> list[str]:
         f"({', '.join(c.id for c in disagree)}). The amplitude limits beyond π "
         f"(Euler and rectangular {lim('euler', 'amplitude'):.3g}, printed {P['t2.euler.amp']}; Δ = 0.5 + 1/π "
         f"{lim('eq13', 'amplitude'):.3g}, read {P['t2.eq13.amp']}; double {lim('rect_eq13', 'amplitude'):.3g}, printed "
-        f"{P['t2.rect_eq13.amp']}) and Adams' {P['t2.adams.amp']} and {P['t2.adams.ph']} deviate by about one printed "
-        "digit either way, as if read off plotted curves; the deviation at the printed ωT is listed for each cell.",
+        f"{P['t2.rect_eq13.amp']}) and Adams' {P['t2.adams.amp']} and {P['t2.adams.ph']} deviate by "
+        f"{_digits_off(P, lim)}, as if read off plotted curves; the deviation at the printed ωT is listed for each cell.",
         f"Euler with T delay: computed π/6 = {euler_phT:.3g}; the transcription prints {P['t2.euler.phT']}, "
         f"{euler_verdict}.",
         f"Trapezoidal, phase without delay: the phase difference is exactly 0 below π, but the amplitude passes "
@@ -280,7 +308,8 @@ def _findings(checks: list[CheckResult]) -> list[str]:
         f"Double integration: the band is largest, {opts['double_delay'].band:.3g}, at Δ1 = Δ2 = "
         f"{opts['double_delay'].deltas[0]:.4f}, on the edge where the amplitude dip below π just touches -6 dB; "
         f"moving either ratio by {SENSITIVITY:g} can cut the band to {opts['double_delay'].nearby:.3g}. The band "
-        f"beyond π is aliased; the seed's (1, 0.5 + 1/π), band {lim('rect_eq13', 'amplitude'):.3g}, already "
+        f"beyond π is aliased; the seed's {_pair_text(next(c for c in CASES if c.key == 'rect_eq13'))}, band "
+        f"{lim('rect_eq13', 'amplitude'):.3g}, already "
         "meets both criteria over the whole band below the folding frequency.",
     ]
 
