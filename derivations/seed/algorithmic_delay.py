@@ -163,7 +163,8 @@ def _figures() -> tuple[dict[str, list[dict]], list]:
                             [data["omegaT"], data["amplitude_db"], data["phase_no_delay"], data["phase_delay"]])
             caption = (f"Fig. {letters[case.key]} regenerated, {case.label}: amplitude ratio and phase "
                        "difference of (1/T) G(z, Δ) at z = exp(jωT) relative to the ideal integrator 1/(jωT); "
-                       "phase without (solid) and with (dashed) the one-frame delay. Dotted: ±6 dB and ±45 deg; "
+                       "phase without (solid) and with (dashed) the one-frame delay. "
+                       f"Dotted: ±{AMPLITUDE_DB:g} dB and ±{PHASE_DEG:g} deg; "
                        "dash-dot: the folding frequency ωT = π; dots: the computed Table 2 limits.")
         else:
             data = figs.fig3_data(*d, limits)
@@ -171,7 +172,8 @@ def _figures() -> tuple[dict[str, list[dict]], list]:
             header, cols = (["omegaT", "amplitude_dB", "phase_T_delay_deg"],
                             [data["omegaT"], data["amplitude_db"], data["phase_delay"]])
             caption = (f"Fig. {letters[case.key]} regenerated, {case.label}: (1/T)G1 (1/T)G2 exp(-jωT) "
-                       "(Eq. 14) relative to the ideal double integrator 1/(jωT)^2. Dotted: ±6 dB and ±45 deg; "
+                       "(Eq. 14) relative to the ideal double integrator 1/(jωT)^2. "
+                       f"Dotted: ±{AMPLITUDE_DB:g} dB and ±{PHASE_DEG:g} deg; "
                        "dash-dot: ωT = π; dots: the computed Table 2 limits.")
         arts += figs.artifacts(fig, stem, header, cols)
         out.append({"pdf": f"figures/{stem}.pdf", "svg": f"figures/{stem}.svg", "csv": f"figures/{stem}.csv",
@@ -185,7 +187,8 @@ def _figures() -> tuple[dict[str, list[dict]], list]:
                            [single["delta"], single["band_no_delay"], single["band_delay"]])
     beyond.append({"pdf": "figures/ad-band-single.pdf", "svg": "figures/ad-band-single.svg",
                 "csv": "figures/ad-band-single.csv", "width": "0.72",
-                "caption": "Beyond the seed: the ωT band within both 6 dB and 45 deg against the advance ratio Δ, "
+                "caption": f"Beyond the seed: the ωT band within both {AMPLITUDE_DB:g} dB and {PHASE_DEG:g} deg "
+                           "against the advance ratio Δ, "
                            "single integration without (solid) and with (dashed) the one-frame delay. Dotted "
                            "verticals: the seed's five Δ; dots: the optima; dash-dot: ωT = π."})
     B = _double_grid()
@@ -213,15 +216,16 @@ def _printed(checks: list[CheckResult]) -> dict[str, str]:
 def _reading(checks: list[CheckResult]) -> list[str]:
     P = _printed(checks)
     return [
-        "Amplitude: |20 log10 |ratio|| against 6 dB exactly (not 20 log10 2 = 6.02 dB), where ratio = "
+        f"Amplitude: |20 log10 |ratio|| against {AMPLITUDE_DB:g} dB exactly "
+        f"(not 20 log10 2 = {20 * math.log10(2):.2f} dB), where ratio = "
         "(1/T)G(exp(jωT), Δ) divided by the ideal integrator scaled alike, 1/(jωT); the delay does not change it.",
-        "Phase: |arg ratio| (principal value) against 45 deg. With the T delay the delay's own phase, -ωT, is "
+        f"Phase: |arg ratio| (principal value) against {PHASE_DEG:g} deg. With the T delay the delay's own phase, -ωT, is "
         f"included and the reference is the undelayed ideal integrator: the printed trapezoidal {P['t2.trap.phT']} "
         f"(= π/4) and rectangular {P['t2.rect.phT']} (= π/2) both require this.",
         "Since G(z, 1) z^-1 = G(z, 0), 'rectangular with T delay' is Euler without delay ("
         + (f"both {P['t2.rect.phT']}" if P['t2.rect.phT'] == P['t2.euler.ph']
            else f"printed {P['t2.rect.phT']} and {P['t2.euler.ph']}")
-        + "), while Euler with T delay lags by 3ωT/2 and reaches 45 deg at ωT = π/6.",
+        + f"), while Euler with T delay lags by 3ωT/2 and reaches {PHASE_DEG:g} deg at ωT = π/6.",
         f"Each limit is the first ωT in (0, {THETA_MAX:g}] at which the deviation reaches its threshold: a scan at "
         f"spacing {THETA_MAX / 20000:g} brackets the first crossing (sampled near-threshold maxima are maximized "
         "first, so a dip that just touches the threshold is not missed) and brentq refines it. The range ends at "
@@ -293,7 +297,7 @@ def _findings(checks: list[CheckResult]) -> list[str]:
         f"Euler with T delay: computed π/6 = {euler_phT:.3g}; the transcription prints {P['t2.euler.phT']}, "
         f"{euler_verdict}.",
         f"Trapezoidal, phase without delay: the phase difference is exactly 0 below π, but the amplitude passes "
-        f"through zero at ωT = π and the phase jumps by 180 deg; the first 45 deg limit is therefore π "
+        f"through zero at ωT = π and the phase jumps by 180 deg; the first {PHASE_DEG:g} deg limit is therefore π "
         f"({lim('trap', 'phase_no_delay'):.3g}). The printed '{next(c.published for c in checks if c.id == 't2.trap.ph')}' "
         f"read as {P['t2.trap.ph']} holds only if the search stops at "
         "the folding frequency, which the seed's amplitude limits beyond π say it did not.",
@@ -306,7 +310,7 @@ def _findings(checks: list[CheckResult]) -> list[str]:
         f"with the delay Δ = {opts['single_delay'].deltas[0]:.4f}, band {opts['single_delay'].band:.3g} against "
         f"Adams' {min(lim('adams', 'amplitude'), lim('adams', 'phase_delay')):.3g}.",
         f"Double integration: the band is largest, {opts['double_delay'].band:.3g}, at Δ1 = Δ2 = "
-        f"{opts['double_delay'].deltas[0]:.4f}, on the edge where the amplitude dip below π just touches -6 dB; "
+        f"{opts['double_delay'].deltas[0]:.4f}, on the edge where the amplitude dip below π just touches -{AMPLITUDE_DB:g} dB; "
         f"moving either ratio by {SENSITIVITY:g} can cut the band to {opts['double_delay'].nearby:.3g}. The band "
         f"beyond π is aliased; the seed's {_pair_text(next(c for c in CASES if c.key == 'rect_eq13'))}, band "
         f"{lim('rect_eq13', 'amplitude'):.3g}, already "
