@@ -42,6 +42,8 @@ _COLUMN_LABELS = {"amplitude": "Amplitude", "phase_no_delay": "Phase, no delay",
 FIGURE_STEMS = {"euler": "ad-fig2a", "trap": "ad-fig2b", "eq13": "ad-fig2c", "rect": "ad-fig2d",
                 "adams": "ad-fig2e", "adams_trap": "ad-fig3a", "rect_eq13": "ad-fig3b"}
 _DOUBLE_GRID = np.linspace(0.0, 2.0, 41)
+#: Small counts as the prose spells them.
+_NUMBER_WORDS = ("no", "one", "two", "three", "four", "five", "six", "seven", "eight", "nine", "ten")
 
 
 def computed_values() -> dict:
@@ -186,11 +188,12 @@ def _figures() -> tuple[dict[str, list[dict]], list]:
     arts += figs.artifacts(fig, "ad-band-single", ["delta", "band_no_delay", "band_T_delay"],
                            [single["delta"], single["band_no_delay"], single["band_delay"]])
     beyond.append({"pdf": "figures/ad-band-single.pdf", "svg": "figures/ad-band-single.svg",
-                "csv": "figures/ad-band-single.csv", "width": "0.72",
-                "caption": f"Beyond the seed: the ωT band within both {AMPLITUDE_DB:g} dB and {PHASE_DEG:g} deg "
-                           "against the advance ratio Δ, "
-                           "single integration without (solid) and with (dashed) the one-frame delay. Dotted "
-                           "verticals: the seed's five Δ; dots: the optima; dash-dot: ωT = π."})
+                   "csv": "figures/ad-band-single.csv", "width": "0.72",
+                   "caption": f"Beyond the seed: the ωT band within both {AMPLITUDE_DB:g} dB and {PHASE_DEG:g} deg "
+                              "against the advance ratio Δ, "
+                              "single integration without (solid) and with (dashed) the one-frame delay. Dotted "
+                              f"verticals: the seed's {_NUMBER_WORDS[len(seed)]} Δ; dots: the optima; "
+                              "dash-dot: ωT = π."})
     B = _double_grid()
     seed_pairs = {c.label: tuple(float(v) for v in c.deltas) for c in CASES if c.double}
     fig = figs.band_double_plot(_DOUBLE_GRID, B, seed_pairs, opts["double_delay"].deltas)
