@@ -71,9 +71,10 @@ def test_the_wheel_holds_every_package_data_file(wheel):
     import zipfile
 
     names = set(zipfile.ZipFile(wheel).namelist())
-    data = {p for pattern in ("derivations/seed/data/**/*.toml", "derivations/seed/programs/*.f",
-                              "derivations/seed/configs/*.toml") for p in
-            (str(q.relative_to(ROOT)) for q in ROOT.glob(pattern))}
+    # every tracked file of the package that is not Python is package data (seed programs,
+    # configurations, the registry; any data a new module adds)
+    data = {name for name in _run(["git", "ls-files", "derivations"], cwd=ROOT).split()
+            if not name.endswith(".py")}
     templates = {"derivations/templates/" + str(q.relative_to(ROOT / "templates")) for q in (ROOT / "templates").rglob("*.j2")}
     assert data and templates and (data | templates) <= names
     packages = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]["packages"]
