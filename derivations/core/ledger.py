@@ -113,7 +113,11 @@ def _numerically_zero(diff: sp.Expr, scale: sp.Expr, seed: str) -> tuple[bool, s
     for _ in range(_POINTS):
         point = {q: _sample(q, rng) for q in symbols}
         d = abs(sp.N(diff.subs(point), _DIGITS))
-        m = max(abs(sp.N(scale.subs(point), _DIGITS)), sp.Float(1))
+        # an equation's label side (G(s)) has no value; it scales nothing
+        scaled = abs(sp.N(scale.subs(point), _DIGITS))
+        m = max(scaled, sp.Float(1)) if scaled.is_number else sp.Float(1)
+        if not d.is_number:
+            return False, "not a number at a sample point"
         if not d.is_finite:
             return False, "not finite at a sample point"
         worst = max(worst, d / m)
@@ -139,7 +143,22 @@ def identical(result, expected, seed: str = "identical") -> tuple[str, str] | No
 
 @dataclass
 class Ledger:
-    """A derivation as data: a title, the report's place it regenerates, and its steps."""
+    """A derivation as data: a title, the report's place it regenerates, and its steps.
+
+    Examples
+    --------
+    >>> from derivations.core.symbols import z
+    >>> ledger = Ledger("demo", "Eq. 1")
+    >>> premise = ledger.given("premise", "Eq. 1", (z - 1) * (z + 1))
+    >>> ledger.step("expand", "algebra", z**2 - 1, premise)
+    z**2 - 1
+    >>> ledger.steps[-1].check
+    'exact'
+    >>> ledger.step("expand", "algebra", z**2 + 1, premise)
+    Traceback (most recent call last):
+    ...
+    derivations.core.errors.DerivationError: demo: step 3 (expand, algebra) does not verify: z**2 + 1 != (z - 1)*(z + 1)
+    """
 
     title: str
     cite: str = ""
