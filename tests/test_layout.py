@@ -18,7 +18,7 @@ TESTS = ROOT / "tests"
 
 #: The stack, bottom first: a module imports only from its own layer or below.
 #: ``cli`` is the top-level command line (derivations/cli.py), above everything.
-LAYERS = ("core", "program", "difference", "transforms", "loops", "responses", "checks", "report", "seed", "cli")
+LAYERS = ("core", "program", "difference", "simulation", "transforms", "loops", "responses", "checks", "report", "seed", "cli")
 #: Imports forbidden although they point down: the report renders what it is given and
 #: never reaches into the 1980 report's own material.
 FORBIDDEN = {("report", "seed")}

@@ -170,7 +170,8 @@ def fixed_form(text: str, name: str) -> tuple[str, tuple[str, ...]]:
     note where text stands there.  A statement line whose columns 1-5 hold anything but a
     label (digits) is refused: fixed form puts statements in columns 7-72.
 
-    >>> fixed_form("      X=Y" + " " * 63 + "SEQ00010", "p.f")
+    >>> text, notes = fixed_form("      X=Y" + " " * 63 + "SEQ00010", "p.f")
+    >>> text.rstrip(), notes
     ('      X=Y', ('p.f:1: columns 73-80 ignored (sequence field): SEQ00010',))
     """
     out, notes = [], []
