@@ -1,7 +1,8 @@
 """Section II.A.3: ledgers, Table 1, Table 2 (every status pinned), the optima, figures, the section.
 
-The statuses in PINNED are decisions: a change in the derivation, the definitions or the
-registry that moves any of them fails here and must be made visibly.
+The statuses in PINNED (derivations/seed/data/pinned_statuses.toml) are decisions: a change
+in the derivation, the definitions or the registry that moves any of them fails here and
+must be made visibly.
 """
 import math
 
@@ -21,41 +22,10 @@ from derivations.seed.table2 import (REGISTRY, computed_values, extra_checks, la
                                             load_marks, table2_checks)
 from derivations.report.render import render
 from derivations.core.symbols import Delta, T, omega, z
+from derivations.seed.pinned import load_pinned
 
-PINNED = {
-    "eq13.delta": "agrees",
-    "t2.euler.amp": "disagrees",          # 3.7 printed, 3.79 computed
-    "t2.euler.ph": "agrees",
-    "t2.euler.phT": "disagrees",          # 9.0 printed, π/6 = 0.524 computed
-    "t2.euler.band": "agrees",
-    "t2.trap.amp": "agrees",
-    "t2.trap.ph": "disagrees",            # '8' read as ∞; computed π (phase jumps at the amplitude zero)
-    "t2.trap.phT": "agrees",
-    "t2.trap.band": "agrees",
-    "t2.best.single": "agrees",
-    "t2.eq13.amp": "disagrees",           # 'ተ•ተ' read as 4.4; computed 4.32
-    "t2.eq13.ph": "transcription",        # 'αı' read as 2.0; computed 2.008
-    "t2.eq13.phT": "agrees",
-    "t2.eq13.band": "agrees",
-    "t2.rect.amp": "disagrees",           # 3.7 printed, 3.79 computed
-    "t2.rect.ph": "agrees",
-    "t2.rect.phT": "agrees",
-    "t2.rect.band": "agrees",
-    "t2.adams.amp": "disagrees",          # 2.0 printed, 1.87 computed
-    "t2.adams.ph": "disagrees",           # 1.0 printed, 2 atan(1/2) = 0.927 computed
-    "t2.adams.phT": "agrees",
-    "t2.adams.band": "agrees",
-    "t2.best.single_T": "agrees",
-    "t2.adams_trap.amp": "agrees",
-    "t2.adams_trap.phT": "disagrees",     # '۲. S' read as 2.5 or 2.4; computed 2.07
-    "t2.adams_trap.band": "disagrees",    # 2.4 printed, 2.07 computed
-    "t2.rect_eq13.delta2": "agrees",
-    "t2.rect_eq13.amp": "disagrees",      # 3.4 printed, 3.46 computed
-    "t2.rect_eq13.ph": "agrees",          # '1' at integer precision; 0.943 computed (maybe a stray glyph)
-    "t2.rect_eq13.phT": "agrees",         # '> 10': never reaches 45 deg in (0, 10]
-    "t2.rect_eq13.band": "disagrees",     # 3.4 printed, 3.46 computed
-    "t2.best.double_T": "agrees",
-}
+# the pinned statuses (their reasons are comments in the file): a status that moves fails here
+PINNED = {key: status for key, status in load_pinned().items() if not key.startswith("case")}
 
 
 @pytest.fixture(scope="module")

@@ -1,7 +1,7 @@
 """derivations.checks.registry: reading printed values, the misreading list, and every pinned status.
 
-The statuses below are decisions: a change in the derivation or the registry that moves
-any of them fails here and must be made visibly.
+The statuses pinned in derivations/seed/data/pinned_statuses.toml are decisions: a change in
+the derivation or the registry that moves any of them fails here and must be made visibly.
 """
 from decimal import Decimal
 
@@ -14,31 +14,10 @@ from derivations.seed.sources import REGISTRY_DIR
 from derivations.checks.registry import (Published, check, check_all, load_registry,
                                 misreadings, parse_printed)
 from derivations.core.errors import InputError
+from derivations.seed.pinned import load_pinned
 
-PINNED = {
-    "case1.K": "agrees",
-    "case1.gm0.gain": "transcription",      # 0.26498e-4 printed, 0.20498e-4 computed (6 for 0)
-    "case1.gm0.zero1": "disagrees",         # 0.26363 printed, 0.263618 computed
-    "case1.gm0.zero2": "disagrees",         # 3.6720 printed, 3.672072 computed
-    "case1.gm0.pole1": "agrees", "case1.gm0.pole2": "agrees", "case1.gm0.pole3": "agrees",
-    "case1.sens.zpow": "agrees",
-    "case1.sens.zero1": "agrees", "case1.sens.zero2": "agrees", "case1.sens.zero3": "agrees",
-    "case1.sens.pole1": "agrees",
-    "case1.sens.pair1": "transcription",    # b = 0.0073396 printed, 0.0073395 computed (5/6)
-    "case1.sens.pair2": "agrees",
-    "case1.plant.engine": "transcription", "case1.plant.airframe": "transcription",
-    "case1.gm0.partial_fractions": "transcription",  # (a + Z_w) printed, (a - Z_w) derived
-    **{f"case{c}.G.{q}": "agrees" for c in (2, 3) for q in
-       ("gain", "zero1", "zero2", "zero3", "pole1", "pole2", "pole3")},
-    "case2.G.pole4": "transcription", "case3.G.pole4": "transcription",  # (z - 0.0076133): sign lost
-    "case3.G.zpow": "agrees",
-    **{f"case{c}.CL.{q}": "agrees" for c in (2, 3) for q in ("gain", "zero1", "zero2", "zero3")},
-    "case2.CL.pole1": "disagrees",          # 0.95142 printed, 0.951411 computed
-    "case2.CL.pole2": "transcription",      # (z - 0.0075306): sign lost
-    "case2.CL.pair1": "agrees",
-    "case3.CL.pole1": "disagrees", "case3.CL.pole2": "disagrees", "case3.CL.pole3": "disagrees",
-    "case3.CL.pair1": "disagrees",
-}
+# the pinned statuses (their reasons are comments in the file): a status that moves fails here
+PINNED = {key: status for key, status in load_pinned().items() if key.startswith("case")}
 
 
 @pytest.fixture(scope="module")

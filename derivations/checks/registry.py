@@ -72,7 +72,7 @@ def load_registry(path: Path) -> list[Published]:
     """Read one registry file; malformed entries name the file and the key."""
     path = Path(path)
     try:
-        data = tomllib.loads(path.read_text())
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
     except tomllib.TOMLDecodeError as exc:
         raise InputError(path.name, f"not valid TOML: {exc}") from None
     entries = []

@@ -1,18 +1,16 @@
-"""Writing build output: deterministic bytes, all-or-nothing replacement of ``report/``.
+"""Build output as bytes: artifacts (figures, CSVs) with deterministic contents.
 
 Producers return artifacts as bytes (:class:`Artifact`); nothing touches the output
-directory until the whole build has succeeded, then :func:`publish` swaps a fully
-written staging directory into place.  A failed build leaves the old report untouched.
+directory until the whole build has succeeded, then
+:func:`derivations.report.publish.publish` swaps the complete report into place in one
+step.  A failed build leaves the old report untouched.
 """
 from __future__ import annotations
 
 import io
-import os
-import shutil
 from dataclasses import dataclass
-from pathlib import Path
 
-__all__ = ["Artifact", "figure_artifacts", "csv_artifact", "publish"]
+__all__ = ["Artifact", "figure_artifacts", "csv_artifact"]
 
 
 @dataclass(frozen=True)
@@ -45,14 +43,3 @@ def csv_artifact(name: str, header: list[str], rows) -> Artifact:
     lines = [",".join(header)]
     lines += [",".join(repr(float(v)) if not isinstance(v, str) else v for v in row) for row in rows]
     return Artifact(name, ("\n".join(lines) + "\n").encode())
-
-
-def publish(staging: Path, target: Path) -> None:
-    """Replace ``target`` by the completed ``staging`` directory (same parent)."""
-    staging, target = Path(staging), Path(target)
-    old = target.with_name(f".{target.name}.old")
-    shutil.rmtree(old, ignore_errors=True)
-    if target.exists():
-        os.rename(target, old)
-    os.rename(staging, target)
-    shutil.rmtree(old, ignore_errors=True)

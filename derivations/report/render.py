@@ -12,23 +12,27 @@ import json
 import os
 import re
 import shutil
+import signal
 import subprocess
 import sys
-import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import jinja2
 import markupsafe
 
-from .output import Artifact, publish
+from .output import Artifact
+from .publish import publish
+from .scratch import log_path, scratch_directory
 from ..core.printing import Math, escape_latex
 
 __all__ = ["Section", "TeX", "latex_environment", "html_environment", "render", "build_report",
-           "ReportBuildError", "TEX_INSTALL_HINT"]
+           "ReportBuildError", "TEX_INSTALL_HINT", "TEX_PACKAGES", "FORMATS", "latexmk_available", "json_bytes"]
 
 TEMPLATES = Path(__file__).resolve().parents[2] / "templates"
-TEX_PACKAGES = "latexmk texlive-latex-base texlive-latex-recommended texlive-fonts-recommended"
+#: The Debian packages the PDF needs (tools/install.sh installs them; tests/test_install.py
+#: checks that they provide every package the templates load).
+TEX_PACKAGES = "latexmk texlive-latex-base texlive-latex-recommended texlive-fonts-recommended lmodern"
 TEX_INSTALL_HINT = f"apt-get install {TEX_PACKAGES}"
 
 
@@ -112,28 +116,59 @@ def render(sections: list[Section], meta: dict) -> tuple[str, str]:
 
 
 def _first_error(log: Path) -> str:
-    text = log.read_text(errors="replace") if log.exists() else ""
+    text = log.read_text(encoding="utf-8", errors="replace") if log.exists() else ""
     match = re.search(r"^(?:!.*|\S+\.tex:\d+: .*)$", text, re.M)
     return match.group(0) if match else "no error line in the log"
 
 
+def latexmk_available() -> bool:
+    return shutil.which("latexmk") is not None
+
+
+def _tex_environment() -> dict:
+    """The TeX run's environment: fixed dates, and files read and written only below the scratch.
+
+    ``openin_any``/``openout_any = p`` (paranoid) forbid TeX to open dot files, absolute
+    paths and ``..`` paths, on top of ``-no-shell-escape``.
+    """
+    return dict(os.environ, SOURCE_DATE_EPOCH="0", FORCE_SOURCE_DATE="1", openin_any="p", openout_any="p")
+
+
+def _run(command: list[str], cwd: Path, env: dict) -> subprocess.CompletedProcess:
+    """Run a TeX program in its own process group, killed with all its children on any exception.
+
+    latexmk starts pdflatex; killing latexmk alone would leave pdflatex writing into a
+    scratch directory that is being removed (Ctrl-C, SIGTERM).
+    """
+    with subprocess.Popen(command, cwd=cwd, env=env, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
+                          stderr=subprocess.STDOUT, text=True, errors="replace",
+                          start_new_session=True) as process:
+        try:
+            output, _ = process.communicate()
+        except BaseException:
+            try:
+                os.killpg(process.pid, signal.SIGKILL)
+            except OSError:
+                pass
+            process.wait()
+            raise
+    return subprocess.CompletedProcess(command, process.returncode, output)
+
+
 def _compile_pdf(tex: str, artifacts: list[Artifact]) -> bytes:
-    """Run latexmk (no shell escape) in a scratch directory; return the PDF's bytes."""
-    with tempfile.TemporaryDirectory(prefix="delay-report-") as scratch:
-        scratch = Path(scratch)
+    """Run latexmk (no shell escape, paranoid file access) in a scratch directory; return the PDF."""
+    with scratch_directory() as scratch:
         for art in artifacts:
             (scratch / art.name).parent.mkdir(parents=True, exist_ok=True)
             (scratch / art.name).write_bytes(art.data)
-        (scratch / "report.tex").write_text(tex)
-        env = dict(os.environ, SOURCE_DATE_EPOCH="0", FORCE_SOURCE_DATE="1")
-        run = subprocess.run(
-            ["latexmk", "-pdf", "-no-shell-escape", "-interaction=nonstopmode", "-halt-on-error",
-             "-file-line-error", "report.tex"],
-            cwd=scratch, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        (scratch / "report.tex").write_text(tex, encoding="utf-8")
+        env = _tex_environment()
+        run = _run(["latexmk", "-pdf", "-no-shell-escape", "-interaction=nonstopmode", "-halt-on-error",
+                    "-file-line-error", "report.tex"], scratch, env)
         if run.returncode == 0:
             run = _settle(scratch, env)
         if run.returncode != 0:
-            kept = Path(tempfile.mkdtemp(prefix="delay-report-failed-")) / "report.log"
+            kept = log_path("latex-failure")
             if (scratch / "report.log").exists():
                 shutil.copy(scratch / "report.log", kept)
             raise ReportBuildError(f"LaTeX failed: {_first_error(scratch / 'report.log')} (log: {kept})")
@@ -152,45 +187,55 @@ def _settle(scratch: Path, env: dict, passes: int = 4):
     run = None
     for _ in range(passes):
         before = state()
-        run = subprocess.run(["pdflatex", "-no-shell-escape", "-interaction=nonstopmode", "-halt-on-error",
-                              "-file-line-error", "report.tex"],
-                             cwd=scratch, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        run = _run(["pdflatex", "-no-shell-escape", "-interaction=nonstopmode", "-halt-on-error",
+                    "-file-line-error", "report.tex"], scratch, env)
         if run.returncode != 0 or state() == before:
             break
     return run
 
 
+#: Which outputs each ``--format`` keeps: the HTML page and its SVG figures, or the LaTeX
+#: source, the PDF and its PDF figures; data (checks.json, CSVs) goes with either.
+FORMATS = ("pdf", "html")
+
+
+def _format_of(name: str) -> str | None:
+    if name == "report.html" or name.endswith(".svg"):
+        return "html"
+    if name in ("report.tex", "report.pdf") or name.endswith(".pdf"):
+        return "pdf"
+    return None
+
+
 def build_report(sections: list[Section], meta: dict, out_dir: Path, extra: list[Artifact],
-                 progress=lambda msg: print(msg, file=sys.stderr)) -> list[str]:
+                 progress=lambda msg: None, formats=FORMATS,
+                 warn=lambda msg: print(msg, file=sys.stderr)) -> list[str]:
     """Render, compile and publish the report into ``out_dir`` all at once.
 
     Returns the names written.  Nothing in ``out_dir`` changes unless every step
-    succeeds; without latexmk the HTML is still written and one line says what is missing.
+    succeeds (:func:`~derivations.report.publish.publish`).  ``formats`` is a subset of
+    :data:`FORMATS`.  Without latexmk the PDF is not produced and ``warn`` says so in one
+    line; the previous PDF is not carried over, since it would disagree with the new
+    HTML and checks.json beside it, and the manifest records what was not produced.
     """
     out_dir = Path(out_dir)
     artifacts = [a for sec in sections for a in sec.artifacts] + list(extra)
     progress("rendering LaTeX and HTML")
     tex, html = render(sections, meta)
     files = {a.name: a.data for a in artifacts}
-    files["report.tex"] = tex.encode()
-    files["report.html"] = html.encode()
-    if shutil.which("latexmk"):
+    files["report.tex"] = tex.encode("utf-8")
+    files["report.html"] = html.encode("utf-8")
+    files = {name: data for name, data in files.items() if _format_of(name) in (None, *formats)}
+    not_produced = {}
+    if "pdf" in formats and latexmk_available():
         progress("compiling report.pdf with latexmk")
         files["report.pdf"] = _compile_pdf(tex, artifacts)
-    else:
-        progress(f"report.pdf not built: latexmk not found (install: {TEX_INSTALL_HINT}); "
-                 "report.html written")
-    out_dir.parent.mkdir(parents=True, exist_ok=True)
-    staging = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.staging-", dir=out_dir.parent))
-    try:
-        for name in sorted(files):
-            path = staging / name
-            path.parent.mkdir(parents=True, exist_ok=True)
-            path.write_bytes(files[name])
-        publish(staging, out_dir)
-    except BaseException:
-        shutil.rmtree(staging, ignore_errors=True)
-        raise
+    elif "pdf" in formats:
+        not_produced["report.pdf"] = "latexmk not found"
+        warn(f"report.pdf not produced: latexmk not found (install: {TEX_INSTALL_HINT}); "
+             f"{out_dir} has the other outputs and no PDF")
+    progress(f"publishing {out_dir}")
+    publish(files, out_dir, not_produced, warn=warn)
     return sorted(files)
 
 

@@ -46,7 +46,7 @@ def _listing(name: str, text: str) -> dict:
 
 
 def _source(cfg: Configuration) -> str:
-    return cfg.path.read_text() if cfg.path is not None and cfg.path.exists() else ""
+    return cfg.path.read_text(encoding="utf-8") if cfg.path is not None and cfg.path.exists() else ""
 
 
 def _computer_data(tr: Translation, ct) -> dict:

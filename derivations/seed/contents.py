@@ -32,7 +32,7 @@ from ..report.pole_zero import pole_zero_artifacts
 from ..core.printing import Math
 from ..report.render import Section, json_bytes
 
-__all__ = ["seed_sections", "META", "STATUS_ORDER"]
+__all__ = ["seed_sections", "seed_checks", "META", "STATUS_ORDER", "SECTION_KEYS"]
 
 META = {
     "title": "The Analysis of Delays in Simulator Digital Computing Systems, Volume One — regenerated",
@@ -45,6 +45,9 @@ META = {
                 "printed precision. Disagreements are listed as errata, never tuned away.",
 }
 STATUS_ORDER = ("agrees", "transcription", "disagrees")
+#: The sections' keys, in the report's order (``build.py --only KEY``).
+SECTION_KEYS = ("algorithmic_delay", "formulation", "translation", "parameters", "case1", "case2", "case3",
+                "checks", "errata")
 
 
 _CLOSED_LOOPS = {"case1": ("sens", "[1 + G_1^T (GM_0)^T]^{-1}"), "case2": ("CL", "G(z)/[1 + G(z)]"),
@@ -93,6 +96,19 @@ def _summary(checks: list[CheckResult]) -> dict:
     return {"counts": counts, "total": len(checks)}
 
 
+def _checks(computed: dict, formula_checks: list[CheckResult]):
+    entries = [e for name in ("cases_1_3.toml", "table2.toml") for e in load_registry(REGISTRY_DIR / name)]
+    return check_all(entries, computed) + formula_checks + algorithmic_delay.extra_checks(), entries
+
+
+def seed_checks(results: list[CaseResult]) -> list[CheckResult]:
+    """Every check of ``checks.json``, from the three cases' ``results`` and Sec. II.A.3."""
+    computed = dict(algorithmic_delay.computed_values())
+    for result in results:
+        computed.update(result.computed)
+    return _checks(computed, [c for r in results for c in r.formula_checks])[0]
+
+
 def seed_sections(progress: Callable[[str], None] = lambda m: None) -> tuple[list[Section], list[Artifact]]:
     """All sections of the regenerated seed report, and ``checks.json``."""
     sections: list[Section] = []
@@ -120,8 +136,7 @@ def seed_sections(progress: Callable[[str], None] = lambda m: None) -> tuple[lis
         results.append((result, title, cite, intro))
         computed.update(result.computed)
         extra_checks += result.formula_checks
-    entries = [e for name in ("cases_1_3.toml", "table2.toml") for e in load_registry(REGISTRY_DIR / name)]
-    checks = check_all(entries, computed) + extra_checks + algorithmic_delay.extra_checks()
+    checks, entries = _checks(computed, extra_checks)
     sections += [_case_section(r, t, c, checks, i, entries) for r, t, c, i in results]
     sections.append(Section("checks", "Published values against regenerated values", "all printed numbers", {
         "summary": _summary(checks), "rows": [_row(c) for c in checks if not c.formulas],

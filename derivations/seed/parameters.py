@@ -22,7 +22,7 @@ _SYMBOLS = {"K": K, "a": a, "Z_deltaT": Z_dT, "Z_w": Z_w, "T": T, "T_L": T_L}
 
 def seed_parameters() -> dict[sp.Symbol, sp.Rational]:
     """Case 1 parameters plus the inferred T_L, as exact rationals keyed by symbol."""
-    data = tomllib.loads(SEED_FILE.read_text())
+    data = tomllib.loads(SEED_FILE.read_text(encoding="utf-8"))
     values = {**data["parameters"], **data["inferred"]}
     return {_SYMBOLS[name]: sp.Rational(text) for name, text in values.items()}
 

@@ -122,7 +122,7 @@ class Glyph:
 
 
 def _load(path: Path, table: str) -> list[Glyph]:
-    data = tomllib.loads(Path(path).read_text())
+    data = tomllib.loads(Path(path).read_text(encoding="utf-8"))
     return [Glyph(g["id"], g["where"], g["quantity"], g["printed"], g["source"],
                   tuple((r["text"], r["why"]) for r in g.get("readings", [])), g.get("note", ""))
             for g in data.get(table, [])]

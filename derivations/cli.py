@@ -1,0 +1,365 @@
+"""The command line (``python build.py``): build, audit and check, with argparse.
+
+``build`` (the default when no subcommand is given) writes the report, ``audit`` prints a
+derivation's ledgers step by step with each step's verification, ``check`` recomputes
+every check of the seed report against the pinned statuses.
+
+Every failure is one line on stderr (``where: what``) and an exit status: 2 for input the
+user can fix (a program, a configuration, an option, the output directory), 1 for a build
+or check that failed (a derivation that did not verify, LaTeX, a changed status, or an
+unexpected exception, whose traceback goes to a log file named on the line), 130/143 for
+Ctrl-C/SIGTERM.  A failed or interrupted build leaves an existing report untouched.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import re
+import signal
+import sys
+import threading
+import time
+import traceback
+from contextlib import contextmanager
+from pathlib import Path
+from typing import Callable
+
+__all__ = ["main", "ROOT", "Terminated"]
+
+ROOT = Path(__file__).resolve().parents[1]
+_COMMANDS = ("build", "audit", "check")
+_LINE_LIMIT = 2000
+
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM, raised where the program is, so that it unwinds (and cleans up) like Ctrl-C."""
+
+
+def _one_line(text) -> str:
+    line = re.sub(r"\s*\n\s*", " ", str(text)).strip()
+    return line if len(line) <= _LINE_LIMIT else line[:_LINE_LIMIT] + " [...]"
+
+
+def _error(text) -> None:
+    print(_one_line(text), file=sys.stderr, flush=True)
+
+
+def _progress(enabled: bool) -> Callable[[str], None]:
+    start = time.monotonic()
+
+    def say(message: str) -> None:
+        if enabled:
+            print(f"[{time.monotonic() - start:6.1f} s] {message}", file=sys.stderr, flush=True)
+    return say
+
+
+def _safe_streams() -> None:
+    """Never crash on a character the terminal's encoding lacks (LC_ALL=C, PYTHONIOENCODING=ascii)."""
+    for stream in (sys.stdout, sys.stderr):
+        if hasattr(stream, "reconfigure"):
+            stream.reconfigure(errors="backslashreplace")
+
+
+@contextmanager
+def _sigterm_raises():
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def terminate(signum, frame):
+        raise Terminated()
+    previous = signal.signal(signal.SIGTERM, terminate)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
+def _log_traceback() -> str:
+    from .report.scratch import log_path
+
+    try:
+        path = log_path("build-failure")
+        path.write_text(traceback.format_exc(), encoding="utf-8")
+        return f"traceback: {path}"
+    except OSError as exc:
+        return f"traceback not saved: {exc.strerror or exc}"
+
+
+def _guard(action: Callable[[], int], name: str, state: Callable[[], str] = lambda: "") -> int:
+    """Run ``action``; turn every failure into one line and an exit status."""
+    from .core.errors import DerivationError, InputError
+    from .report.render import ReportBuildError
+
+    try:
+        with _sigterm_raises():
+            return action()
+    except InputError as exc:
+        _error(exc)
+        return 2
+    except KeyboardInterrupt as exc:
+        terminated = isinstance(exc, Terminated)
+        _error(f"interrupted ({'SIGTERM' if terminated else 'SIGINT'}): {name} stopped{state()}")
+        return 143 if terminated else 130
+    except (DerivationError, ReportBuildError) as exc:
+        _error(f"{name} failed{state()}: {exc}")
+        return 1
+    except Exception as exc:  # noqa: BLE001 - anything else is a bug: one line and a log, no traceback
+        where = _log_traceback()
+        _error(f"{name} failed{state()}: {type(exc).__name__}: {exc} ({where})")
+        return 1
+
+
+# --- build -------------------------------------------------------------------------------
+
+def _build(args) -> int:
+    from .report.publish import check_output, current_version, normalize
+
+    out = normalize(args.out)
+    before = [None]
+
+    def state() -> str:
+        from .report.publish import current_version
+        try:
+            changed = before[0] is not None and current_version(out) != before[0]
+        except OSError:
+            changed = False
+        return f", {args.out} already holds the new report" if changed else f", {args.out} left untouched"
+
+    def run() -> int:
+        from .core.errors import InputError
+        from .report.render import TEX_INSTALL_HINT, build_report, latexmk_available
+
+        say = _progress(not args.quiet and (args.progress or sys.stderr.isatty()))
+        inputs = [ROOT]
+        if args.config:
+            inputs += [args.config, args.config.parent]
+        check_output(args.out, inputs)
+        before[0] = current_version(out) or "absent"
+        formats = ("pdf", "html") if args.format == "all" else (args.format,)
+        if "html" not in formats and not latexmk_available():
+            raise InputError("--format pdf", f"latexmk not found (install: {TEX_INSTALL_HINT})")
+        if args.config:
+            from .report.user import user_sections
+            sections, extra, meta = user_sections(args.config, say)
+        else:
+            from .seed.contents import META, SECTION_KEYS, seed_sections
+            _known_section(args.only, SECTION_KEYS)
+            sections, extra = seed_sections(say)
+            meta = META
+        if args.only:
+            _known_section(args.only, [s.key for s in sections])
+            sections = [s for s in sections if s.key == args.only]
+        written = build_report(sections, meta, out, extra, progress=say, formats=formats,
+                               warn=_error)
+        say(f"wrote {len(written)} files to {args.out}: " + ", ".join(n for n in written if "/" not in n))
+        return 0
+
+    return _guard(run, "build", state)
+
+
+def _known_section(key: str | None, keys) -> None:
+    from .core.errors import InputError
+
+    if key is not None and key not in keys:
+        raise InputError("--only", f"no section {key!r} (sections: {', '.join(keys)})")
+
+
+# --- audit -------------------------------------------------------------------------------
+
+def _audit_ledgers(target: str):
+    """The configuration and the ledgers of its translation (a built-in case adds the comparison
+    with the seed's hand derivation)."""
+    from .core.errors import InputError
+    from .loops.translate import translate
+    from .program.config import load_configuration
+    from .seed.sources import BUILTIN, builtin_configuration
+    from .seed.translation import seed_comparison
+
+    if target in BUILTIN:
+        configuration = builtin_configuration(target)
+        translation = translate(configuration)
+        return configuration, translation.ledgers + [seed_comparison(target, translation)]
+    path = Path(target)
+    if not path.is_file():
+        raise InputError(target, f"neither a built-in case ({', '.join(BUILTIN)}) nor a configuration file")
+    configuration = load_configuration(path)
+    return configuration, translate(configuration).ledgers
+
+
+def _shown_text(step) -> list[str]:
+    import sympy as sp
+
+    # the same display rule as the report's (numeric results to 6 digits), as sympy text
+    from .core.ledger import _shown
+
+    items = step.result if isinstance(step.result, (list, tuple)) else [step.result]
+    return [sp.sstr(_shown(item)) for item in items]
+
+
+def _counts(ledgers) -> dict[str, int]:
+    counts: dict[str, int] = {}
+    for ledger in ledgers:
+        for step in ledger.steps:
+            counts[step.check] = counts.get(step.check, 0) + 1
+    return dict(sorted(counts.items()))
+
+
+def _audit_json(configuration, ledgers) -> dict:
+    def step(q):
+        return {"index": q.index, "action": q.action, "cite": q.cite, "check": q.check,
+                "evidence": q.evidence, "result": _shown_text(q), "tex": [m.tex for m in q.math()]}
+    return {"configuration": configuration.title, "file": str(configuration.path or ""),
+            "verified": _counts(ledgers),
+            "ledgers": [{"title": L.title, "cite": L.cite, "steps": [step(q) for q in L.steps]}
+                        for L in ledgers]}
+
+
+def _audit(args) -> int:
+    def run() -> int:
+        configuration, ledgers = _audit_ledgers(args.target)
+        if args.json:
+            print(json.dumps(_audit_json(configuration, ledgers), indent=1, ensure_ascii=False))
+            return 0
+        print(f"{configuration.title} ({configuration.path or args.target})")
+        for number, ledger in enumerate(ledgers, 1):
+            print(f"\nLedger {number}/{len(ledgers)}: {ledger.title}" + (f"  [{ledger.cite}]" if ledger.cite else ""))
+            for q in ledger.steps:
+                print(f"  {q.index:>2}. {q.action}" + (f"  [{q.cite}]" if q.cite else ""))
+                for text in _shown_text(q):
+                    print(f"        {text}")
+                print(f"      {q.check}: {q.evidence}")
+        counts = _counts(ledgers)
+        print(f"\n{sum(counts.values())} steps in {len(ledgers)} ledgers, each verified when recorded: "
+              + ", ".join(f"{n} {kind}" for kind, n in counts.items()))
+        return 0
+    return _guard(run, "audit")
+
+
+# --- check -------------------------------------------------------------------------------
+
+def _check(args) -> int:
+    def run() -> int:
+        from .seed import case1, case2, case3
+        from .seed.contents import seed_checks
+        from .seed.formulation import control_ledger
+        from .seed.integration_ledgers import all_ledgers
+        from .seed.pinned import load_pinned, status_changes
+        from .seed.sources import BUILTIN
+        from .seed.translation import seed_comparison, seed_translations
+
+        say = _progress(not args.quiet and (args.progress or sys.stderr.isatty()))
+        pinned = load_pinned(args.pinned)
+        # every ledger step verifies when it is recorded (exact, numeric at seeded points, or a
+        # numeric route against the symbolic one); a step that does not raises DerivationError
+        say("deriving Cases 1-3 (Sec. III)")
+        results = [module.derive() for module in (case1, case2, case3)]
+        say("deriving Sec. II.A.3 and II.D")
+        ledgers = [L for r in results for L in r.ledgers] + all_ledgers() + [control_ledger()]
+        say("translating the seed's FORTRAN (Sec. II.D) and executing it frame by frame")
+        for key, translation in zip(BUILTIN, seed_translations()):
+            ledgers += translation.ledgers + [seed_comparison(key, translation)]
+        say("checking every published value")
+        checks = seed_checks(results)
+        changes = status_changes(checks, pinned)
+        for line in changes:
+            print(line)
+        counts = {s: sum(c.status == s for c in checks) for s in ("agrees", "transcription", "disagrees")}
+        steps = _counts(ledgers)
+        unchanged = sum(pinned.get(c.id) == c.status for c in checks)
+        print(f"{len(checks)} published-value checks ({', '.join(f'{n} {s}' for s, n in counts.items())}), "
+              f"{unchanged} as pinned; "
+              f"{sum(steps.values())} ledger steps verified ("
+              + ", ".join(f"{n} {kind}" for kind, n in steps.items()) + ")")
+        if changes:
+            _error(f"{args.pinned}: {len(changes)} status(es) changed against the pinned statuses "
+                   "(listed on stdout); pin them there if the change is intended")
+            return 1
+        return 0
+    return _guard(run, "check")
+
+
+# --- parser ------------------------------------------------------------------------------
+
+class _Parser(argparse.ArgumentParser):
+    """argparse whose usage errors are one line (``build.py build: --format: ...``), exit 2."""
+
+    def error(self, message):
+        _error(f"{self.prog}: {message} (see {self.prog} --help)")
+        raise SystemExit(2)
+
+
+def _parser() -> argparse.ArgumentParser:
+    from .seed.contents import SECTION_KEYS
+    from .seed.pinned import PINNED_FILE
+
+    top = _Parser(prog="build.py", formatter_class=argparse.RawDescriptionHelpFormatter,
+                  description="Regenerate NASA CR-152340 (1980): derive, check and publish the report.",
+                  epilog="Without a subcommand, build.py runs build: `python build.py --config FILE --out DIR`\n"
+                         "is `python build.py build --config FILE --out DIR`.\n\n"
+                         "exit status: 0 done; 1 a build or check failed (one line says why); 2 bad input,\n"
+                         "option or output directory (one line `where: what`); 130/143 interrupted.")
+    sub = top.add_subparsers(dest="command", metavar="{build,audit,check}", parser_class=_Parser)
+
+    build = sub.add_parser(
+        "build", help="write the report (the default)", formatter_class=argparse.RawDescriptionHelpFormatter,
+        description="Derive every result, check every printed number and write the report: report.pdf,\n"
+                    "report.html, report.tex, checks.json and figures/ in OUT (default: report/).\n"
+                    "OUT is replaced in one step only when the whole build succeeded; it must be empty,\n"
+                    "absent or a report this toolkit wrote.",
+        epilog="examples:\n  python build.py\n  python build.py --config examples/pi_euler/system.toml --out /tmp/pi\n"
+               "  python build.py --only case1 --format html --quiet")
+    build.add_argument("--config", type=Path, metavar="FILE",
+                       help="a simulator configuration (TOML) to report on instead of the seed's report")
+    build.add_argument("--out", type=Path, default=ROOT / "report", metavar="DIR",
+                       help="output directory (default: report/ in the repository)")
+    build.add_argument("--only", metavar="SECTION",
+                       help=f"only this section, by key (the seed's: {', '.join(SECTION_KEYS)}; "
+                            "a configuration's: translation)")
+    build.add_argument("--format", choices=("pdf", "html", "all"), default="all",
+                       help="pdf: report.tex, report.pdf and PDF figures; html: report.html and SVG figures; "
+                            "all (default): both; checks.json and the CSVs come with either")
+    build.add_argument("--quiet", "-q", action="store_true", help="no progress lines (errors and warnings still)")
+    build.add_argument("--progress", action="store_true",
+                       help="progress lines even when stderr is not a terminal (they are on for a terminal)")
+    build.set_defaults(run=_build)
+
+    audit = sub.add_parser(
+        "audit", help="print a derivation's ledgers step by step with each step's verification",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        description="Translate a configuration (Sec. II.D: FORTRAN -> difference equations -> z-domain ->\n"
+                    "transfer functions) and print its ledgers: every step, its citation, its result and\n"
+                    "how it was verified (exact, numeric at seeded points, cross-check by an independent\n"
+                    "route, or given: a premise from the report).",
+        epilog="examples:\n  python build.py audit case2\n  python build.py audit examples/pi_euler/system.toml --json")
+    audit.add_argument("target", metavar="CASE_OR_CONFIG",
+                       help="case1, case2 or case3 (the seed's cases), or a configuration file")
+    audit.add_argument("--json", action="store_true", help="the ledgers as JSON on stdout")
+    audit.set_defaults(run=_audit)
+
+    check = sub.add_parser(
+        "check", help="recompute every check and compare the statuses with the pinned ones",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        description="Recompute every published-value check of the seed report (checks.json) and every\n"
+                    "verified step (symbolic results against exact, seeded-numeric and numeric routes,\n"
+                    "the translations against frame-by-frame execution); exit 1 if any status moved\n"
+                    "against the pinned statuses, listing each change on stdout.")
+    check.add_argument("--pinned", type=Path, default=PINNED_FILE, metavar="FILE",
+                       help="the pinned statuses (default: derivations/seed/data/pinned_statuses.toml)")
+    check.add_argument("--quiet", "-q", action="store_true", help="no progress lines")
+    check.add_argument("--progress", action="store_true", help="progress lines even when stderr is not a terminal")
+    check.set_defaults(run=_check)
+    return top
+
+
+def main(argv: list[str] | None = None) -> int:
+    """``python build.py [build|audit|check] ...``; returns the exit status."""
+    _safe_streams()
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if not argv or (argv[0] not in _COMMANDS and argv[0] not in ("-h", "--help")):
+        argv = ["build", *argv]
+    try:
+        args = _parser().parse_args(argv)
+    except KeyboardInterrupt:
+        return 130
+    return args.run(args)
