@@ -347,6 +347,9 @@ def publish(files: dict[str, bytes], out: Path, not_produced: dict[str, str] | N
                 raise OutputError(str(out), "is not empty and holds files this toolkit did not write")
             if out.is_symlink() and previous is None:
                 raise OutputError(str(out), "is a symbolic link this toolkit did not make")
+            if previous and (versions / previous).is_dir() and _foreign(versions / previous):
+                raise OutputError(str(out), "holds files this toolkit did not write "
+                                            f"({_names(_foreign(versions / previous))}); move them out first")
             _clean(out, {previous} if previous else set(), warn)
             if previous == version and (versions / version).is_dir():
                 return versions / version

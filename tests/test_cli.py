@@ -1,0 +1,411 @@
+"""derivations.cli through ``python build.py``: one line per error, exit statuses, a report that a
+failed build never changes, signals, locales, and the audit and check subcommands.
+
+Most builds use examples/pi_euler (seconds); the one seed build is marked slow.
+"""
+import json
+import os
+import pty
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from derivations import cli
+from derivations.report.publish import MANIFEST
+
+ROOT = Path(__file__).resolve().parent.parent
+BUILD = ROOT / "build.py"
+EXAMPLE = ROOT / "examples" / "pi_euler" / "system.toml"
+HAS_LATEXMK = shutil.which("latexmk") is not None
+
+
+def run(*args, env=None, tmp=None, prelude=None, timeout=600, **kwargs):
+    """``python build.py ARGS`` (or the CLI after ``prelude``, code that injects a fault)."""
+    environment = dict(os.environ, **(env or {}))
+    if tmp is not None:
+        environment["TMPDIR"] = str(tmp)
+    command = [sys.executable, str(BUILD), *args] if prelude is None else \
+        [sys.executable, "-c", prelude + "\nimport sys\nfrom derivations.cli import main\nsys.exit(main(sys.argv[1:]))", *args]
+    return subprocess.run(command, capture_output=True, text=True, env=environment, cwd=ROOT, timeout=timeout, **kwargs)
+
+
+def one_line(result) -> str:
+    lines = result.stderr.splitlines()
+    assert len(lines) == 1, result.stderr
+    assert "Traceback" not in result.stderr
+    return lines[0]
+
+
+def snapshot(base: Path) -> dict:
+    """Every path under ``base``: file bytes, or a link's target."""
+    out = {}
+    for path in sorted(base.rglob("*")):
+        rel = path.relative_to(base).as_posix()
+        if path.is_symlink():
+            out[rel] = "-> " + os.readlink(path)
+        elif path.is_file() and path.name != ".lock":
+            out[rel] = path.read_bytes()
+    return out
+
+
+@pytest.fixture(scope="module")
+def built(tmp_path_factory):
+    """A published pi_euler report (HTML only, fast): ``base/report``."""
+    base = tmp_path_factory.mktemp("built")
+    result = run("--quiet", "--config", str(EXAMPLE), "--format", "html", "--out", str(base / "report"))
+    assert result.returncode == 0 and result.stderr == "", result.stderr
+    return base
+
+
+@pytest.fixture
+def changed(tmp_path):
+    """examples/pi_euler with another title: a build whose report differs from ``built``'s."""
+    project = tmp_path / "project"
+    shutil.copytree(EXAMPLE.parent, project)
+    config = project / "system.toml"
+    config.write_text(config.read_text().replace('title = "Example:', 'title = "Changed:'))
+    return config
+
+
+@pytest.fixture
+def report(built, tmp_path):
+    """A private copy of the published report: (out, snapshot of its directory)."""
+    base = tmp_path / "base"
+    shutil.copytree(built, base, symlinks=True)
+    return base / "report", snapshot(base)
+
+
+def test_a_quiet_build_prints_nothing_and_publishes_a_link(report):
+    out, _ = report
+    assert out.is_symlink() and (out / "report.html").is_file() and not (out / "report.pdf").exists()
+    manifest = json.loads((out / MANIFEST).read_text())
+    assert set(manifest["files"]) == {"checks.json", "report.html"} and manifest["not_produced"] == {}
+
+
+def test_bad_input_is_one_line_exit_2_and_the_report_unchanged(report, tmp_path):
+    out, before = report
+    bad = tmp_path / "bad.toml"
+    bad.write_text('title = "x"\n[computer\n')
+    result = run("--quiet", "--config", str(bad), "--out", str(out))
+    assert result.returncode == 2 and one_line(result).startswith("bad.toml: not valid TOML")
+    assert snapshot(out.parent) == before
+
+
+@pytest.mark.parametrize("where", ["repository", "parent of the configuration", "foreign directory", "root"])
+def test_a_forbidden_out_is_refused_in_one_line(tmp_path, where):
+    config_dir = tmp_path / "project"
+    shutil.copytree(EXAMPLE.parent, config_dir)
+    foreign = tmp_path / "thesis"
+    foreign.mkdir()
+    (foreign / "chapter1.tex").write_text("mine")
+    out = {"repository": ROOT, "parent of the configuration": tmp_path, "foreign directory": foreign,
+           "root": Path("/")}[where]
+    before = snapshot(tmp_path)
+    result = run("--quiet", "--config", str(config_dir / "system.toml"), "--out", str(out))
+    assert result.returncode == 2
+    assert re.match(rf"{re.escape(str(out))}: (refusing|is not empty)", one_line(result))
+    assert snapshot(tmp_path) == before and (ROOT / ".git").exists()
+
+
+def test_unknown_section_lists_the_keys(tmp_path):
+    result = run("--quiet", "--only", "case9", "--out", str(tmp_path / "r"))
+    assert result.returncode == 2
+    assert one_line(result) == ("--only: no section 'case9' (sections: algorithmic_delay, formulation, "
+                                "translation, parameters, case1, case2, case3, checks, errata)")
+    assert not (tmp_path / "r").exists()
+
+
+def test_a_bad_option_is_one_line(tmp_path):
+    result = run("--format", "docx", "--out", str(tmp_path / "r"))
+    assert result.returncode == 2 and "invalid choice: 'docx'" in one_line(result)
+
+
+_FAULTS = {
+    "full": "ENOSPC",
+    "read-only": "EROFS",
+}
+
+
+@pytest.mark.parametrize("fault", sorted(_FAULTS))
+def test_a_full_or_read_only_output_directory_is_one_line(report, changed, fault):
+    out, before = report
+    code = _FAULTS[fault]
+    # the fault hits only files and directories under the output's parent (nothing else of the run)
+    prelude = f"""
+import errno, os
+PARENT = {str(out.parent)!r}
+def _under(path):
+    return os.path.abspath(os.fsdecode(path)).startswith(PARENT)
+_write, _mkdir = os.write, os.mkdir
+def write(fd, data):
+    if _under(os.readlink(f"/proc/self/fd/{{fd}}")):
+        raise OSError(errno.{code}, os.strerror(errno.{code}))
+    return _write(fd, data)
+def mkdir(path, *args, **kwargs):
+    if _under(path) and errno.{code} == errno.EROFS:
+        raise OSError(errno.EROFS, os.strerror(errno.EROFS), path)
+    return _mkdir(path, *args, **kwargs)
+os.write, os.mkdir = write, mkdir
+"""
+    result = run("--quiet", "--config", str(changed), "--format", "html", "--out", str(out), prelude=prelude)
+    strerror = os.strerror({"ENOSPC": 28, "EROFS": 30}[code])
+    assert result.returncode == 2 and one_line(result) == f"{out}: cannot write the report: {strerror}"
+    assert snapshot(out.parent) == before
+
+
+def test_a_file_size_limit_is_a_real_write_failure(report, changed):
+    import resource
+
+    out, before = report
+    limit = 20000                           # report.html is larger; the kernel refuses the write (EFBIG)
+    result = run("--quiet", "--config", str(changed), "--format", "html", "--out", str(out),
+                 preexec_fn=lambda: resource.setrlimit(resource.RLIMIT_FSIZE, (limit, limit)))
+    assert result.returncode == 2 and one_line(result) == f"{out}: cannot write the report: File too large"
+    assert snapshot(out.parent) == before
+
+
+@pytest.mark.skipif(os.geteuid() == 0, reason="root writes into read-only directories")
+def test_a_read_only_directory_is_one_line(report, changed):
+    out, before = report
+    os.chmod(out.parent, 0o555)
+    try:
+        result = run("--quiet", "--config", str(changed), "--format", "html", "--out", str(out))
+    finally:
+        os.chmod(out.parent, 0o755)
+    assert result.returncode == 2 and "permission denied" in one_line(result).lower()
+    assert snapshot(out.parent) == before
+
+
+def test_an_unexpected_exception_is_one_line_and_a_log(report, tmp_path):
+    out, before = report
+    prelude = ("import derivations.report.translation as t\n"
+               "def boom(cfg):\n    raise RecursionError('maximum recursion depth exceeded')\n"
+               "t.translate = boom\n")
+    result = run("--quiet", "--config", str(EXAMPLE), "--out", str(out), tmp=tmp_path, prelude=prelude)
+    line = one_line(result)
+    assert result.returncode == 1
+    match = re.fullmatch(rf"build failed, {re.escape(str(out))} left untouched: RecursionError: "
+                         r"maximum recursion depth exceeded \(traceback: (.+)\)", line)
+    assert match, line
+    log = Path(match.group(1))
+    assert log.is_relative_to(tmp_path) and "Traceback" in log.read_text() and "boom" in log.read_text()
+    assert snapshot(out.parent) == before
+
+
+def test_without_latexmk_one_line_names_the_missing_pdf(report, tmp_path):
+    out, _ = report
+    empty = tmp_path / "bin"
+    empty.mkdir()
+    result = run("--quiet", "--config", str(EXAMPLE), "--out", str(out), env={"PATH": str(empty)})
+    assert result.returncode == 0
+    assert one_line(result).startswith("report.pdf not produced: latexmk not found (install: apt-get install latexmk")
+    assert json.loads((out / MANIFEST).read_text())["not_produced"] == {"report.pdf": "latexmk not found"}
+    assert (out / "report.tex").exists() and not (out / "report.pdf").exists()
+    result = run("--quiet", "--config", str(EXAMPLE), "--format", "pdf", "--out", str(out), env={"PATH": str(empty)})
+    assert result.returncode == 2 and one_line(result).startswith("--format pdf: latexmk not found")
+
+
+def test_format_html_only_section(tmp_path):
+    out = tmp_path / "r"
+    result = run("--quiet", "--config", str(EXAMPLE), "--only", "translation", "--format", "html", "--out", str(out))
+    assert result.returncode == 0 and result.stderr == ""
+    assert {p.name for p in out.iterdir()} == {"report.html", "checks.json", MANIFEST}
+    result = run("--quiet", "--config", str(EXAMPLE), "--only", "case1", "--out", str(out))
+    assert result.returncode == 2 and one_line(result) == "--only: no section 'case1' (sections: translation)"
+
+
+def _read_pty(fd) -> str:
+    chunks = []
+    while True:
+        try:
+            data = os.read(fd, 4096)
+        except OSError:
+            break
+        if not data:
+            break
+        chunks.append(data)
+    return b"".join(chunks).decode()
+
+
+@pytest.mark.parametrize("quiet", [False, True])
+def test_progress_lines_on_a_terminal_unless_quiet(tmp_path, quiet):
+    master, slave = os.openpty()
+    args = ["--config", str(EXAMPLE), "--format", "html", "--out", str(tmp_path / "r")] + (["--quiet"] if quiet else [])
+    process = subprocess.Popen([sys.executable, str(BUILD), *args], stderr=slave, stdout=subprocess.DEVNULL, cwd=ROOT)
+    os.close(slave)
+    text = _read_pty(master)
+    os.close(master)
+    assert process.wait(timeout=300) == 0
+    lines = [l for l in text.splitlines() if l.strip()]
+    assert (lines == []) if quiet else (len(lines) >= 3 and all(re.match(r"\[ *\d+\.\d s\] ", l) for l in lines))
+
+
+def test_a_non_utf8_locale_does_not_crash(report, tmp_path):
+    out, _ = report
+    env = {k: v for k, v in os.environ.items() if k not in ("PYTHONIOENCODING", "LANG", "LC_CTYPE")}
+    env.update(LC_ALL="C", PYTHONUTF8="0", PYTHONCOERCECLOCALE="0")
+    ascii_env = dict(env, PYTHONIOENCODING="")
+    result = subprocess.run([sys.executable, str(BUILD), "--quiet", "--config", str(EXAMPLE), "--format", "html",
+                             "--out", str(out)], capture_output=True, env=ascii_env, cwd=ROOT, timeout=300)
+    assert result.returncode == 0 and result.stderr == b""
+    missing = tmp_path / "système.toml"
+    result = subprocess.run([sys.executable, str(BUILD), "--quiet", "--config", str(missing), "--out", str(out)],
+                            capture_output=True, env=ascii_env, cwd=ROOT, timeout=300)
+    assert result.returncode == 2 and len(result.stderr.splitlines()) == 1 and b"Traceback" not in result.stderr
+    result = subprocess.run([sys.executable, str(BUILD), "audit", str(EXAMPLE)], capture_output=True, env=ascii_env,
+                            cwd=ROOT, timeout=300)
+    assert result.returncode == 0 and b"Ledger 1/" in result.stdout and result.stderr == b""
+
+
+def _wait_for_scratch(tmp: Path, pid: int, timeout: float = 120) -> Path:
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        found = list(tmp.glob(f"delay-report-{pid}-*"))
+        if found and (found[0] / "report.tex").exists():
+            return found[0]
+        time.sleep(0.05)
+    raise AssertionError("latexmk never started")
+
+
+def _processes_in(directory: Path) -> list[int]:
+    pids = []
+    for proc in Path("/proc").iterdir():
+        try:
+            if proc.name.isdigit() and Path(os.readlink(proc / "cwd")).is_relative_to(directory):
+                pids.append(int(proc.name))
+        except OSError:
+            continue
+    return pids
+
+
+@pytest.mark.skipif(not HAS_LATEXMK, reason="latexmk not installed")
+@pytest.mark.parametrize("signum, status, name", [(signal.SIGTERM, 143, "SIGTERM"), (signal.SIGINT, 130, "SIGINT")])
+def test_a_signal_during_latexmk_is_one_line_and_cleans_up(report, tmp_path, signum, status, name):
+    out, before = report
+    scratch_root = tmp_path / "tmp"
+    scratch_root.mkdir()
+    process = subprocess.Popen([sys.executable, str(BUILD), "--quiet", "--config", str(EXAMPLE), "--out", str(out)],
+                               stderr=subprocess.PIPE, text=True, cwd=ROOT,
+                               env=dict(os.environ, TMPDIR=str(scratch_root)))
+    scratch = _wait_for_scratch(scratch_root, process.pid)
+    time.sleep(0.3)
+    process.send_signal(signum)
+    _, err = process.communicate(timeout=120)
+    assert process.returncode == status
+    assert err.splitlines() == [f"interrupted ({name}): build stopped, {out} left untouched"]
+    assert not scratch.exists() and _processes_in(scratch) == []
+    assert snapshot(out.parent) == before
+
+
+@pytest.mark.skipif(not HAS_LATEXMK, reason="latexmk not installed")
+def test_a_killed_build_leaves_scratch_that_the_next_build_removes(report, tmp_path):
+    out, before = report
+    scratch_root = tmp_path / "tmp"
+    scratch_root.mkdir()
+    env = dict(os.environ, TMPDIR=str(scratch_root))
+    process = subprocess.Popen([sys.executable, str(BUILD), "--quiet", "--config", str(EXAMPLE), "--out", str(out)],
+                               cwd=ROOT, env=env)
+    scratch = _wait_for_scratch(scratch_root, process.pid)
+    process.kill()
+    process.wait()
+    deadline = time.monotonic() + 60
+    while _processes_in(scratch) and time.monotonic() < deadline:   # the orphaned latexmk finishes
+        time.sleep(0.1)
+    assert scratch.exists() and snapshot(out.parent) == before
+    result = run("--quiet", "--config", str(EXAMPLE), "--out", str(out), tmp=scratch_root)
+    assert result.returncode == 0 and not scratch.exists()
+    assert list(scratch_root.glob("delay-report-*")) == []
+
+
+def test_audit_prints_every_step_and_its_verification():
+    result = run("audit", str(EXAMPLE))
+    assert result.returncode == 0 and result.stderr == ""
+    from derivations.loops.translate import translate
+    from derivations.program.config import load_configuration
+
+    ledgers = translate(load_configuration(EXAMPLE)).ledgers
+    text = result.stdout
+    assert text.count("\nLedger ") == len(ledgers)
+    for ledger in ledgers:
+        assert ledger.title in text
+        for step in ledger.steps:
+            assert f"{step.check}: {step.evidence}" in text
+    steps = sum(len(L.steps) for L in ledgers)
+    assert f"{steps} steps in {len(ledgers)} ledgers" in text
+
+
+def test_audit_json_of_a_builtin_case(capsys):
+    assert cli.main(["audit", "case2", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    steps = [q for L in data["ledgers"] for q in L["steps"]]
+    assert sum(data["verified"].values()) == len(steps) and "cross-check" in data["verified"]
+    assert {q["check"] for q in steps} <= {"exact", "numeric", "cross-check", "given"}
+    assert any("hand derivation" in L["title"] for L in data["ledgers"])
+    assert all(q["tex"] and q["result"] for q in steps)
+
+
+def test_audit_of_a_missing_target_is_one_line(capsys):
+    assert cli.main(["audit", "case9"]) == 2
+    assert capsys.readouterr().err.splitlines() == [
+        "case9: neither a built-in case (case1, case2, case3) nor a configuration file"]
+
+
+def test_check_with_an_unreadable_pinned_file_is_one_line(tmp_path, capsys):
+    bad = tmp_path / "pinned.toml"
+    bad.write_text('[status]\n"case1.K" = "maybe"\n')
+    assert cli.main(["check", "--quiet", "--pinned", str(bad)]) == 2
+    assert capsys.readouterr().err.splitlines() == [
+        f"{bad}: status.case1.K: 'maybe' is not one of agrees, transcription, disagrees"]
+
+
+def test_every_subcommand_has_a_help(capsys):
+    for command in ("build", "audit", "check"):
+        with pytest.raises(SystemExit, match="0"):
+            cli.main([command, "--help"])
+        assert "usage: build.py " + command in capsys.readouterr().out
+    with pytest.raises(SystemExit, match="0"):
+        cli.main(["--help"])
+    top = capsys.readouterr().out
+    assert all(c in top for c in ("build", "audit", "check")) and "exit status" in top
+
+
+@pytest.mark.slow
+def test_check_passes_and_fails_on_a_moved_status(tmp_path, capsys):
+    from derivations.seed.pinned import PINNED_FILE
+
+    assert cli.main(["check", "--quiet"]) == 0
+    out = capsys.readouterr().out
+    assert re.search(r"81 published-value checks \(\d+ agrees, \d+ transcription, \d+ disagrees\), 81 as pinned", out)
+    moved = tmp_path / "pinned.toml"
+    text = PINNED_FILE.read_text(encoding="utf-8")
+    moved.write_text(text.replace('"case1.K" = "agrees"', '"case1.K" = "disagrees"'), encoding="utf-8")
+    assert cli.main(["check", "--quiet", "--pinned", str(moved)]) == 1
+    captured = capsys.readouterr()
+    assert "case1.K: pinned disagrees, now agrees" in captured.out
+    assert len(captured.err.splitlines()) == 1 and "1 status(es) changed" in captured.err
+
+
+@pytest.mark.slow
+def test_only_one_section_of_the_seed(tmp_path, monkeypatch, capsys):
+    from derivations.seed import contents
+
+    keys = []
+    real = contents.seed_sections
+
+    def recording(progress):
+        sections, extra = real(progress)
+        keys.extend(s.key for s in sections)
+        return sections, extra
+    monkeypatch.setattr(contents, "seed_sections", recording)
+    out = tmp_path / "r"
+    assert cli.main(["--only", "case1", "--format", "html", "--quiet", "--out", str(out)]) == 0
+    assert tuple(keys) == contents.SECTION_KEYS and capsys.readouterr().err == ""
+    html = (out / "report.html").read_text()
+    assert 'id="case1"' in html and 'id="case2"' not in html
+    assert not (out / "report.pdf").exists() and (out / "checks.json").exists()
