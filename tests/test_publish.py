@@ -2,6 +2,7 @@
 import errno
 import os
 import shutil
+import subprocess
 from pathlib import Path
 
 import pytest
@@ -244,3 +245,15 @@ def test_a_crash_at_every_step_leaves_a_whole_report_and_no_leftovers(tmp_path, 
         publish(NEW, out)                                     # the next build
         assert contents(out) == NEW and leftovers(out) == [], (n, calls)
     assert n > 10                                             # every step of a publish was a crash point
+
+
+def test_the_outputs_and_leftovers_are_git_ignored_and_the_package_is_not():
+    root = Path(__file__).resolve().parent.parent
+    if not (root / ".git").exists() or shutil.which("git") is None:
+        pytest.skip("not a git checkout")
+    ignored = ["report", ".report.d/0123abcd/report.pdf", ".report.old/report.html",
+               ".report.staging-x1/report.tex", ".report.link-42"]
+    kept = ["derivations/report/new_module.py", "tests/report_test.py"]
+    run = subprocess.run(["git", "check-ignore", "--no-index", *ignored, *kept], cwd=root,
+                         capture_output=True, text=True)
+    assert run.stdout.split() == ignored

@@ -166,7 +166,11 @@ def check_output(out: Path, inputs: Iterable[Path] = ()) -> Path:
 def _check_output(out: Path, where: str, inputs: Iterable[Path]) -> None:
     if out == Path(out.anchor):
         raise OutputError(where, "refusing to write the report over the root directory")
-    if out == Path.home().resolve():
+    try:
+        home = Path.home().resolve()
+    except (RuntimeError, KeyError):        # no HOME and no passwd entry: nothing to protect
+        home = None
+    if out == home:
         raise OutputError(where, "refusing to write the report over the home directory")
     for item in inputs:
         item = Path(item).resolve()
@@ -358,12 +362,13 @@ def publish(files: dict[str, bytes], out: Path, not_produced: dict[str, str] | N
             os.rename(staging, versions / version)
             _fsync_dir(versions)
             aside = _swap(out, Path(versions.name) / version, plain)
-            _fsync_dir(out.parent)
     except OSError as exc:
         if staging.is_dir():
             shutil.rmtree(staging, ignore_errors=True)
         raise OutputError(str(out), f"cannot write the report: {exc.strerror or exc}") from exc
+    # the new report is in place: what follows only tidies up, and a failure is a warning
     try:
+        _fsync_dir(out.parent)
         for old in ([versions / previous] if previous else []) + ([aside] if aside else []):
             if old.is_dir():
                 _remove_if_ours(old, warn)
@@ -383,8 +388,15 @@ def _swap(out: Path, target: Path, plain: bool) -> Path | None:
         return None
     aside = versions_dir(out) / f"legacy-{secrets.token_hex(4)}"
     if _exchange(link, out):
-        os.rename(link, aside)          # the old directory, now at the link's name
-    else:
-        os.rename(out, aside)           # no renameat2: two renames, a moment without out
+        try:
+            os.rename(link, aside)      # the old directory, now at the link's name
+        except OSError:
+            return link                 # published; the next build removes it from there
+        return aside
+    os.rename(out, aside)               # no renameat2: two renames, a moment without out
+    try:
         os.replace(link, out)
+    except OSError:
+        os.rename(aside, out)           # put the old report back
+        raise
     return aside
