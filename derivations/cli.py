@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import re
 import signal
 import sys
@@ -75,11 +76,11 @@ def _sigterm_raises():
         signal.signal(signal.SIGTERM, previous)
 
 
-def _log_traceback() -> str:
+def _log_traceback(name: str) -> str:
     from .report.scratch import log_path
 
     try:
-        path = log_path("build-failure")
+        path = log_path(f"{name}-failure")
         path.write_text(traceback.format_exc(), encoding="utf-8")
         return f"traceback: {path}"
     except OSError as exc:
@@ -104,8 +105,12 @@ def _guard(action: Callable[[], int], name: str, state: Callable[[], str] = lamb
     except (DerivationError, ReportBuildError) as exc:
         _error(f"{name} failed{state()}: {exc}")
         return 1
+    except BrokenPipeError:
+        # the reader went away (`build.py audit case1 | head`): stop quietly, as `cat` does
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 128 + signal.SIGPIPE
     except Exception as exc:  # noqa: BLE001 - anything else is a bug: one line and a log, no traceback
-        where = _log_traceback()
+        where = _log_traceback(name)
         _error(f"{name} failed{state()}: {type(exc).__name__}: {exc} ({where})")
         return 1
 

@@ -340,6 +340,15 @@ def test_audit_prints_every_step_and_its_verification():
     assert f"{steps} steps in {len(ledgers)} ledgers" in text
 
 
+def test_audit_into_a_closed_pipe_stops_quietly():
+    read, write = os.pipe()
+    os.close(read)                                  # `build.py audit ... | head` after head exits
+    result = subprocess.run([sys.executable, str(BUILD), "audit", str(EXAMPLE)], stdout=write,
+                            stderr=subprocess.PIPE, text=True, cwd=ROOT, timeout=300)
+    os.close(write)
+    assert result.returncode == 128 + signal.SIGPIPE and result.stderr == ""
+
+
 def test_audit_json_of_a_builtin_case(capsys):
     assert cli.main(["audit", "case2", "--json"]) == 0
     data = json.loads(capsys.readouterr().out)
