@@ -146,7 +146,7 @@ def _build(args) -> int:
             raise InputError("--format pdf", f"latexmk not found (install: {TEX_INSTALL_HINT})")
         if args.config:
             from .report.user import user_sections
-            sections, extra, meta = user_sections(args.config, say)
+            sections, extra, meta = user_sections(args.config, say, allow_outside=args.allow_outside)
         else:
             from .seed.contents import META, SECTION_KEYS, seed_sections
             _known_section(args.only, SECTION_KEYS)
@@ -172,7 +172,7 @@ def _known_section(key: str | None, keys) -> None:
 
 # --- audit -------------------------------------------------------------------------------
 
-def _audit_ledgers(target: str):
+def _audit_ledgers(target: str, allow_outside: bool = False):
     """The configuration and the ledgers of its translation (a built-in case adds the comparison
     with the seed's hand derivation)."""
     from .core.errors import InputError
@@ -188,7 +188,7 @@ def _audit_ledgers(target: str):
     path = Path(target)
     if not path.is_file():
         raise InputError(target, f"neither a built-in case ({', '.join(BUILTIN)}) nor a configuration file")
-    configuration = load_configuration(path)
+    configuration = load_configuration(path, allow_outside=allow_outside)
     return configuration, translate(configuration).ledgers
 
 
@@ -222,7 +222,7 @@ def _audit_json(configuration, ledgers) -> dict:
 
 def _audit(args) -> int:
     def run() -> int:
-        configuration, ledgers = _audit_ledgers(args.target)
+        configuration, ledgers = _audit_ledgers(args.target, args.allow_outside)
         if args.json:
             print(json.dumps(_audit_json(configuration, ledgers), indent=1, ensure_ascii=False))
             return 0
@@ -325,6 +325,8 @@ def _parser() -> argparse.ArgumentParser:
                        help="pdf: report.tex, report.pdf and PDF figures; html: report.html and SVG figures; "
                             "all (default): both; checks.json and the CSVs come with either")
     build.add_argument("--quiet", "-q", action="store_true", help="no progress lines (errors and warnings still)")
+    build.add_argument("--allow-outside", action="store_true",
+                       help="let the configuration name program files outside its own directory")
     build.add_argument("--progress", action="store_true",
                        help="progress lines even when stderr is not a terminal (they are on for a terminal)")
     build.set_defaults(run=_build)
@@ -340,6 +342,8 @@ def _parser() -> argparse.ArgumentParser:
     audit.add_argument("target", metavar="CASE_OR_CONFIG",
                        help="case1, case2 or case3 (the seed's cases), or a configuration file")
     audit.add_argument("--json", action="store_true", help="the ledgers as JSON on stdout")
+    audit.add_argument("--allow-outside", action="store_true",
+                       help="let the configuration name program files outside its own directory")
     audit.set_defaults(run=_audit)
 
     check = sub.add_parser(

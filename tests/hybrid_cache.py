@@ -49,5 +49,5 @@ def scaled_gain(tmp_path: Path, case: str, factor: int) -> Path:
 @functools.lru_cache(maxsize=None)
 def scaled(case: str, factor: int):
     """(configuration, translation) of ``case`` with RK x ``factor``, once per session."""
-    cfg = load_configuration(scaled_gain(Path(tempfile.mkdtemp(prefix="hybrid-")), case, factor))
+    cfg = load_configuration(scaled_gain(Path(tempfile.mkdtemp(prefix="hybrid-")), case, factor), allow_outside=True)
     return cfg, translate(cfg)

@@ -93,7 +93,7 @@ def test_same_frame_read_waits_for_the_writer(tmp_path):
     text = text.replace('"../programs/', f'"{configuration("case3").path.parent.parent / "programs"}/')
     path = tmp_path / "same.toml"
     path.write_text(text)
-    cfg = load_configuration(path)
+    cfg = load_configuration(path, allow_outside=True)   # names the seed's programs
     inst = [k * 0.05 for k in range(30)]
     same = simulate(cfg, inst[-1], {"DC": lambda t: 1.0}, record=["SIM.DELT"], instants=inst).samples["SIM.DELT"]
     prev = simulate(configuration("case3"), inst[-1], {"DC": lambda t: 1.0}, record=["SIM.DELT"],

@@ -74,7 +74,7 @@ def test_gain_margin_is_the_gain_that_reaches_the_unit_circle(tmp_path):
     assert [q.loop for q in mg] == ["G"]
     gm = mg[0].gain_margin_db
     assert 0 < gm < 60
-    cfg = load_configuration(scaled_gain(tmp_path, "case3", f"{10 ** (gm / 20):.17g}"))
+    cfg = load_configuration(scaled_gain(tmp_path, "case3", f"{10 ** (gm / 20):.17g}"), allow_outside=True)
     st = F.stability(cfg)
     assert st.largest == pytest.approx(1.0, abs=1e-7)
     # and on that boundary the pole's angle is the phase crossover

@@ -17,12 +17,16 @@ from .render import Section, json_bytes
 __all__ = ["user_sections"]
 
 
-def user_sections(path: Path, progress: Callable[[str], None]) -> tuple[list[Section], list[Artifact], dict]:
-    """Sections, extra artifacts and title block for the configuration at ``path``."""
+def user_sections(path: Path, progress: Callable[[str], None],
+                  allow_outside: bool = False) -> tuple[list[Section], list[Artifact], dict]:
+    """Sections, extra artifacts and title block for the configuration at ``path``.
+
+    ``allow_outside``: the configuration may name program files outside its directory.
+    """
     from .translation import build_sections
 
     progress(f"reading {path}")
-    configuration = load_configuration(path)
+    configuration = load_configuration(path, allow_outside=allow_outside)
     progress(f"translating {configuration.title}")
     sections = build_sections(configuration)
     meta = {"title": configuration.title,
