@@ -1,6 +1,8 @@
 """The worked example of a user's own configuration (examples/pi_euler)."""
 from pathlib import Path
 
+import pytest
+
 import sympy as sp
 
 from derivations.program.config import load_configuration
@@ -24,3 +26,54 @@ def test_pi_euler_translates():
     assert sp.cancel(tf["L"] - C * P) == 0
     assert sp.cancel(tf["closed"] - C * P / (1 + C * P)) == 0
     assert [q.check for l in tr.ledgers for q in l.steps].count("cross-check") >= 5
+
+
+EXAMPLES = sorted(p.parent.name for p in (EXAMPLE.parents[1]).glob("*/system.toml"))
+
+
+def _example(name):
+    return load_configuration(EXAMPLE.parents[1] / name / "system.toml")
+
+
+def test_the_examples_are_all_here():
+    assert {"pi_euler", "pid_tustin", "io_front_end", "cascade_two_plants", "adams_host", "unstable_plant",
+            "double_integrator"} <= set(EXAMPLES)
+
+
+@pytest.mark.parametrize("name", EXAMPLES)
+def test_every_example_agrees_with_the_frame_by_frame_executor(name):
+    # translate() cross-checks each wanted transfer function's impulse response against the
+    # programs executed frame by frame (and raises if they differ); here: that it ran for each
+    tr = translate(_example(name))
+    checks = [q for l in tr.ledgers for q in l.steps if q.check == "cross-check"
+              and "executed frame by frame" in q.evidence]
+    assert len(checks) >= len(tr.transfer_functions) + len(tr.computers)
+
+
+def test_unstable_plant_by_hand():
+    cfg = _example("unstable_plant")
+    tf = translate(cfg).transfer_functions
+    K, p = cfg.parameters["GP"].symbol, cfg.parameters["PU"].symbol
+    P = zoh_residues(1 / (s - p), s, z, T)
+    # u_{n+1} = K (y_c,n - y_n), written at the next frame start: u = K (y_c - y)/z
+    assert sp.cancel(tf["P"] - P) == 0
+    assert sp.cancel(tf["closed"] - (K * P / z) / (1 + K * P / z)) == 0
+
+
+def test_double_integrator_with_a_zero_by_hand():
+    cfg = _example("double_integrator")
+    tf = translate(cfg).transfer_functions
+    KP, KD, b = (cfg.parameters[q].symbol for q in ("GP", "GD", "B"))
+    P = zoh_residues((s + b) / s**2, s, z, T)
+    C = (KP + KD * (1 - 1 / z) / T) / z       # z e = y_c - y, z e_p = e, z u = K_P z e + K_D (z e - e_p)/T
+    assert sp.cancel(tf["P"] - P) == 0
+    assert sp.cancel(tf["L"] - C * P) == 0
+    assert sp.cancel(tf["closed"] - C * P / (1 + C * P)) == 0
+
+
+def test_same_frame_read_loop_closes_with_the_frame_of_the_read():
+    # the host reads y_f of this frame: the cut signal stands for z y_f, so the closed loop
+    # is L/(1 + z L) in terms of L = y_f/(y_c - cut)
+    tf = translate(_example("io_front_end")).transfer_functions
+    L = tf["L"]
+    assert sp.cancel(tf["closed"] - L / (1 + z * L)) == 0
