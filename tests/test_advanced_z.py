@@ -6,10 +6,11 @@ import pytest
 import sympy as sp
 
 from derivations.transforms.advanced_z import (advanced_z, inverse_laplace, literal_advanced_z, numeric_impulse,
-                                    impulse_from_z, step_transform, t, z_sum, z_values)
+                                    step_transform, t, z_sum, z_values)
 from derivations.responses.integration import from_recursion, integration_recursion, n, recursion, y
 from derivations.seed.integration_ledgers import eq9_printed, eq10_printed
 from derivations.core.symbols import Delta, T, a, s, z
+from derivations.transforms.numeric import impulse_coefficients
 from derivations.transforms.zoh import zoh_residues
 
 POINTS = [1.5, 1.5j, -1.2 + 0.9j, 2.0 - 0.5j]
@@ -84,7 +85,7 @@ def test_simulation_agrees_with_residues(G, values, d):
     reference = z_values(Gz, subs, POINTS)
     assert np.max(np.abs(direct - reference) / np.abs(reference)) < 1e-9
     # and the impulse-response sequences themselves, through G(z)'s difference equation
-    assert np.max(np.abs(impulse_from_z(Gz, subs, 60) - h[:60])) < 1e-9 * max(1.0, np.max(np.abs(h[:60])))
+    assert np.max(np.abs(impulse_coefficients(Gz.subs(subs), 60) - h[:60])) < 1e-9 * max(1.0, np.max(np.abs(h[:60])))
 
 
 def test_simulation_of_literal_samples():
@@ -132,7 +133,7 @@ def test_recursion_impulse_equals_simulation():
 
 
 def test_errors_name_the_operation_and_reason():
-    with pytest.raises(ValueError, match="advanced_z: .* improper"):
+    with pytest.raises(ValueError, match="not proper"):
         advanced_z(s**2 / (s + 1), Delta)
     with pytest.raises(ValueError, match="need Δ >= frames"):
         advanced_z(1 / s, sp.Rational(1, 2), frames=1)
@@ -140,5 +141,5 @@ def test_errors_name_the_operation_and_reason():
         advanced_z(1 / s, -1)
     with pytest.raises(ValueError, match="recursion: .* improper"):
         recursion(literal_advanced_z(1 / s, sp.Rational(3, 2)))
-    with pytest.raises(ValueError, match="impulse_from_z: .* improper"):
-        impulse_from_z(z**2 / (z - 1), {}, 5)
+    with pytest.raises(ValueError, match="not proper"):
+        impulse_coefficients(z**2 / (z - 1), 5)

@@ -29,9 +29,10 @@ import scipy.signal
 import sympy as sp
 
 from derivations.core.symbols import T, Z_dT, Z_w, a, s, z
+from derivations.transforms.numeric import tf_eval
 from derivations.transforms.zoh import (numerator_a10, state_form_a4, taylor_phi_gamma, tf_coeffs,
-                             tf_condition, tf_eval, tf_mismatch, zoh_appendix,
-                             zoh_partial_fractions, zoh_residues, zoh_scipy)
+                                        tf_condition, tf_mismatch, zoh_appendix,
+                                        zoh_partial_fractions, zoh_residues, zoh_scipy)
 
 EPS = np.finfo(float).eps
 C_SAFE = 10

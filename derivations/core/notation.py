@@ -15,7 +15,7 @@ import sympy as sp
 from .printing import Math, to_latex
 from .symbols import z
 
-__all__ = ["SeedForm", "seed_form", "pair_of_root", "coefficients"]
+__all__ = ["SeedForm", "seed_form", "pair_of_root"]
 
 _DIGITS = 5
 
@@ -77,14 +77,6 @@ class SeedForm:
         frac = rf"\frac{{{to_latex(num)}}}{{{to_latex(den)}}}"
         unity = abs(self.gain - 1.0) < 1e-12
         return Math(rf"{gain}\,{frac}" if show_gain and not unity else frac)
-
-
-def coefficients(expr, var=z) -> tuple[np.ndarray, np.ndarray]:
-    """Numerator and denominator coefficients (highest power first) of a numeric rational function."""
-    num, den = sp.fraction(sp.cancel(sp.together(expr)))
-    # 30 digits before rounding to float: the coefficients hold exact exponentials
-    return tuple(np.array([float(sp.re(sp.N(c, 30))) for c in sp.Poly(side, var).all_coeffs()])
-                 for side in (num, den))
 
 
 def _split(coeffs: np.ndarray):

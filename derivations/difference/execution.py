@@ -16,12 +16,11 @@ whose z-transform the translation computes.
 from __future__ import annotations
 
 import numpy as np
-import scipy.linalg
-import scipy.signal
 import sympy as sp
 
 from ..program.config import Computer, Configuration, Cut
 from ..program.fortran import FortranName
+from .held_plant import HeldPlant
 
 __all__ = ["execute", "execute_computer", "parameter_floats"]
 
@@ -102,25 +101,6 @@ def _order(cfg: Configuration) -> list[str]:
     return done
 
 
-class _Plant:
-    """A continuous path G(s) behind a zero-order hold, sampled at frame starts."""
-
-    def __init__(self, path, T: float):
-        A, B, C, D = scipy.signal.tf2ss(path.numerator, path.denominator)
-        m = A.shape[0]
-        block = np.zeros((m + 1, m + 1))
-        block[:m, :m], block[:m, m:] = A, B
-        E = scipy.linalg.expm(block * T)
-        self.Ad, self.Bd, self.C = E[:m, :m], E[:m, m:], C
-        self.x = np.zeros((m, 1))
-
-    def sample(self) -> float:
-        return float((self.C @ self.x)[0, 0])
-
-    def hold(self, u: float):
-        self.x = self.Ad @ self.x + self.Bd * u
-
-
 def execute(cfg: Configuration, frames: int, drive: dict[str, np.ndarray] | None = None,
             cut: Cut | None = None, cut_drive: np.ndarray | None = None) -> dict[tuple[str, str], np.ndarray]:
     """Run the whole configuration for ``frames`` frames.
@@ -140,7 +120,7 @@ def execute(cfg: Configuration, frames: int, drive: dict[str, np.ndarray] | None
     floats = parameter_floats(cfg)
     T = floats[next(iter(cfg.computers.values())).frame_time]
     machines = {name: _Machine(cfg, c, floats) for name, c in cfg.computers.items()}
-    plants = {p.output: (p, _Plant(p, T)) for p in cfg.plant}
+    plants = {p.output: (p, HeldPlant(p.numerator, p.denominator)) for p in cfg.plant}
     cut_drive = np.zeros(frames + 1) if cut_drive is None else np.concatenate([cut_drive, np.zeros(2)])
     out = {(c, name): np.zeros(frames) for c, m in machines.items() for name in m.memory}
     out.update({("plant", y): np.zeros(frames) for y in plants})
@@ -152,7 +132,7 @@ def execute(cfg: Configuration, frames: int, drive: dict[str, np.ndarray] | None
 
     for k in range(frames):
         start = {c: dict(m.memory) for c, m in machines.items()}   # frame start: last frame's values
-        samples = {y: plant.sample() for y, (_, plant) in plants.items()}  # ADC at frame start
+        samples = {y: plant.output() for y, (_, plant) in plants.items()}  # ADC at frame start
         for (c, name), seq in out.items():
             seq[k] = samples[name] if c == "plant" else start[c][name]
         for c in order:
@@ -173,5 +153,5 @@ def execute(cfg: Configuration, frames: int, drive: dict[str, np.ndarray] | None
                 u = cut_drive[k]
             else:
                 u = start[cfg.writer(path.input).name][path.input]   # DAC: written at frame start
-            plant.hold(u)
+            plant.advance(T, u)
     return out

@@ -3,15 +3,16 @@
 Symbolic forms come from sympy (``cancel``).  The independent numeric route never
 expands a polynomial: it evaluates each factor's own coefficients at points on the unit
 circle and combines the complex values pointwise, so its accuracy is that of the
-factors; the symbolic result is evaluated there with 30-digit arithmetic.
+factors; the symbolic result is evaluated there with 30-digit arithmetic.  Both go
+through the numeric boundary, :mod:`derivations.transforms.numeric`.
 """
 from __future__ import annotations
 
-import mpmath
 import numpy as np
 import sympy as sp
 
 from ..core.symbols import z
+from ..transforms.numeric import evaluate, product_values
 
 __all__ = ["series", "closed_loop", "sensitivity", "unit_circle_points", "frequency_values",
            "factor_values"]
@@ -48,16 +49,9 @@ def unit_circle_points(count: int = 17) -> np.ndarray:
 
 def frequency_values(expr, points=None) -> np.ndarray:
     """A numeric sympy expression in z evaluated at ``points`` with 30-digit arithmetic."""
-    points = unit_circle_points() if points is None else points
-    f = sp.lambdify(z, expr, "mpmath")
-    with mpmath.workdps(30):
-        return np.array([complex(f(mpmath.mpc(p.real, p.imag))) for p in points])
+    return evaluate(expr, z, unit_circle_points() if points is None else points, dps=30)
 
 
 def factor_values(tfs, points=None) -> np.ndarray:
     """The product of transfer functions given as ``(num, den)`` coefficient arrays, pointwise."""
-    points = unit_circle_points() if points is None else points
-    out = np.ones_like(points)
-    for num, den in tfs:
-        out = out * np.polyval(num, points) / np.polyval(den, points)
-    return out
+    return product_values(tfs, unit_circle_points() if points is None else points)

@@ -53,7 +53,8 @@ def plant_discrete(ledger: Ledger, path: PlantPath, T: sp.Symbol, values: dict, 
 
     The ledger shows it in partial fractions (the layout of the seed's Case 1 result).
     """
-    from ..transforms.zoh import tf_eval, zoh_partial_fractions, zoh_residues, zoh_scipy
+    from ..transforms.numeric import tf_eval
+    from ..transforms.zoh import zoh_partial_fractions, zoh_residues, zoh_scipy
 
     ledger.given(f"continuous plant from {path.input} to {path.output}: {path.title}", cite,
                  sp.Eq(sp.Symbol("G(s)"), sp.factor(path.G), evaluate=False))

@@ -18,7 +18,8 @@ from ..program.config import Configuration
 from ..core.ledger import Ledger
 from ..core.printing import Math, escape_latex
 from .render import Section, TeX
-from ..core.notation import coefficients, seed_form
+from ..core.notation import seed_form
+from ..transforms.numeric import coefficients
 from ..core.symbols import s, z
 from ..loops.translate import Translation, translate
 from ..core.algebra import canonical, presented

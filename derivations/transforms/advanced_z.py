@@ -24,9 +24,10 @@ whose response to a sampled step is that advanced step response (Refs. 2, 3, 5).
   n = -1 sample would need the next frame's input x_{n+1}; Eq. 9 instead extrapolates the
   last frame with the present input (for the integrator, Δ = 1.5 is the second-order Adams).
 
-Numeric route (independent of the residues): :func:`step_samples` integrates a state-space
-realization of G(s) with the matrix exponential of the augmented matrix [[A, B], [0, 0]]
-(exact for a held input); :func:`numeric_impulse` samples it at the advanced instants and
+Numeric route (independent of the residues): the held plant
+(:class:`derivations.difference.held_plant.HeldPlant`) integrates a state-space realization
+of G(s) with the matrix exponential of the augmented matrix [[A, B], [0, 0]] (exact for a
+held input); :func:`numeric_impulse` samples it at the advanced instants and
 :func:`z_sum` sums the sequence at points |z| > 1.
 """
 from __future__ import annotations
@@ -34,59 +35,18 @@ from __future__ import annotations
 import math
 
 import numpy as np
-import scipy.linalg
-import scipy.signal
 import sympy as sp
 
 from ..core.symbols import Delta, T, s, z
+from ..difference.held_plant import HeldPlant
+from .numeric import coefficients, evaluate
+from .residues import expansion, rational_parts, step_expansion
 
-__all__ = ["t", "poles", "inverse_laplace", "step_transform", "advanced_z", "literal_advanced_z",
-           "numeric_coefficients", "step_samples", "numeric_impulse", "z_sum", "z_values",
-           "impulse_from_z"]
+__all__ = ["t", "inverse_laplace", "step_transform", "advanced_z", "literal_advanced_z",
+           "numeric_impulse", "z_sum", "z_values"]
 
 #: Continuous time, for the step response f(t).
 t = sp.Symbol("t", positive=True)
-
-
-def _split(G):
-    """Check G(s) (rational, proper) and return F = G/s as (numerator, leading coeff., {pole: order})."""
-    G = sp.sympify(G)
-    num, den = sp.fraction(sp.cancel(sp.together(G)))
-    try:
-        pn, pd = sp.Poly(num, s), sp.Poly(den, s)
-    except sp.PolynomialError as exc:
-        raise ValueError(f"advanced_z: G(s) = {G} is not a rational function of s") from exc
-    if pn.degree() > pd.degree():
-        raise ValueError(f"advanced_z: G(s) = {G} is improper (numerator degree {pn.degree()} > "
-                         f"denominator degree {pd.degree()}); the residue sum needs a proper G(s)")
-    F_den = sp.Poly(den * s, s)
-    return num, F_den.LC(), poles(F_den.as_expr())
-
-
-def poles(den) -> dict:
-    """Roots of a polynomial in s with multiplicities, ``{root: order}`` (closed form)."""
-    out: dict = {}
-    for factor, mult in sp.factor_list(sp.sympify(den), s)[1]:
-        poly = sp.Poly(factor, s)
-        if poly.degree() == 0:
-            continue
-        roots = sp.roots(poly)
-        if sum(roots.values()) != poly.degree():
-            raise ValueError(f"advanced_z: the poles of {factor} are not available in closed form")
-        for root, m in roots.items():
-            out[root] = out.get(root, 0) + m * mult
-    return out
-
-
-def _residue_sum(num, lc, pole_orders: dict, kernel) -> sp.Expr:
-    """sum_p Res_{s=p} [F(s) kernel(s)], F = num/(lc prod (s - p)^k), by the derivative formula."""
-    total = sp.Integer(0)
-    for p, k in pole_orders.items():
-        # (s - p)^k F(s) built from the other factors, so no cancellation of radicals is needed
-        rest = lc * sp.Mul(*[(s - q) ** kq for q, kq in pole_orders.items() if q != p])
-        regular = num / rest * kernel
-        total += sp.diff(regular, s, k - 1).subs(s, p) / sp.factorial(k - 1)
-    return total
 
 
 def _tidy(expr) -> sp.Expr:
@@ -97,11 +57,10 @@ def _tidy(expr) -> sp.Expr:
 
 def inverse_laplace(F, time=t) -> sp.Expr:
     """f(t) = sum_p Res_{s=p} [F(s) e^{st}] for t > 0 (strictly proper rational F)."""
-    num, den = sp.fraction(sp.cancel(sp.together(sp.sympify(F))))
-    pd = sp.Poly(den, s)
-    if sp.Poly(num, s).degree() >= pd.degree():
-        raise ValueError(f"inverse_laplace: F(s) = {F} is not strictly proper")
-    return sp.simplify(_residue_sum(num, pd.LC(), poles(den), sp.exp(s * time)))
+    num, den = rational_parts(F, s, "F(s)")
+    if sp.Poly(num, s).degree() >= sp.Poly(den, s).degree():
+        raise ValueError(f"F(s) = {F} is not strictly proper: its inverse Laplace transform has an impulse")
+    return sp.simplify(expansion(num, den, s).residue_sum(sp.exp(s * time)))
 
 
 def _frames(delta, frames):
@@ -126,8 +85,7 @@ def step_transform(G, delta=Delta, frames: int | None = None) -> sp.Expr:
     floor(Δ) for a numeric Δ and to 0 for a symbolic one.
     """
     delta, frames, m = _frames(delta, frames)
-    num, lc, pole_orders = _split(G)
-    S = _residue_sum(num, lc, pole_orders, sp.exp(m * T * s) * z / (z - sp.exp(s * T)))
+    S = step_expansion(G, s).residue_sum(sp.exp(m * T * s) * z / (z - sp.exp(s * T)))
     if frames:
         f = inverse_laplace(sp.sympify(G) / s)
         for i in range(frames):
@@ -175,38 +133,6 @@ def literal_advanced_z(G, delta=Delta, frames: int | None = None) -> sp.Expr:
 
 # --------------------------------------------------------------------------- numeric route
 
-def numeric_coefficients(G, values: dict | None = None) -> tuple[np.ndarray, np.ndarray]:
-    """Float (num, den) coefficient arrays of G(s), highest power first, after ``values``."""
-    G = sp.sympify(G).subs(values or {})
-    num, den = sp.fraction(sp.cancel(sp.together(G)))
-    pn, pd = sp.Poly(num, s), sp.Poly(den, s)
-    if (pn.free_symbols | pd.free_symbols) - {s}:
-        raise ValueError(f"numeric_coefficients: G(s) = {G} has free symbols other than s")
-    return (np.array([float(c) for c in pn.all_coeffs()]), np.array([float(c) for c in pd.all_coeffs()]))
-
-
-def step_samples(num, den, start: float, step: float, count: int) -> np.ndarray:
-    """Step response f(t) of num/den at t = start + k step, k = 0..count-1 (0 for t < 0).
-
-    x' = A x + B u with u = 1 for t >= 0: the state is the last column of
-    E(t) = expm([[A, B], [0, 0]] t), exact for a held input and independent of any residue
-    or partial-fraction work; E(t + step) = E(t) expm(M step) walks the samples.
-    """
-    A, B, C, D = scipy.signal.tf2ss(num, den)
-    order = A.shape[0]
-    M = np.zeros((order + 1, order + 1))
-    M[:order, :order], M[:order, order] = A, B[:, 0]
-    out = np.zeros(count)
-    first = max(0, math.ceil(-start / step - 1e-12))
-    if first >= count:
-        return out
-    E, Phi = scipy.linalg.expm(M * (start + first * step)), scipy.linalg.expm(M * step)
-    for k in range(first, count):
-        out[k] = float(C[0] @ E[:order, order] + D[0, 0])
-        E = E @ Phi
-    return out
-
-
 def numeric_impulse(G, T_value: float, delta: float, count: int, values: dict | None = None,
                     literal: bool = False) -> tuple[int, np.ndarray]:
     """(first index, samples) of G(z, Δ)'s impulse response by direct simulation.
@@ -215,14 +141,14 @@ def numeric_impulse(G, T_value: float, delta: float, count: int, values: dict | 
     h_0 = f(ΔT).  ``literal=True``: the samples r((n + Δ)T) of the held-pulse response for
     n >= -floor(Δ), the two-sided sequence of :func:`literal_advanced_z`.
     """
-    num, den = numeric_coefficients(G, values)
+    plant = HeldPlant(*coefficients(sp.sympify(G).subs(values or {}), s))
     if literal:
         first = -math.floor(delta)
         length = count - first
-        f_now = step_samples(num, den, (first + delta) * T_value, T_value, length)
-        f_before = step_samples(num, den, (first + delta - 1) * T_value, T_value, length)
+        f_now = plant.step_samples((first + delta) * T_value, T_value, length)
+        f_before = plant.step_samples((first + delta - 1) * T_value, T_value, length)
         return first, f_now - f_before
-    f_now = step_samples(num, den, delta * T_value, T_value, count)
+    f_now = plant.step_samples(delta * T_value, T_value, count)
     return 0, np.diff(np.concatenate([[0.0], f_now]))
 
 
@@ -234,24 +160,5 @@ def z_sum(h, first: int, points) -> np.ndarray:
 
 
 def z_values(Gz, values: dict, points) -> np.ndarray:
-    """Values of a symbolic G(z) at ``points`` with ``values`` substituted (lambdify)."""
-    expr = sp.sympify(Gz).subs(values)
-    if expr.free_symbols - {z}:
-        raise ValueError(f"z_values: free symbols left: {sorted(map(str, expr.free_symbols - {z}))}")
-    fn = sp.lambdify(z, expr, "numpy")
-    return np.asarray(fn(np.asarray(points, dtype=complex)), dtype=complex) * np.ones(len(points))
-
-
-def impulse_from_z(Gz, values: dict, count: int) -> np.ndarray:
-    """Impulse response of a causal G(z) (numeric after ``values``) by its difference equation."""
-    # numbers first: a common factor left uncancelled does not change the impulse response
-    num, den = sp.fraction(sp.together(sp.N(sp.sympify(Gz).subs(values), 30)))
-    pn, pd = sp.Poly(sp.expand(num), z), sp.Poly(sp.expand(den), z)
-    if pn.degree() > pd.degree():
-        raise ValueError("impulse_from_z: G(z) is improper (not causal)")
-    b = np.array([complex(sp.N(c, 30)) for c in pn.all_coeffs()])
-    a = np.array([complex(sp.N(c, 30)) for c in pd.all_coeffs()])
-    b = np.concatenate([np.zeros(len(a) - len(b)), b])
-    impulse = np.zeros(count)
-    impulse[0] = 1.0
-    return scipy.signal.lfilter(b, a, impulse.astype(complex)).real
+    """Values of a symbolic G(z) at ``points`` with ``values`` substituted (numeric boundary, numpy)."""
+    return evaluate(Gz, z, points, values=values)

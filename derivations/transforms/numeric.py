@@ -1,15 +1,152 @@
 """The one symbolic-to-numeric boundary: sympy results become numbers here, and only here.
 
+Three kinds of numbers are made from exact results:
+
+coefficients
+    :func:`coefficients` (a rational function's numerator and denominator as float arrays,
+    highest power first) and :func:`coefficients_at` (one polynomial's, after substituting
+    parameter values); both round from ``dps``-digit values, since the coefficients hold
+    exact exponentials e^{pT} whose float evaluation must not depend on sympy's order of
+    operations.
+values at points
+    :func:`evaluate` compiles an expression once (``lambdify``) and evaluates it over a
+    complex numpy array of any shape (z on the unit circle; frequencies x aliases), in
+    double precision or, with ``dps``, in mpmath arithmetic (the ledgers' cross-checks
+    evaluate the exact result with 30 digits so that only the other route's rounding is
+    measured); :func:`tf_eval` and :func:`product_values` evaluate coefficient arrays.
+impulse responses
+    :func:`impulse_coefficients`, by long division in ``digits``-digit arithmetic.
+
+Every entry point refuses an expression with free symbols left besides its variable, with
+one error text (:func:`require_numeric`).
 """
 from __future__ import annotations
 
+import mpmath
 import numpy as np
 import sympy as sp
 
-from ..core.symbols import z
 from ..core.algebra import generic_atoms
+from ..core.symbols import z
 
-__all__ = ["impulse_coefficients"]
+__all__ = ["require_numeric", "coefficients", "coefficients_at", "evaluate", "tf_eval",
+           "product_values", "impulse_coefficients"]
+
+
+def require_numeric(expr, var=z, what: str = "expression") -> sp.Expr:
+    """``expr`` itself if its only free symbol is ``var``; else the one refusal, naming the symbols."""
+    expr = sp.sympify(expr)
+    left = expr.free_symbols - {var}
+    if left:
+        raise ValueError(f"{what} is not numeric: free symbols {', '.join(sorted(map(str, left)))} "
+                         f"left besides {var} (substitute the parameter values first)")
+    return expr
+
+
+def _real(values: list, what: str) -> np.ndarray:
+    """Float real parts of ``dps``-digit sympy numbers, refusing a non-negligible imaginary part.
+
+    Conjugate pole pairs written with e^{pT}, p complex, give complex-looking terms whose
+    sum is real: their imaginary parts are rounding (1e-30 relative at 30 digits).
+    """
+    re = [float(sp.re(v)) for v in values]
+    im = [float(sp.im(v)) for v in values]
+    big = max([abs(q) for q in re + im] + [0.0])
+    if any(abs(q) > 1e-20 * big for q in im):
+        raise ValueError(f"{what} has complex coefficients")
+    return np.array(re)
+
+
+def coefficients(expr, var=z, *, dps: int = 30, cancel: bool = True, monic: bool = False,
+                 pad: bool = False) -> tuple[np.ndarray, np.ndarray]:
+    """Numerator and denominator coefficients (highest power first) of a numeric rational function.
+
+    Parameters
+    ----------
+    expr : sympy expression, rational in ``var`` with numeric coefficients.
+    dps : digits of the evaluation before rounding to float.
+    cancel : cancel common factors first.  ``False`` takes N/D as written (a gcd over
+        exp generators can take minutes; :func:`derivations.transforms.zoh.zoh_residues`
+        returns coprime N/D) and cancels only if ``expr`` is not a fraction of polynomials.
+    monic : divide both by the denominator's leading coefficient (at ``dps`` digits).
+    pad : pad the numerator with leading zeros to the denominator's length.
+    """
+    expr = require_numeric(expr, var)
+    if cancel:
+        num, den = sp.fraction(sp.cancel(sp.together(expr)))
+        pn, pd = sp.Poly(num, var), sp.Poly(den, var)
+    else:
+        try:
+            num, den = sp.fraction(expr)
+            pn, pd = sp.Poly(num, var), sp.Poly(den, var)
+        except sp.PolynomialError:
+            num, den = sp.fraction(sp.cancel(sp.together(expr)))
+            pn, pd = sp.Poly(num, var), sp.Poly(den, var)
+    if monic:
+        lead = sp.N(pd.LC(), dps)
+        cn = [sp.N(c, dps) / lead for c in pn.all_coeffs()]
+        cd = [sp.N(c, dps) / lead for c in pd.all_coeffs()]
+    else:
+        cn = [sp.N(c, dps) for c in pn.all_coeffs()]
+        cd = [sp.N(c, dps) for c in pd.all_coeffs()]
+    cn, cd = _real(cn, "the numerator"), _real(cd, "the denominator")
+    if pad:
+        cn = np.concatenate([np.zeros(len(cd) - len(cn)), cn])
+    return cn, cd
+
+
+def coefficients_at(poly, var, values: dict | None = None, *, dps: int = 30) -> np.ndarray:
+    """Float coefficients (highest power first) of one polynomial in ``var`` at ``values``.
+
+    Each coefficient is substituted and evaluated with ``dps`` digits before rounding, e.g.
+    a plant's numerator and denominator in s at the configuration's parameter values.
+    """
+    values = values or {}
+    coeffs = [sp.sympify(c).subs(values) for c in sp.Poly(poly, var).all_coeffs()]
+    for c in coeffs:
+        require_numeric(c, var, f"a coefficient of {poly}")
+    return _real([sp.N(c, dps) for c in coeffs], f"{poly}")
+
+
+def _compile(expr, var, dps):
+    if dps is None:
+        return sp.lambdify(var, expr, "numpy")
+    return sp.lambdify(var, expr, "mpmath")
+
+
+def evaluate(expr, var, points, *, dps: int | None = None, values: dict | None = None) -> np.ndarray:
+    """Values of ``expr`` (after ``values``) at complex ``points`` of any shape; same shape out.
+
+    Compiled once by :func:`sympy.lambdify`.  ``dps=None``: numpy, vectorized, double
+    precision.  ``dps=k``: mpmath with k digits point by point (for the exact route of a
+    cross-check, whose own rounding should not be charged to the route it checks).
+    """
+    expr = sp.sympify(expr)
+    if values:
+        expr = expr.subs(values)
+    expr = require_numeric(expr, var)
+    points = np.asarray(points, dtype=complex)
+    fn = _compile(expr, var, dps)
+    if dps is None:
+        return np.asarray(fn(points), dtype=complex) * np.ones(points.shape)
+    with mpmath.workdps(dps):
+        flat = [complex(fn(mpmath.mpc(p.real, p.imag))) for p in points.ravel()]
+    return np.array(flat, dtype=complex).reshape(points.shape)
+
+
+def tf_eval(numz, denz, points) -> np.ndarray:
+    """Values N(z)/D(z) of a transfer function given by coefficient arrays at ``points`` (Horner)."""
+    points = np.asarray(points, dtype=complex)
+    return np.polyval(numz, points) / np.polyval(denz, points)
+
+
+def product_values(tfs, points) -> np.ndarray:
+    """The product of transfer functions given as ``(num, den)`` coefficient arrays, pointwise."""
+    points = np.asarray(points)
+    out = np.ones_like(points)
+    for num, den in tfs:
+        out = out * np.polyval(num, points) / np.polyval(den, points)
+    return out
 
 
 def impulse_coefficients(H, frames: int, var=z, digits: int = 40) -> np.ndarray:
@@ -19,22 +156,20 @@ def impulse_coefficients(H, frames: int, var=z, digits: int = 40) -> np.ndarray:
     near z = 1 are ill conditioned, and double precision would lose digits here that the
     comparison with the executed programs must not be charged for.
     """
-    import mpmath
-
-    H = sp.sympify(H)
+    H = require_numeric(H, var)
     forward, backward = generic_atoms([H])
     num, den = sp.fraction(sp.cancel(sp.together(H.xreplace(forward))))
     pn, pd = sp.Poly(num, var), sp.Poly(den, var)
-    if pn.free_symbols - {var} - set(backward) or pd.free_symbols - {var} - set(backward):
-        raise ValueError(f"H has symbols other than {var}: not numeric")
     if pn.is_zero:
         return np.zeros(frames)
     if pn.degree() > pd.degree():
         raise ValueError("not proper: the response would precede its input")
     with mpmath.workdps(digits):
-        d = [mpmath.mpf(str(sp.N(q.xreplace(backward), digits))) for q in pd.all_coeffs()]
-        c = [mpmath.mpf(str(sp.N(q.xreplace(backward), digits))) for q in pn.all_coeffs()]
+        d = [_mp(q.xreplace(backward), digits) for q in pd.all_coeffs()]
+        c = [_mp(q.xreplace(backward), digits) for q in pn.all_coeffs()]
         c = [mpmath.mpf(0)] * (len(d) - len(c)) + c
+        if any(isinstance(q, mpmath.mpc) for q in c + d):
+            c, d = _real_ratio(c, d)
         h = []
         for k in range(frames):
             acc = c[k] if k < len(c) else mpmath.mpf(0)
@@ -42,3 +177,28 @@ def impulse_coefficients(H, frames: int, var=z, digits: int = 40) -> np.ndarray:
                 acc -= d[i] * h[k - i]
             h.append(acc / d[0])
         return np.array([float(q) for q in h])
+
+
+#: Relative size of the imaginary parts tolerated in complex-looking coefficients: they come
+#: from a common complex factor of N and D (conjugate pairs written with e^{pT}) and carry
+#: the rounding of the inputs (double-precision parameter values, 1e-16); a transfer
+#: function that is really complex has imaginary parts of the order of its real parts.
+_IMAG_RTOL = 1e-10
+
+
+def _real_ratio(c: list, d: list) -> tuple[list, list]:
+    """N/D with complex-looking coefficients made monic in D; its real coefficients, checked."""
+    lead = d[0]
+    c, d = [q / lead for q in c], [q / lead for q in d]
+    big = max(abs(q) for q in c + d)
+    if any(abs(mpmath.im(q)) > _IMAG_RTOL * big for q in c + d):
+        raise ValueError("H has complex coefficients: its impulse response is not real")
+    return [mpmath.re(q) for q in c], [mpmath.re(q) for q in d]
+
+
+def _mp(q, digits: int):
+    """A sympy number as an mpmath number of ``digits`` digits (mpc only if it has an imaginary part)."""
+    re, im = sp.N(q, digits).as_real_imag()
+    if im == 0:
+        return mpmath.mpf(str(re))
+    return mpmath.mpc(str(re), str(im))

@@ -17,8 +17,9 @@ M0(s) = (1 - e^{-sT})/s is the DAC of Case 1 (Eq. 15).  The routes:
 
 The numeric routes take and return coefficient arrays, highest power first.  Results are
 normalized alike: ``denz`` monic of length M + 1 (M = order of the denominator of G(s)),
-``numz`` padded with leading zeros to the same length.  :func:`tf_eval`,
-:func:`tf_mismatch` and :func:`tf_condition` compare such results at points z.
+``numz`` padded with leading zeros to the same length.  :func:`tf_mismatch`
+and :func:`tf_condition` compare such results at points z (values by
+:func:`derivations.transforms.numeric.tf_eval`).
 
 Precision (measured in tests/test_zoh.py against a 30-digit reference, orders 1..20):
 the appendix route's coefficients are good to ~1e-14 relative (denominator) and
@@ -39,9 +40,11 @@ import scipy.signal
 import sympy as sp
 
 from ..core.symbols import T as _T, s as _s, z as _z
+from .numeric import coefficients
+from .residues import step_expansion
 
 __all__ = ["zoh_residues", "zoh_partial_fractions", "zoh_appendix", "zoh_scipy",
-           "state_form_a4", "taylor_phi_gamma", "numerator_a10", "tf_coeffs", "tf_eval",
+           "state_form_a4", "taylor_phi_gamma", "numerator_a10", "tf_coeffs",
            "tf_mismatch", "tf_condition"]
 
 
@@ -54,67 +57,27 @@ def _check_symbolic_T(T):
     return T
 
 
-def _poles(den: sp.Expr, s: sp.Symbol) -> dict:
-    """Poles of a rational function's denominator with multiplicities: ``{pole: order}``."""
-    poles: dict = {}
-    for factor, mult in sp.factor_list(den, s)[1]:
-        poly = sp.Poly(factor, s)
-        if poly.degree() == 0:
-            continue
-        roots = sp.roots(poly)
-        if sum(roots.values()) != poly.degree():
-            raise ValueError(f"cannot find the poles of {factor} in closed form; "
-                             "use zoh_appendix or zoh_scipy for this G(s)")
-        for root, m in roots.items():
-            poles[root] = poles.get(root, 0) + m * mult
-    return poles
-
-
-def _split(G, s, T):
-    """Validate G(s) (rational, proper); return T, numerator, {pole: order} and leading
-    coefficient of the denominator of F = G/s, so that F = num/(lc prod (s - p)^m)."""
-    G = sp.sympify(G)
-    T = _check_symbolic_T(T)
-    num, den = sp.fraction(sp.cancel(sp.together(G)))
-    try:
-        pn, pd = sp.Poly(num, s), sp.Poly(den, s)
-    except sp.PolynomialError as exc:
-        raise ValueError(f"G(s) must be a rational function of {s}: {G}") from exc
-    if pd.is_zero:
-        raise ValueError("denominator of G(s) is zero")
-    if pn.is_zero:
-        return T, sp.Integer(0), {}, sp.Integer(1)
-    if pn.degree() > pd.degree():
-        raise ValueError(f"G(s) is not proper (numerator degree {pn.degree()} > "
-                         f"denominator degree {pd.degree()}); a ZOH needs a proper G(s)")
-    # F(s) = G(s)/s is strictly proper, so the residue sum is its z-transform.
-    return T, num, _poles(den * s, s), pd.LC()
-
-
 def _pole_terms(G, s, z, T):
     """Per pole p of F = G/s: (p, m, r, P, w) with (1 - 1/z) Res_{s=p}[F(s) z/(z - e^{sT})]
     = P(z, w)/(z - w)^m, w standing for e^{pT}; r is the residue of F at a simple pole.
 
-    The kernel's derivatives are taken in u = e^{sT} (d/ds = T u d/du), so that every
-    intermediate is rational in z and w; ``cancel`` with e^{pT} as generators (complex
-    poles) is orders of magnitude slower.
+    The residues come from the one engine (:mod:`derivations.transforms.residues`), the
+    kernel z/(z - e^{sT}) being the advanced z-transform's at Δ = 0.  Its derivatives are
+    taken in u = e^{sT} (d/ds = T u d/du), so that every intermediate is rational in z and
+    w; ``cancel`` with e^{pT} as generators (complex poles) is orders of magnitude slower.
     """
-    T, num, poles, lc = _split(G, s, T)
+    T = _check_symbolic_T(T)
+    F = step_expansion(G, s)
+    if F.num == 0:
+        return T, []
     u = sp.Dummy("u")
     out = []
-    for p, m in poles.items():
-        # (s - p)^m F(s), regular at p, from the known factorization (no gcd needed)
-        regular = num / (lc * sp.Mul(*[(s - q) ** k for q, k in poles.items() if q != p]))
-        taylor = [regular.subs(s, p)]
-        d = regular
-        for k in range(1, m):
-            d = sp.diff(d, s)
-            taylor.append(d.subs(s, p) / sp.factorial(k))
+    for p, m in F.poles.items():
+        taylor = F.taylor(p)
         kernel = [z / (z - u)]
         for _ in range(1, m):
             kernel.append(T * u * sp.diff(kernel[-1], u))
-        # Res of order m: sum_k f_k K^{(m-1-k)}(p)/(m-1-k)!, f_k Taylor coefficients
-        res = sum(taylor[k] * kernel[m - 1 - k] / sp.factorial(m - 1 - k) for k in range(m))
+        res = F.residue(p, kernel, taylor)
         w = sp.Integer(1) if p == 0 else sp.Dummy("w")
         P = sp.cancel(sp.together((1 - 1 / z) * res.subs(u, w) * (z - w) ** m))
         out.append((p, m, taylor[0] if m == 1 else None, P, w))
@@ -191,29 +154,12 @@ def zoh_partial_fractions(G, s: sp.Symbol = _s, z: sp.Symbol = _z, T=_T) -> list
 def tf_coeffs(H: sp.Expr, z: sp.Symbol = _z, dps: int = 30) -> tuple[np.ndarray, np.ndarray]:
     """Numeric (numz, denz) of a rational function of z with numeric coefficients.
 
-    The coefficients are evaluated with ``dps`` digits, normalized so that ``denz`` is
-    monic, and ``numz`` padded to the length of ``denz``.  Used to put
-    :func:`zoh_residues` (with numbers for the parameters) beside the numeric routes.
+    The routes' convention (``denz`` monic, ``numz`` padded to its length) applied by the
+    numeric boundary (:func:`derivations.transforms.numeric.coefficients`, ``dps`` digits,
+    N/D taken as :func:`zoh_residues` returns it).  Used to put :func:`zoh_residues` (with
+    numbers for the parameters) beside the numeric routes.
     """
-    try:  # zoh_residues' N/D as it is: a gcd over exp generators can take minutes
-        num, den = sp.fraction(H)
-        pn, pd = sp.Poly(num, z), sp.Poly(den, z)
-    except sp.PolynomialError:
-        num, den = sp.fraction(sp.cancel(sp.together(H)))
-        pn, pd = sp.Poly(num, z), sp.Poly(den, z)
-    if pn.free_symbols - {z} or pd.free_symbols - {z}:
-        raise ValueError(f"H has free symbols other than {z}: {sorted(map(str, H.free_symbols))}")
-    lead = sp.N(pd.LC(), dps)
-    cn = [complex(sp.N(c, dps) / lead) for c in pn.all_coeffs()]
-    cd = [complex(sp.N(c, dps) / lead) for c in pd.all_coeffs()]
-    # conjugate pole pairs make complex intermediate terms whose sum is real
-    for c in (cn, cd):
-        big = max(abs(q) for q in c)
-        if any(abs(q.imag) > 1e-20 * big for q in c):
-            raise ValueError("H has complex coefficients")
-    cn = np.array([q.real for q in cn])
-    cd = np.array([q.real for q in cd])
-    return np.concatenate([np.zeros(len(cd) - len(cn)), cn]), cd
+    return coefficients(H, z, dps=dps, cancel=False, monic=True, pad=True)
 
 
 # --------------------------------------------------------------------------- numeric
@@ -471,12 +417,6 @@ def zoh_scipy(num, den, T) -> tuple[np.ndarray, np.ndarray]:
 
 
 # --------------------------------------------------------------------------- comparison
-
-def tf_eval(numz, denz, points) -> np.ndarray:
-    """Values N(z)/D(z) of a discrete transfer function at ``points`` (Horner)."""
-    points = np.asarray(points, dtype=complex)
-    return np.polyval(numz, points) / np.polyval(denz, points)
-
 
 def tf_condition(numz, denz, points) -> np.ndarray:
     """Relative condition number of evaluating N(z)/D(z) from its coefficients.

@@ -1,0 +1,55 @@
+"""derivations.transforms.numeric: the one symbolic-to-numeric boundary."""
+import numpy as np
+import pytest
+import sympy as sp
+
+from derivations.core.symbols import T, a, s, z
+from derivations.transforms.numeric import (coefficients, coefficients_at, evaluate, impulse_coefficients,
+                                            product_values, require_numeric, tf_eval)
+
+
+def test_one_refusal_names_the_symbols():
+    for call in (lambda: coefficients(a / (z - T)), lambda: evaluate(a * z, z, [1.0]),
+                 lambda: impulse_coefficients(1 / (z - a), 3), lambda: coefficients_at(a * s + 1, s)):
+        with pytest.raises(ValueError, match="not numeric: free symbols .*a.* left besides"):
+            call()
+    assert require_numeric(2 * z) == 2 * z
+
+
+def test_coefficients_monic_padded_and_complex_looking():
+    num, den = coefficients(3 / (2 * z**2 + 1), monic=True, pad=True)
+    np.testing.assert_array_equal(num, [0, 0, 1.5])
+    np.testing.assert_array_equal(den, [1, 0, 0.5])
+    # a conjugate pair written with e^{pT}: complex-looking coefficients whose values are real
+    w = sp.exp((-1 + 2 * sp.I) / 10)
+    num, den = coefficients(z / ((z - w) * (z - sp.conjugate(w))), monic=True)
+    np.testing.assert_allclose(den, [1, -2 * np.exp(-0.1) * np.cos(0.2), np.exp(-0.2)], rtol=1e-15)
+    with pytest.raises(ValueError, match="complex coefficients"):
+        coefficients(1 / (z - sp.I))
+    np.testing.assert_array_equal(coefficients_at(a * s**2 + 2, s, {a: sp.Rational(1, 4)}), [0.25, 0, 2])
+
+
+def test_evaluate_any_shape_and_precision():
+    H = (z + 0.5) / (z**2 - 0.25)
+    pts = np.exp(1j * np.linspace(0.1, 3.0, 12)).reshape(3, 4)
+    ref = (pts + 0.5) / (pts**2 - 0.25)
+    for dps in (None, 30):
+        out = evaluate(H, z, pts, dps=dps)
+        assert out.shape == (3, 4)
+        np.testing.assert_allclose(out, ref, rtol=1e-14)
+    assert evaluate(sp.Integer(2), z, pts).shape == (3, 4)
+    np.testing.assert_allclose(tf_eval([1, 0.5], [1, 0, -0.25], pts), ref, rtol=1e-14)
+    np.testing.assert_allclose(product_values([([1, 0.5], [1, -0.5]), ([1], [1, 0.5])], pts.ravel()),
+                               ref.ravel(), rtol=1e-14)
+
+
+def test_impulse_of_complex_looking_coefficients():
+    # H = z/((z - w)(z - w*)), w = r e^{j theta}: h_k = r^(k-1) sin(k theta)/sin(theta)
+    r, th = np.exp(-0.1), 0.2
+    w = sp.exp((-1 + 2 * sp.I) / 10)
+    H = sp.expand(z * sp.I) / sp.expand(sp.I * (z - w) * (z - sp.conjugate(w)))
+    h = impulse_coefficients(H, 10)
+    k = np.arange(10)
+    np.testing.assert_allclose(h, r ** (k - 1.0) * np.sin(k * th) / np.sin(th), rtol=1e-13, atol=1e-16)
+    with pytest.raises(ValueError, match="impulse response is not real"):
+        impulse_coefficients(1 / (z - sp.I), 4)
