@@ -143,3 +143,20 @@ def test_errors_name_the_operation_and_reason():
         recursion(literal_advanced_z(1 / s, sp.Rational(3, 2)))
     with pytest.raises(ValueError, match="not proper"):
         impulse_coefficients(z**2 / (z - 1), 5)
+
+
+@pytest.mark.parametrize("T_value", [0.05, 2.0, 6.0])
+def test_complex_pair_valid_for_every_T(T_value):
+    """A lightly damped pair (omega_d = 3 sqrt(11)/5 ~ 2 rad/s): G(z, Δ) kept in real
+    exponentials, cos and sin, so it holds where omega_d T > pi as well (T = 2, 6 s)."""
+    G = 1 / (s**2 + sp.Rational(2, 5) * s + 4)
+    Gz = _advanced(G)
+    assert all(sp.im(e.args[0]) == 0 for e in Gz.atoms(sp.exp))
+    for d in (0.0, 0.3, 1.5):
+        first, h = numeric_impulse(G, T_value, d, 400)
+        reference = z_values(Gz, {T: T_value, Delta: d}, POINTS)
+        assert np.max(np.abs(z_sum(h, first, POINTS) - reference) / np.abs(reference)) < 1e-9
+    f = inverse_laplace(G / s)
+    assert not f.has(sp.I)
+    assert float(f.subs(t, 2 * np.pi)) == pytest.approx(
+        numeric_impulse(G, 2 * np.pi, 1.0, 1)[1][0], rel=1e-12)

@@ -37,3 +37,20 @@ def test_one_validation():
         poles(s**5 - s + 1, s)
     num, den = rational_parts(2 * (s + 1) / ((s + 1) * (s + 3)), s)
     assert (num, den) == (2, s + 3)
+
+
+def test_conjugate_pairs_and_real_exponentials():
+    from derivations.transforms.residues import conjugate_pairs, real_coefficients, real_exponentials
+    p = -sp.Rational(1, 5) + 3 * sp.sqrt(11) * sp.I / 5
+    singles, pairs = conjugate_pairs({0: 1, sp.conjugate(p): 1, p: 1, -a: 2})
+    assert singles == [0, -a] and pairs == [(p, sp.conjugate(p))]
+    assert conjugate_pairs({p: 1})[1] == []              # no partner: left single
+    e = real_exponentials(sp.exp(p * T))
+    assert e == sp.exp(-T / 5) * (sp.cos(3 * sp.sqrt(11) * T / 5) + sp.I * sp.sin(3 * sp.sqrt(11) * T / 5))
+    # the old failure: exp(3 sqrt(11) i T/5) != exp(sqrt(11) i T)^(3/5) once sqrt(11) T > pi
+    bad = sp.exp(sp.sqrt(11) * sp.I * T) ** sp.Rational(3, 5)
+    assert abs(complex((e * sp.exp(T / 5) - bad).subs(T, 2))) > 0.1
+    x = sp.Symbol("x", real=True)
+    assert real_coefficients(x / (3 + sp.I) + x / (3 - sp.I), [x]) == 3 * x / 5
+    with pytest.raises(ValueError, match="imaginary coefficient"):
+        real_coefficients(sp.I * x, [x])

@@ -18,6 +18,7 @@ and a tenth of the tolerances:
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from fractions import Fraction
 
@@ -28,6 +29,7 @@ import scipy.linalg
 import scipy.signal
 import sympy as sp
 
+from derivations.core.ledger import Ledger
 from derivations.core.symbols import T, Z_dT, Z_w, a, s, z
 from derivations.transforms.numeric import tf_eval
 from derivations.transforms.zoh import (numerator_a10, state_form_a4, taylor_phi_gamma, tf_coeffs,
@@ -36,6 +38,8 @@ from derivations.transforms.zoh import (numerator_a10, state_form_a4, taylor_phi
 
 EPS = np.finfo(float).eps
 C_SAFE = 10
+#: max relative differences of the numeric routes to the residue result, by plant (for reporting)
+MEASURED: dict = {}
 DPS = 30
 
 
@@ -451,11 +455,27 @@ def test_generated_routes_vs_reference_sweep(order, stable, seed):
 def test_generated_residues(order, stable, seed):
     """Residues (exact input, 30 digits) vs the reference (exact input): both exact
     methods, so they agree to the working precision; then vs the numeric routes."""
-    plant = random_plant(seed, order, stable)
+    check_residues(random_plant(seed, order, stable))
+
+
+def check_residues(plant: Plant, order: int | None = None, appendix: bool = True):
+    """zoh_residues of ``plant`` against the 30-digit reference and the numeric routes.
+
+    ``appendix=False``: scipy only -- the plain Taylor series of A-11 cancels for large
+    ||F T|| (growth, see taylor_phi_gamma), outside its tolerance model.
+    """
+    order = plant.order if order is None else order
     H = zoh_residues(plant.G, s, z, sp.Rational(plant.T_q.numerator, plant.T_q.denominator))
     pts = unit_circle()
-    exact_ref = mp_reference(plant.num_q, plant.den_q, plant.T_q)
-    with mp.workdps(DPS):
+    # the reference's expm and H's exp/cos/sin coefficient sums both cancel for large |p| T
+    # and high order: 20 digits to spare, and the reference's expm a further
+    # log10 ||A-4 matrix T||_1 digits (mpmath's expm loses about that many; measured 1.8e-11
+    # at 50 digits for an unstable order-8 plant at T = 2 s, ||F T|| = 5e21), so that only the
+    # DPS-digit evaluation of the reference's coefficients is compared below
+    den_q = [c / plant.den_q[0] for c in plant.den_q]
+    lost = math.ceil(math.log10(max(1.0, float(sum(abs(c) for c in den_q[1:]) * plant.T_q))))
+    exact_ref = mp_reference(plant.num_q, plant.den_q, plant.T_q, dps=DPS + 20 + lost)
+    with mp.workdps(DPS + 20):
         # I as an argument: lambdify would print 1j, and int * 1j is a double
         unit = sp.Dummy("i")
         f = sp.lambdify((z, unit), H.subs(sp.I, unit), "mpmath")
@@ -465,17 +485,21 @@ def test_generated_residues(order, stable, seed):
     # exact_ref's values come from coefficients: kappa(z) * 10^-DPS of rounding
     kappa = tf_condition(exact_ref.numf, exact_ref.denf, pts)
     assert np.all(mis <= 1e-25 * np.maximum(kappa, 1.0)), plant.label
-    nres, dres = tf_coeffs(H)
+    nres, dres = tf_coeffs(H, dps=DPS + 20)
     assert rel(nres, exact_ref.numf) <= EPS and rel(dres, exact_ref.denf) <= EPS
     # the numeric routes get the float-rounded G: their tolerances plus that input error
     float_ref = mp_reference(plant.num, plant.den, plant.T)
     d_in = rel(float_ref.numf, exact_ref.numf) + rel(float_ref.denf, exact_ref.denf)
-    na, da, info = zoh_appendix(plant.num, plant.den, plant.T, full_output=True)
+    if appendix:
+        na, da, info = zoh_appendix(plant.num, plant.den, plant.T, full_output=True)
     ns, ds = zoh_scipy(plant.num, plant.den, plant.T)
-    for (n, d), (tn, td) in (((na, da), appendix_tol(info, order)),
-                             ((ns, ds), scipy_tol(plant.num, plant.den, plant.T, ns, ds))):
+    routes = [((ns, ds), scipy_tol(plant.num, plant.den, plant.T, ns, ds))]
+    if appendix:
+        routes.append(((na, da), appendix_tol(info, order)))
+    for (n, d), (tn, td) in routes:
         mis = tf_mismatch(tf_eval(n, d, pts), h_res)
         assert np.all(mis <= response_bound(nres, dres, pts, tn + td + d_in, order)), plant.label
+        MEASURED.setdefault(plant.label, []).append(float(mis.max()))
 
 
 # ----------------------------------------------------------------------------- errors
@@ -519,3 +543,77 @@ def test_series_errors():
         np.testing.assert_allclose(d, [1.0, -np.exp(-b)], rtol=1e-13)
     with pytest.raises(ValueError, match="numerator method"):
         zoh_appendix([1.0], [1.0, 1.0], 0.1, numerator="cramer")
+
+
+# ----------------------------------------------------------------------------- complex pole pairs
+
+def _plant_q(num, den, T_q, label) -> Plant:
+    num, den = [Fraction(c) for c in num], [Fraction(c) for c in den]
+    G = (sp.Poly([sp.Rational(c.numerator, c.denominator) for c in num], s).as_expr()
+         / sp.Poly([sp.Rational(c.numerator, c.denominator) for c in den], s).as_expr())
+    return Plant(num, den, T_q, G, True, label)
+
+
+def damped_plant(zeta, integrator: bool, zero: bool, T_q) -> Plant:
+    """G(s) = w^2 [(s/3 + 1)] / ((s^2 + 2 zeta w s + w^2) [s]), w = 2 rad/s (omega_d T > pi for T > 1.6 s).
+
+    The zero at -3 (not at -w, where it would cancel the double pole of zeta = 1)."""
+    w = Fraction(2)
+    den = [Fraction(1), 2 * zeta * w, w * w] + ([Fraction(0)] if integrator else [])
+    num = [w * w / 3, w * w] if zero else [w * w]
+    return _plant_q(num, den, T_q, f"zeta={float(zeta):g} int={integrator} zero={zero} T={float(T_q):g}")
+
+
+LARGE_T = [Fraction(1, 100), Fraction(3, 10), Fraction(2), Fraction(5), Fraction(10)]
+
+
+@pytest.mark.parametrize("T_q", LARGE_T, ids=[f"T={float(t):g}" for t in LARGE_T])
+@pytest.mark.parametrize("zero", [False, True], ids=["", "zero"])
+@pytest.mark.parametrize("integrator", [False, True], ids=["", "integrator"])
+@pytest.mark.parametrize("zeta", [Fraction(1, 20), Fraction(3, 10), Fraction(7, 10), Fraction(1)],
+                         ids=["zeta=0.05", "zeta=0.3", "zeta=0.7", "zeta=1"])
+def test_damped_pairs(zeta, integrator, zero, T_q):
+    """Lightly damped to critically damped (the repeated pole), exact for every T: the
+    residue result against the 30-digit reference and scipy, also where omega_d T > pi."""
+    check_residues(damped_plant(zeta, integrator, zero, T_q), appendix=False)
+
+
+@pytest.mark.parametrize("zeta", [Fraction(1, 20), Fraction(7, 10)])
+def test_pair_terms_are_real_and_agree(zeta):
+    """A conjugate pair is one real second-order term in e^{sigma T}, cos, sin: no i, no
+    exp of a complex argument, and the partial fractions sum to zoh_residues exactly
+    (the ledger step's check), for symbolic T."""
+    G = damped_plant(zeta, True, True, Fraction(1)).G
+    H = zoh_residues(G, s, z, T)
+    terms = zoh_partial_fractions(G, s, z, T)
+    assert not H.has(sp.I) and not any(q.has(sp.I) for q in terms)
+    assert all(sp.im(e.args[0]) == 0 for e in H.atoms(sp.exp))
+    assert H.has(sp.cos) and H.has(sp.sin)
+    assert sp.cancel(sp.together(sp.Add(*terms) - H)) == 0
+    # the ledger step of interconnection.plant_discrete: verified exactly, so for every T
+    P = sp.Symbol("P")
+    ledger = Ledger("t")
+    ledger.step("zoh", "Eq. 15", sp.Eq(P, sp.Add(*terms, evaluate=False), evaluate=False),
+                sp.Eq(P, H, evaluate=False))
+    assert ledger.steps[-1].check == "exact"
+
+
+def test_repeated_complex_pair():
+    # (s^2 + 2 s + 5)^2: a double conjugate pair, T across the branch cut of the old form
+    for T_q in (Fraction(1, 10), Fraction(2), Fraction(7)):
+        check_residues(_plant_q([3, 1], [1, 4, 14, 20, 25], T_q, f"double pair T={float(T_q):g}"), appendix=False)
+
+
+def _has_pair(plant: Plant) -> bool:
+    return any(abs(r.imag) > 1e-9 for r in np.roots(plant.den))
+
+
+@pytest.mark.parametrize("stable", [True, False], ids=["stable", "unstable"])
+@pytest.mark.parametrize("order", [5, 6, 7, 8])
+def test_generated_residues_with_pairs(order, stable):
+    """Seeded plants of orders 5..8 that have complex pairs, at their own T and at T = 2 s."""
+    seed = next(k for k in range(50) if _has_pair(random_plant(k, order, stable)))
+    plant = random_plant(seed, order, stable)
+    check_residues(plant, appendix=False)
+    check_residues(Plant(plant.num_q, plant.den_q, Fraction(2), plant.G, stable, plant.label + " at T=2"),
+                   appendix=False)

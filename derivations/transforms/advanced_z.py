@@ -24,6 +24,10 @@ whose response to a sampled step is that advanced step response (Refs. 2, 3, 5).
   n = -1 sample would need the next frame's input x_{n+1}; Eq. 9 instead extrapolates the
   last frame with the present input (for the integrator, Δ = 1.5 is the second-order Adams).
 
+The residue sums come from the one engine (:mod:`derivations.transforms.residues`): the
+residues at a complex pair are added and written with real exponentials, cos and sin, so
+that G(z, Δ) holds for every T (not only while omega T < pi).
+
 Numeric route (independent of the residues): the held plant
 (:class:`derivations.difference.held_plant.HeldPlant`) integrates a state-space realization
 of G(s) with the matrix exponential of the augmented matrix [[A, B], [0, 0]] (exact for a

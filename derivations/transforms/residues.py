@@ -22,7 +22,8 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-__all__ = ["rational_parts", "poles", "PoleExpansion", "expansion", "step_expansion"]
+__all__ = ["rational_parts", "poles", "conjugate_pairs", "real_exponentials", "real_coefficients",
+           "PoleExpansion", "expansion", "step_expansion"]
 
 
 def rational_parts(G, s: sp.Symbol, name: str = "G(s)") -> tuple[sp.Expr, sp.Expr]:
@@ -69,6 +70,63 @@ def poles(den, s: sp.Symbol) -> dict:
     return out
 
 
+def conjugate_pairs(pole_orders: dict) -> tuple[list, list]:
+    """Split poles into singles (real, or symbolic) and conjugate pairs ``(p, conj p)``, Im p > 0.
+
+    A pair is two numeric poles with a nonzero imaginary part that are each other's
+    conjugates, of the same order.  Keeping them together gives real second-order terms
+    in e^{sigma T} cos(omega T), e^{sigma T} sin(omega T): exact for every T, where sympy's
+    own handling of e^{pT} with complex p may rewrite exp(3 sqrt(11) i T/5) as
+    exp(sqrt(11) i T)^(3/5), equal only while sqrt(11) T < pi.
+    """
+    singles, pairs, used = [], [], set()
+    for p in pole_orders:
+        if p in used:
+            continue
+        im = sp.im(p)
+        if sp.sympify(p).is_number and im.is_number and im != 0:
+            q = next((q for q in pole_orders if q not in used and q != p
+                      and sp.expand(q - sp.conjugate(p)) == 0 and pole_orders[q] == pole_orders[p]), None)
+            if q is not None:
+                used |= {p, q}
+                pairs.append((p, q) if im > 0 else (q, p))
+                continue
+        singles.append(p)
+    return singles, pairs
+
+
+def real_exponentials(expr) -> sp.Expr:
+    """exp(a + ib) -> e^a (cos b + i sin b) for a, b real (by the symbols' assumptions).
+
+    Afterwards every exponential has a real argument, for which exp(x)^q = exp(q x) holds,
+    so no later rewriting of powers can leave the principal branch.
+    """
+    def rewrite(arg):
+        re, im = sp.expand(arg).as_real_imag()
+        if im == 0:
+            return sp.exp(arg)
+        return sp.exp(re) * (sp.cos(im) + sp.I * sp.sin(im))
+    return sp.sympify(expr).replace(lambda e: isinstance(e, sp.exp), lambda e: rewrite(e.args[0]))
+
+
+def real_coefficients(poly_expr, gens: list) -> sp.Expr:
+    """A polynomial in ``gens`` whose coefficients are real algebraic numbers written with i.
+
+    Each coefficient is rationalized (:func:`sympy.radsimp`) and expanded, so that the
+    imaginary parts of a conjugate pair's sum cancel exactly; one that does not is an error.
+    """
+    poly = sp.Poly(sp.expand(poly_expr), *gens)
+    out = sp.Integer(0)
+    for monomial, c in poly.terms():
+        c = sp.expand(sp.radsimp(c))
+        if c.has(sp.I):
+            c = sp.expand(sp.simplify(c))
+        if c.has(sp.I):
+            raise ValueError(f"a conjugate pair's sum kept an imaginary coefficient: {c}")
+        out += c * sp.Mul(*[g**k for g, k in zip(gens, monomial)])
+    return out
+
+
 @dataclass(frozen=True)
 class PoleExpansion:
     """F(s) = num/(lc prod_p (s - p)^m) with its poles known: ``poles = {p: m}``."""
@@ -110,8 +168,17 @@ class PoleExpansion:
         return out
 
     def residue_sum(self, K) -> sp.Expr:
-        """sum over the poles p of Res_{s=p} [F(s) K(s)], K an expression in s."""
-        return sum((self.residue(p, self.kernel_at(p, K)) for p in self.poles), sp.Integer(0))
+        """sum over the poles p of Res_{s=p} [F(s) K(s)], K an expression in s.
+
+        The residues at a conjugate pair (:func:`conjugate_pairs`) are added first and
+        their exponentials written with real arguments (:func:`real_exponentials`), so
+        that the sum stays valid for every T however sympy later rewrites it.
+        """
+        singles, pairs = conjugate_pairs(self.poles)
+        total = sum((self.residue(p, self.kernel_at(p, K)) for p in singles), sp.Integer(0))
+        for p, q in pairs:
+            total += real_exponentials(self.residue(p, self.kernel_at(p, K)) + self.residue(q, self.kernel_at(q, K)))
+        return total
 
 
 def expansion(F_num, F_den, s: sp.Symbol) -> PoleExpansion:

@@ -6,7 +6,10 @@ M0(s) = (1 - e^{-sT})/s is the DAC of Case 1 (Eq. 15).  The routes:
     exact and symbolic: (GM0)^T = (1 - z^{-1}) Z{G(s)/s}, the z-transform taken as the
     sum of residues of F(s) z/(z - e^{sT}) at the poles of F = G/s (Refs. 1, 2; the
     partial-fraction result of Section III, Case 1).  :func:`zoh_partial_fractions`
-    returns the same result term by term, in the report's layout.
+    returns the same result term by term, in the report's layout.  The residues come from
+    the one engine, :mod:`derivations.transforms.residues`; a complex pole pair is kept
+    together as one real second-order term in e^{sigma T}, cos(omega T), sin(omega T),
+    exact for every T > 0.
 :func:`zoh_appendix`
     the report's Appendix algorithm (Eqs. A-1 to A-14): the state form A-4, Phi and
     Gamma by the Taylor series A-11/A-12 with F^n from the recursion A-13/A-14, and
@@ -34,6 +37,7 @@ from __future__ import annotations
 
 import math
 import warnings
+from dataclasses import dataclass
 
 import numpy as np
 import scipy.signal
@@ -41,7 +45,7 @@ import sympy as sp
 
 from ..core.symbols import T as _T, s as _s, z as _z
 from .numeric import coefficients
-from .residues import step_expansion
+from .residues import conjugate_pairs, real_coefficients, step_expansion
 
 __all__ = ["zoh_residues", "zoh_partial_fractions", "zoh_appendix", "zoh_scipy",
            "state_form_a4", "taylor_phi_gamma", "numerator_a10", "tf_coeffs",
@@ -84,6 +88,53 @@ def _pole_terms(G, s, z, T):
     return T, out
 
 
+@dataclass(frozen=True)
+class _Group:
+    """One real term P(z)/factor of (GM0)^T: a real (or symbolic) pole, or a conjugate pair.
+
+    ``P`` and ``factor`` are written in dummies (w for e^{pT}; E, C, S for e^{sigma T},
+    cos(omega T), sin(omega T)) that ``subs`` replaces.
+    """
+
+    poles: tuple
+    order: int
+    r: sp.Expr | None
+    P: sp.Expr
+    factor: sp.Expr
+    subs: dict
+
+
+def _groups(G, s, z, T):
+    """The per-pole terms of :func:`_pole_terms`, conjugate pairs joined into real terms.
+
+    For a pair p = sigma + i omega, q = conj p, with w_p = E (C + i S), w_q = E (C - i S):
+    P_p/(z - w_p)^m + P_q/(z - w_q)^m = [P_p (z - w_q)^m + P_q (z - w_p)^m]/Q^m with
+    Q = (z - w_p)(z - w_q) = z^2 - 2 E C z + E^2 (using C^2 + S^2 = 1 exactly), and the
+    numerator's imaginary parts cancel exactly (:func:`~derivations.transforms.residues.real_coefficients`).
+    """
+    T, terms = _pole_terms(G, s, z, T)
+    by_pole = {t[0]: t for t in terms}
+    singles, pairs = conjugate_pairs({t[0]: t[1] for t in terms})
+    out = []
+    for p in singles:
+        _, m, r, P, w = by_pole[p]
+        if p == 0:
+            out.append(_Group((p,), m, r, P, (z - 1) ** (m - 1), {}))
+        else:
+            out.append(_Group((p,), m, r, P, (z - w) ** m, {w: sp.exp(p * T)}))
+    for p, q in pairs:
+        (_, m, _, Pp, wp), (_, _, _, Pq, wq) = by_pole[p], by_pole[q]
+        E, C, S = sp.Dummy("E", positive=True), sp.Dummy("C", real=True), sp.Dummy("S", real=True)
+        up, uq = E * (C + sp.I * S), E * (C - sp.I * S)
+        X = sp.together(Pp.subs(wp, up) * (z - uq) ** m + Pq.subs(wq, uq) * (z - up) ** m)
+        num, den = sp.fraction(X)
+        P = real_coefficients(num, [z, E, C, S]) / real_coefficients(den, [z, E, C, S])
+        sigma, omega = sp.re(p), sp.im(p)
+        out.append(_Group((p, q), m, None, P, (z**2 - 2 * E * C * z + E**2) ** m,
+                          {E: sp.exp(sigma * T), C: sp.cos(omega * T), S: sp.sin(omega * T)}))
+    return T, out
+
+
 def zoh_residues(G, s: sp.Symbol = _s, z: sp.Symbol = _z, T=_T) -> sp.Expr:
     """(GM0)^T = (1 - z^{-1}) Z{G(s)/s} exactly, as one rational function of z.
 
@@ -105,26 +156,27 @@ def zoh_residues(G, s: sp.Symbol = _s, z: sp.Symbol = _z, T=_T) -> sp.Expr:
         N(z)/(c D(z)): N collected in powers of z, c free of z, D = (z - 1)^k
         prod (z - e^{pT})^m over the poles of G (k integrators; the factor 1 - z^{-1}
         cancels one power of z - 1).  Common factors of G itself are not cancelled.
-        Complex pole pairs give complex-looking coefficients whose values are real.
+        A complex pole pair p, conj p = sigma +- i omega gives the real factor
+        (z^2 - 2 e^{sigma T} cos(omega T) z + e^{2 sigma T})^m and real coefficients in
+        e^{sigma T}, cos(omega T), sin(omega T): valid for every T > 0.
 
     Raises
     ------
     ValueError
         G not rational in s, not proper, poles not in closed form, or T <= 0.
     """
-    T, terms = _pole_terms(G, s, z, T)
-    if not terms:
+    T, groups = _groups(G, s, z, T)
+    if not groups:
         return sp.Integer(0)
     # D = prod of the factors; the s = 0 term P_0/(z - 1)^{m0} has P_0 divisible by z - 1
-    factors = {p: (z - 1) ** (m - 1) if p == 0 else (z - w) ** m for p, m, _, _, w in terms}
     N = 0
-    for p, m, _, P, w in terms:
-        P = sp.cancel(P / (z - 1)) if p == 0 else P
-        N += P * sp.Mul(*[f for q, f in factors.items() if q != p])
-    subs = {w: sp.exp(p * T) for p, _, _, _, w in terms if p != 0}
+    for g in groups:
+        P = sp.cancel(g.P / (z - 1)) if g.poles == (0,) else g.P
+        N += P * sp.Mul(*[h.factor for h in groups if h is not g])
+    subs = {k: v for g in groups for k, v in g.subs.items()}
     N, scale = sp.fraction(sp.cancel(N))  # scale: the residues' denominators, free of z, w
     N = sp.collect(sp.expand(N.subs(subs)), z)
-    D = sp.Mul(*factors.values()).subs(subs)
+    D = sp.Mul(*[g.factor for g in groups]).subs(subs)
     return N / (sp.factor(scale) * D)
 
 
@@ -133,13 +185,18 @@ def zoh_partial_fractions(G, s: sp.Symbol = _s, z: sp.Symbol = _z, T=_T) -> list
 
     A simple pole p != 0 of G(s)/s with residue r gives r (z - 1)/(z - e^{pT}); the
     pole at s = 0 (of order 1 + number of integrators) gives a constant plus terms
-    c_k/(z - 1)^k; other repeated poles give P(z)/(z - e^{pT})^m.  The sum of the
+    c_k/(z - 1)^k; other repeated poles give P(z)/(z - e^{pT})^m; a conjugate pair
+    sigma +- i omega one real term P(z)/(z^2 - 2 e^{sigma T} cos(omega T) z + e^{2 sigma T})^m.  The sum of the
     list equals :func:`zoh_residues`.
     """
-    T, terms = _pole_terms(G, s, z, T)
+    T, groups = _groups(G, s, z, T)
     out = []
-    for p, m, r, P, w in sorted(terms, key=lambda q: (q[0] != 0, sp.default_sort_key(q[0]))):
-        if p == 0:
+    for g in sorted(groups, key=lambda q: (len(q.poles), q.poles[0] != 0, sp.default_sort_key(q.poles[0]))):
+        p, m, r, P = g.poles[0], g.order, g.r, g.P
+        if len(g.poles) == 2:
+            # a conjugate pair: one real second-order term (Im parts cancelled exactly)
+            out.append(sp.factor(P).subs(g.subs) / g.factor.subs(g.subs))
+        elif p == 0:
             # the report's order: constant first, then c/(z-1), c/(z-1)^2, ...
             parts = sp.Add.make_args(sp.apart(sp.cancel(P / (z - 1) ** m), z))
             parts = sorted(parts, key=lambda q: sp.degree(sp.fraction(sp.together(q))[1], z))
@@ -147,7 +204,7 @@ def zoh_partial_fractions(G, s: sp.Symbol = _s, z: sp.Symbol = _z, T=_T) -> list
         elif m == 1:
             out.append(sp.factor(r) * (z - 1) / (z - sp.exp(p * T)))
         else:
-            out.append(sp.factor(P).subs(w, sp.exp(p * T)) / (z - sp.exp(p * T)) ** m)
+            out.append(sp.factor(P).subs(g.subs) / (z - sp.exp(p * T)) ** m)
     return out
 
 
