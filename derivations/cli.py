@@ -126,7 +126,7 @@ def _build(args) -> int:
     def state() -> str:
         from .report.publish import current_version
         try:
-            changed = before[0] is not None and current_version(out) != before[0]
+            changed = before[0] is not None and (current_version(out) or "absent") != before[0]
         except OSError:
             changed = False
         return f", {args.out} already holds the new report" if changed else f", {args.out} left untouched"
@@ -245,6 +245,7 @@ def _audit(args) -> int:
 
 def _check(args) -> int:
     def run() -> int:
+        from .checks.status import count_statuses
         from .seed import case1, case2, case3
         from .seed.contents import seed_checks
         from .seed.formulation import control_ledger
@@ -269,7 +270,7 @@ def _check(args) -> int:
         changes = status_changes(checks, pinned)
         for line in changes:
             print(line)
-        counts = {s: sum(c.status == s for c in checks) for s in ("agrees", "transcription", "disagrees")}
+        counts = count_statuses(c.status for c in checks)
         steps = _counts(ledgers)
         unchanged = sum(pinned.get(c.id) == c.status for c in checks)
         print(f"{len(checks)} published-value checks ({', '.join(f'{n} {s}' for s, n in counts.items())}), "

@@ -36,7 +36,7 @@ def test_build_maps_each_kind_to_its_exit(tmp_path, capsys, monkeypatch, error, 
 
     import derivations.report.user as user
 
-    def fail(path, progress):
+    def fail(path, progress, **options):
         raise error
 
     monkeypatch.setattr(user, "user_sections", fail)

@@ -111,7 +111,7 @@ def test_no_closed_loop_is_an_input_error(tmp_path):
     text = text.replace('"../programs/', f'"{configuration("case2").path.parent.parent / "programs"}/')
     path = tmp_path / "open_only.toml"
     path.write_text(text)
-    cfg = load_configuration(path)
+    cfg = load_configuration(path, allow_outside=True)   # names the seed's programs
     assert all(w.cut is not None for w in cfg.transfer.values())
     with pytest.raises(InputError, match="open_only.toml: transfer: no closed loop"):
         closed_loop_wanted(cfg)
