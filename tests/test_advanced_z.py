@@ -10,7 +10,7 @@ from derivations.transforms.advanced_z import (advanced_z, inverse_laplace, lite
 from derivations.responses.integration import from_recursion, integration_recursion, n, recursion, y
 from derivations.seed.integration_ledgers import eq9_printed, eq10_printed
 from derivations.core.symbols import Delta, T, a, s, z
-from derivations.transforms.numeric import impulse_coefficients
+from derivations.core.numeric import impulse_coefficients
 from derivations.transforms.zoh import zoh_residues
 
 POINTS = [1.5, 1.5j, -1.2 + 0.9j, 2.0 - 0.5j]

@@ -15,7 +15,7 @@ from derivations.seed import case2
 from derivations.seed import case3
 from derivations.seed.hand_equations import G_case2, G_case3
 from derivations.seed.parameters import numeric, seed_parameters
-from derivations.transforms.numeric import coefficients
+from derivations.core.numeric import coefficients
 from derivations.core.errors import DerivationError
 from derivations.core.symbols import K, T, T_L, Z_dT, Z_w, a, s
 

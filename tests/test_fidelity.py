@@ -55,7 +55,7 @@ def test_mismatch_against_itself_and_a_unit_reference():
 @pytest.mark.parametrize("name", ["case1", "case2", "case3", "pi_euler"])
 def test_closed_loop_poles_solve_the_open_loops_characteristic_equation(name):
     """Poles from the closed loop's denominator are roots of 1 + L(z) for the declared open loop."""
-    from derivations.responses.hybrid import _compile
+    from derivations.core.numeric import factored as _compile
     import sympy as sp
     from derivations.core.symbols import z
 
@@ -83,7 +83,7 @@ def test_gain_margin_is_the_gain_that_reaches_the_unit_circle(tmp_path):
 
 
 def test_phase_margin_at_unit_gain():
-    from derivations.responses.hybrid import _compile
+    from derivations.core.numeric import factored as _compile
     import sympy as sp
     from derivations.core.symbols import z
 

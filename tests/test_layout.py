@@ -60,7 +60,7 @@ COVERED_BY = {
     "derivations.seed.sources": ("test_configuration.py", "test_checks.py"),
     "derivations.seed.table2": ("test_algorithmic_delay.py",),
     "derivations.seed.translation": ("test_translation_report.py",),
-    "derivations.transforms.numeric": ("test_z_domain.py", "test_translator_properties.py"),
+    "derivations.core.numeric": ("test_z_domain.py", "test_translator_properties.py"),
 }
 
 

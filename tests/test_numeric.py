@@ -1,10 +1,10 @@
-"""derivations.transforms.numeric: the one symbolic-to-numeric boundary."""
+"""derivations.core.numeric: the one symbolic-to-numeric boundary."""
 import numpy as np
 import pytest
 import sympy as sp
 
 from derivations.core.symbols import T, a, s, z
-from derivations.transforms.numeric import (coefficients, coefficients_at, evaluate, impulse_coefficients,
+from derivations.core.numeric import (coefficients, coefficients_at, evaluate, impulse_coefficients,
                                             product_values, require_numeric, tf_eval)
 
 

@@ -17,7 +17,7 @@ from hypothesis import HealthCheck, given, settings, strategies as st
 from derivations.program.config import load_configuration
 from derivations.program.fortran import FortranName
 from derivations.loops.translate import translate
-from derivations.transforms.numeric import impulse_coefficients
+from derivations.core.numeric import impulse_coefficients
 
 FRAMES = 25
 COEFFICIENTS = ["1", "-1", "0.5", "-0.5", "0.25", "0.75", "G", "-G", "DT"]

@@ -9,7 +9,7 @@ from derivations.difference.signals import n
 from derivations.core.symbols import K, T, T_L, Z_dT, Z_w, a, z
 from derivations.core.algebra import presented
 from derivations.loops.solve import solve_linear
-from derivations.transforms.numeric import impulse_coefficients
+from derivations.core.numeric import impulse_coefficients
 from derivations.transforms.z_domain import to_z
 from translation_cache import translated
 

@@ -31,7 +31,7 @@ import sympy as sp
 
 from derivations.core.ledger import Ledger
 from derivations.core.symbols import T, Z_dT, Z_w, a, s, z
-from derivations.transforms.numeric import tf_eval
+from derivations.core.numeric import tf_eval
 from derivations.transforms.zoh import (numerator_a10, state_form_a4, taylor_phi_gamma, tf_coeffs,
                                         tf_condition, tf_mismatch, zoh_appendix,
                                         zoh_partial_fractions, zoh_residues, zoh_scipy)

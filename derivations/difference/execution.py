@@ -21,6 +21,7 @@ import sympy as sp
 from collections.abc import Mapping
 
 from ..core.errors import DerivationError
+from ..core.numeric import number
 from ..program.model import Computer, Cut, Parameter, PlantPath
 from ..program.fortran import FortranName
 from .held_plant import HeldPlant
@@ -30,7 +31,7 @@ __all__ = ["execute", "execute_computer", "parameter_floats"]
 
 def parameter_floats(parameters: Mapping[str, Parameter]) -> dict[str, float]:
     """The parameters' values (``[parameters]``) as floats, by FORTRAN name."""
-    return {name: float(sp.N(p.value, 30)) for name, p in parameters.items()}
+    return {name: number(p.value) for name, p in parameters.items()}
 
 
 class _Machine:

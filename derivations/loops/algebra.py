@@ -4,7 +4,7 @@ Symbolic forms come from sympy (``cancel``).  The independent numeric route neve
 expands a polynomial: it evaluates each factor's own coefficients at points on the unit
 circle and combines the complex values pointwise, so its accuracy is that of the
 factors; the symbolic result is evaluated there with 30-digit arithmetic.  Both go
-through the numeric boundary, :mod:`derivations.transforms.numeric`.
+through the numeric boundary, :mod:`derivations.core.numeric`.
 """
 from __future__ import annotations
 
@@ -12,7 +12,7 @@ import numpy as np
 import sympy as sp
 
 from ..core.symbols import z
-from ..transforms.numeric import evaluate, product_values
+from ..core.numeric import evaluate, product_values
 
 __all__ = ["series", "closed_loop", "sensitivity", "unit_circle_points", "frequency_values",
            "factor_values"]

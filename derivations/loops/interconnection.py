@@ -62,7 +62,7 @@ def plant_discrete(ledger: Ledger, path: PlantPath, T: sp.Symbol, values: dict, 
     DerivationError
         The residues need the poles of G(s) in closed form, and sympy finds none.
     """
-    from ..transforms.numeric import tf_eval
+    from ..core.numeric import tf_eval
     from ..transforms.zoh import zoh_partial_fractions, zoh_residues, zoh_scipy
 
     ledger.given(f"continuous plant from {path.input} to {path.output}: {path.title}", cite,

@@ -33,7 +33,7 @@ from ..core.ledger import Ledger
 from ..difference.signals import SignalTable
 from ..core.algebra import canonical, presented
 from ..core.symbols import z
-from ..transforms.numeric import impulse_coefficients
+from ..core.numeric import impulse_coefficients
 from ..transforms.z_domain import ZEquation, z_equations
 from .solve import linear_part, solve_numeric
 

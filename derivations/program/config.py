@@ -82,6 +82,7 @@ from pathlib import Path
 import sympy as sp
 
 from ..core.errors import InputError
+from ..core.numeric import coefficients_at
 from ..core.text import check_text
 from .fortran import FortranName, ProgramFile, load_program, parse_expression
 from .model import Computer, Configuration, Cut, Parameter, PlantPath, Read, Wanted
@@ -396,8 +397,7 @@ def _plant(r: _Reader, data: dict, params, used) -> tuple[PlantPath, ...]:
                                        "would be sampled at the instant the DAC changes)")
         if sp.Poly(den.subs(values), s).degree() != pd.degree():
             r.fail(f"{key}.denominator", "the leading coefficient vanishes at the parameter values")
-        numeric = tuple(tuple(float(sp.N(c.subs(values), 30)) for c in q.all_coeffs())
-                        for q in (pn, pd))
+        numeric = tuple(tuple(float(c) for c in coefficients_at(q, s, values)) for q in (pn, pd))
         out.append(PlantPath(r.string(spec, key, "title", default=f"G(s) from {spec['input']} to {spec['output']}"),
                              r.string(spec, key, "input").upper(), r.string(spec, key, "output").upper(),
                              sp.cancel(num / den), numeric[0], numeric[1], key))

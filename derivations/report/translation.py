@@ -20,7 +20,7 @@ from ..core.ledger import Ledger
 from ..core.printing import Math, escape_latex
 from .render import Section, TeX
 from ..core.notation import seed_form
-from ..transforms.numeric import coefficients
+from ..core.numeric import coefficients
 from ..core.symbols import s, z
 from ..loops.translate import Translation, translate
 from ..core.algebra import canonical, presented

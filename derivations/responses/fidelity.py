@@ -36,7 +36,8 @@ import sympy as sp
 from ..core.errors import InputError
 from ..core.symbols import z as _z
 from ..program.config import Configuration
-from .hybrid import HybridModel, _compile, closed_loop_wanted
+from ..core.numeric import factored
+from .hybrid import HybridModel, closed_loop_wanted
 
 __all__ = ["AliasAttenuation", "EffectiveDelay", "Mismatch", "Stability", "Margins", "StandardVerdict",
            "alias_attenuation", "effective_delay", "mismatch", "stability", "loop_margins", "margins",
@@ -238,7 +239,7 @@ def stability(cfg: Configuration, translation=None) -> Stability:
     for name, w in cfg.transfer.items():
         if w.cut is not None:
             continue
-        poles = list(_compile(sp.sympify(tr.transfer_functions[name]).subs(cfg.values), _z).poles)
+        poles = list(factored(sp.sympify(tr.transfer_functions[name]).subs(cfg.values), _z).poles)
         for p in merged:
             near = [q for q in poles if abs(q - p) < 1e-9 * max(1.0, abs(p))]
             if near:
@@ -303,7 +304,7 @@ def loop_margins(cfg: Configuration, translation=None) -> list[Margins]:
         if (w.cut is None or w.cut.reader == "plant" or w.cut.variable != w.output
                 or w.input not in cfg.outside_inputs):
             continue
-        L = _compile(sp.sympify(tr.transfer_functions[name]).subs(cfg.values), _z)
+        L = factored(sp.sympify(tr.transfer_functions[name]).subs(cfg.values), _z)
         out.append(margins(L, T, name))
     return out
 

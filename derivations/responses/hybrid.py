@@ -29,8 +29,9 @@ For a real input sin(bt) the output is sum_i Im[(A_i + jB_i) e^{j omega_i t}], i
 A_i sin(omega_i t) + B_i cos(omega_i t) with the aliases i < 0 counted as the seed's
 sum over i >= 0 folded; here i runs over -N..N and each alias is kept separately.
 
-The symbolic-to-numeric step is :func:`_compile`, once per rational function; the
-responses are then numpy arrays of shape (frequencies, aliases).
+The symbolic-to-numeric step is :func:`derivations.core.numeric.factored`, the toolkit's
+one boundary, once per rational function; the responses are then numpy arrays of shape
+(frequencies, aliases).
 """
 from __future__ import annotations
 
@@ -41,6 +42,7 @@ import numpy as np
 import sympy as sp
 
 from ..core.errors import InputError
+from ..core.numeric import FactoredRational, factored
 from ..core.symbols import s as _s, z as _z
 from ..program.config import Configuration, Wanted
 
@@ -66,63 +68,6 @@ class UnstableLoopError(ValueError):
         listed = ", ".join(f"{p.real:.6g}{p.imag:+.6g}j (|z| = {abs(p):.6g})" for p in self.outside)
         super().__init__(f"{where}: the closed loop is unstable, poles on or outside the unit circle: "
                          f"{listed}; no steady-state response")
-
-
-@dataclass(frozen=True)
-class _Rational:
-    """A numeric rational function k prod(x - zeros)/prod(x - poles), with its coefficient arrays
-    N(x), D(x) (highest power first, D monic) for time-domain filtering."""
-
-    num: np.ndarray
-    den: np.ndarray
-    zeros: np.ndarray
-    poles: np.ndarray
-    gain: complex
-
-    def __call__(self, points) -> np.ndarray:
-        # the factored form: coefficient form loses digits near z = 1, where poles crowd
-        # (tests/test_hybrid.py: 3e-10 at b = 0.1 rad/s for Case 1); the factors do not
-        x = np.asarray(points, dtype=complex)
-        out = np.full(x.shape, self.gain, dtype=complex)
-        for q in self.zeros:     # one factor at a time, in place: the cost of Horner's rule
-            out *= x - q
-        for q in self.poles:
-            out /= x - q
-        return out
-
-
-def _compile(expr, var) -> _Rational:
-    """The one symbolic-to-numeric step: a numeric rational sympy expression in ``var``
-    (parameter values already substituted) as zeros, poles and gain (roots of the exact
-    coefficients taken in 50-digit arithmetic, :func:`mpmath.polyroots`), evaluated over
-    numpy arrays of any shape."""
-    import mpmath
-
-    num, den = sp.fraction(sp.together(sp.sympify(expr)))
-    pn, pd = sp.Poly(sp.expand(num), var), sp.Poly(sp.expand(den), var)
-    if (pn.free_symbols | pd.free_symbols) - {var}:
-        raise ValueError(f"not numeric: free symbols {sorted(map(str, (pn.free_symbols | pd.free_symbols) - {var}))}")
-    with mpmath.workdps(50):
-        cn = [mpmath.mpmathify(sp.N(c, 50)) for c in pn.all_coeffs()]
-        cd = [mpmath.mpmathify(sp.N(c, 50)) for c in pd.all_coeffs()]
-
-        def roots(c):
-            # strip trailing zeros (roots at 0) first: polyroots converges slowly on multiple roots
-            k = 0
-            while len(c) - k > 1 and c[len(c) - 1 - k] == 0:
-                k += 1
-            head = c[:len(c) - k]
-            found = mpmath.polyroots(head, maxsteps=500, extraprec=200) if len(head) > 1 else []
-            return np.array([complex(q) for q in found] + [0j] * k, dtype=complex)
-
-        zeros, poles = roots(cn), roots(cd)
-        gain = complex(cn[0] / cd[0])
-        lead = cd[0]
-        an = np.array([complex(q / lead) for q in cn])
-        ad = np.array([complex(q / lead) for q in cd])
-    if not (np.any(an.imag) or np.any(ad.imag)):
-        an, ad = an.real, ad.real
-    return _Rational(an, ad, zeros, poles, gain)
 
 
 def closed_loop_wanted(cfg: Configuration) -> Wanted:
@@ -225,8 +170,8 @@ class HybridModel:
     """A configuration's hybrid response, compiled once: H(z), P(s) and the closed-loop poles."""
 
     T: float
-    H: _Rational
-    G: _Rational | None        # the plant's G(s) (hold "plant"), else None
+    H: FactoredRational
+    G: FactoredRational | None        # the plant's G(s) (hold "plant"), else None
     output: str
     input: str
     hold: str
@@ -290,11 +235,11 @@ def hybrid_model(cfg: Configuration, output: str | None = None, input: str | Non
     tr = _translation(work, name, translation)
     values = cfg.values
     w = work.transfer[name]
-    H = _compile(sp.sympify(tr.transfer_functions[name]).subs(values), _z)
+    H = factored(sp.sympify(tr.transfer_functions[name]).subs(values), _z)
     G = None
     if hold == "plant":
         path = next(p for p in cfg.plant if p.output == (output or closed_loop_wanted(cfg).output).upper())
-        G = _compile(path.G.subs(values), _s)
+        G = factored(path.G.subs(values), _s)
     T = float(sp.N(cfg.timing.frame_value, 30))
     target = (output or closed_loop_wanted(cfg).output).upper()
     return HybridModel(T, H, G, target, w.input, hold, H.poles,

@@ -34,12 +34,13 @@ from ..core.errors import InputError
 from ..core.symbols import s as _s, z as _z
 from ..program.config import Configuration
 from ..transforms.zoh import zoh_residues
-from .hybrid import HybridModel, UnstableLoopError, _compile, _Rational, hybrid_model
+from ..core.numeric import FactoredRational, factored
+from .hybrid import HybridModel, UnstableLoopError, hybrid_model
 
 __all__ = ["IntersampleModel", "intersample_model", "sinusoid_response", "step_response"]
 
 
-def _padded(r: _Rational) -> tuple[np.ndarray, np.ndarray]:
+def _padded(r: FactoredRational) -> tuple[np.ndarray, np.ndarray]:
     """(b, a) for scipy.signal.lfilter: a proper H(z) written in powers of z^{-1}."""
     num, den = np.real_if_close(r.num), np.real_if_close(r.den)
     if len(num) > len(den):
@@ -53,7 +54,7 @@ class IntersampleModel:
 
     hybrid: HybridModel
     N: int
-    fast: _Rational | None     # Z_{T/N} residue part of the plant path; None for a held variable
+    fast: FactoredRational | None     # Z_{T/N} residue part of the plant path; None for a held variable
 
     @property
     def T(self) -> float:
@@ -112,7 +113,7 @@ def intersample_model(cfg: Configuration, N: int, output: str | None = None, inp
     if hybrid.hold == "plant":
         path = next(p for p in cfg.plant if p.output == hybrid.output)
         T_fast = cfg.timing.frame_value / N
-        fast = _compile(zoh_residues(path.G.subs(cfg.values), _s, _z, T_fast), _z)
+        fast = factored(zoh_residues(path.G.subs(cfg.values), _s, _z, T_fast), _z)
     return IntersampleModel(hybrid, int(N), fast)
 
 

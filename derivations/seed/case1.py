@@ -16,7 +16,7 @@ from .hand_equations import controller_G1
 from ..core.ledger import Ledger
 from ..loops.algebra import factor_values, frequency_values, sensitivity
 from .parameters import numeric, seed_parameters
-from ..transforms.numeric import coefficients
+from ..core.numeric import coefficients
 from ..core.symbols import T, Z_dT, Z_w, a, s, z
 
 __all__ = ["derive", "plant_G"]

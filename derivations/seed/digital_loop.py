@@ -12,7 +12,7 @@ from .case_result import CaseResult
 from ..core.ledger import Ledger
 from ..loops.algebra import closed_loop, factor_values, frequency_values, series
 from .parameters import numeric, seed_parameters
-from ..transforms.numeric import coefficients
+from ..core.numeric import coefficients
 from ..core.symbols import z
 
 __all__ = ["derive_unity_loop"]

@@ -43,7 +43,7 @@ import sympy as sp
 
 from ..core.symbols import Delta, T, s, z
 from ..difference.held_plant import HeldPlant
-from .numeric import coefficients, evaluate
+from ..core.numeric import coefficients, evaluate
 from .residues import expansion, rational_parts, step_expansion
 
 __all__ = ["t", "inverse_laplace", "step_transform", "advanced_z", "literal_advanced_z",

@@ -22,7 +22,7 @@ The numeric routes take and return coefficient arrays, highest power first.  Res
 normalized alike: ``denz`` monic of length M + 1 (M = order of the denominator of G(s)),
 ``numz`` padded with leading zeros to the same length.  :func:`tf_mismatch`
 and :func:`tf_condition` compare such results at points z (values by
-:func:`derivations.transforms.numeric.tf_eval`).
+:func:`derivations.core.numeric.tf_eval`).
 
 Precision (measured in tests/test_zoh.py against a 30-digit reference, orders 1..20):
 the appendix route's coefficients are good to ~1e-14 relative (denominator) and
@@ -44,7 +44,7 @@ import scipy.signal
 import sympy as sp
 
 from ..core.symbols import T as _T, s as _s, z as _z
-from .numeric import coefficients
+from ..core.numeric import coefficients
 from .residues import conjugate_pairs, real_coefficients, step_expansion
 
 __all__ = ["zoh_residues", "zoh_partial_fractions", "zoh_appendix", "zoh_scipy",
@@ -212,7 +212,7 @@ def tf_coeffs(H: sp.Expr, z: sp.Symbol = _z, dps: int = 30) -> tuple[np.ndarray,
     """Numeric (numz, denz) of a rational function of z with numeric coefficients.
 
     The routes' convention (``denz`` monic, ``numz`` padded to its length) applied by the
-    numeric boundary (:func:`derivations.transforms.numeric.coefficients`, ``dps`` digits,
+    numeric boundary (:func:`derivations.core.numeric.coefficients`, ``dps`` digits,
     N/D taken as :func:`zoh_residues` returns it).  Used to put :func:`zoh_residues` (with
     numbers for the parameters) beside the numeric routes.
     """

@@ -22,14 +22,16 @@ one error text (:func:`require_numeric`).
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import mpmath
 import numpy as np
 import sympy as sp
 
-from ..core.algebra import generic_atoms
-from ..core.symbols import z
+from .algebra import generic_atoms
+from .symbols import z
 
-__all__ = ["require_numeric", "coefficients", "coefficients_at", "evaluate", "tf_eval",
+__all__ = ["require_numeric", "number", "FactoredRational", "factored", "coefficients", "coefficients_at", "evaluate", "tf_eval",
            "product_values", "impulse_coefficients"]
 
 
@@ -93,6 +95,17 @@ def coefficients(expr, var=z, *, dps: int = 30, cancel: bool = True, monic: bool
     if pad:
         cn = np.concatenate([np.zeros(len(cd) - len(cn)), cn])
     return cn, cd
+
+
+def number(expr, *, dps: int = 30) -> float:
+    """A numeric sympy expression as a float, evaluated with ``dps`` digits before rounding.
+
+    >>> number(sp.Rational(1, 3))
+    0.3333333333333333
+    """
+    expr = sp.sympify(expr)
+    require_numeric(expr, None, "a value")
+    return float(sp.N(expr, dps))
 
 
 def coefficients_at(poly, var, values: dict | None = None, *, dps: int = 30) -> np.ndarray:
@@ -202,3 +215,60 @@ def _mp(q, digits: int):
     if im == 0:
         return mpmath.mpf(str(re))
     return mpmath.mpc(str(re), str(im))
+
+
+@dataclass(frozen=True)
+class FactoredRational:
+    """A numeric rational function k prod(x - zeros)/prod(x - poles), with its coefficient arrays
+    N(x), D(x) (highest power first, D monic) for time-domain filtering."""
+
+    num: np.ndarray
+    den: np.ndarray
+    zeros: np.ndarray
+    poles: np.ndarray
+    gain: complex
+
+    def __call__(self, points) -> np.ndarray:
+        # the factored form: coefficient form loses digits near z = 1, where poles crowd
+        # (tests/test_hybrid.py: 3e-10 at b = 0.1 rad/s for Case 1); the factors do not
+        x = np.asarray(points, dtype=complex)
+        out = np.full(x.shape, self.gain, dtype=complex)
+        for q in self.zeros:     # one factor at a time, in place: the cost of Horner's rule
+            out *= x - q
+        for q in self.poles:
+            out /= x - q
+        return out
+
+
+def factored(expr, var) -> FactoredRational:
+    """A numeric rational sympy expression in ``var`` (parameter values substituted) as zeros,
+    poles and gain: the roots of the exact coefficients taken in 50-digit arithmetic
+    (:func:`mpmath.polyroots`), evaluated over numpy arrays of any shape.  The factored form
+    keeps the digits that coefficient form loses near z = 1, where poles crowd; the hybrid
+    response of Eqs. 16-17 and the stability margins evaluate through it."""
+    import mpmath
+
+    num, den = sp.fraction(sp.together(sp.sympify(expr)))
+    pn, pd = sp.Poly(sp.expand(num), var), sp.Poly(sp.expand(den), var)
+    require_numeric(pn.as_expr() / pd.as_expr(), var, "a transfer function")
+    with mpmath.workdps(50):
+        cn = [mpmath.mpmathify(sp.N(c, 50)) for c in pn.all_coeffs()]
+        cd = [mpmath.mpmathify(sp.N(c, 50)) for c in pd.all_coeffs()]
+
+        def roots(c):
+            # strip trailing zeros (roots at 0) first: polyroots converges slowly on multiple roots
+            k = 0
+            while len(c) - k > 1 and c[len(c) - 1 - k] == 0:
+                k += 1
+            head = c[:len(c) - k]
+            found = mpmath.polyroots(head, maxsteps=500, extraprec=200) if len(head) > 1 else []
+            return np.array([complex(q) for q in found] + [0j] * k, dtype=complex)
+
+        zeros, poles = roots(cn), roots(cd)
+        gain = complex(cn[0] / cd[0])
+        lead = cd[0]
+        an = np.array([complex(q / lead) for q in cn])
+        ad = np.array([complex(q / lead) for q in cd])
+    if not (np.any(an.imag) or np.any(ad.imag)):
+        an, ad = an.real, ad.real
+    return FactoredRational(an, ad, zeros, poles, gain)
