@@ -2,7 +2,8 @@
 
 ``build`` (the default when no subcommand is given) writes the report, ``audit`` prints a
 derivation's ledgers step by step with each step's verification, ``check`` recomputes
-every check of the seed report against the pinned statuses.
+every check of the seed report against the pinned statuses, ``response`` prints the hybrid
+frequency response (Eqs. 16-17) of a case or a configuration; it exits 3 for an unstable loop.
 
 Every failure is one line on stderr (``where: what``) and an exit status: 2 for input the
 user can fix (a program, a configuration, an option, the output directory), 1 for a build
@@ -28,7 +29,7 @@ from typing import Callable
 __all__ = ["main", "ROOT", "Terminated"]
 
 ROOT = Path(__file__).resolve().parents[1]
-_COMMANDS = ("build", "audit", "check")
+_COMMANDS = ("build", "audit", "check", "response")
 _LINE_LIMIT = 2000
 
 
@@ -284,6 +285,76 @@ def _check(args) -> int:
     return _guard(run, "check")
 
 
+# --- response ----------------------------------------------------------------------------
+
+def _omega(text: str) -> float:
+    """A test frequency in rad/s: a finite number > 0 (argparse turns the ValueError into one line)."""
+    import math
+
+    value = float(text)
+    if not math.isfinite(value) or value <= 0:
+        raise ValueError(text)
+    return value
+
+
+_omega.__name__ = "frequency > 0 (rad/s)"  # argparse names the type in its message
+
+
+def _aliases(text: str) -> int:
+    value = int(text)
+    if value < 0:
+        raise ValueError(text)
+    return value
+
+
+_aliases.__name__ = "alias count >= 0"
+
+
+def _response_rows(model, omega, aliases: int | None) -> list[dict]:
+    """Rows of the fundamental (and with ``aliases`` each alias i = -K..K) of Eqs. 16-17."""
+    import numpy as np
+
+    r = model.response(omega, aliases or 0)
+    rows = []
+    for k, b in enumerate(r.omega):
+        for i in (r.aliases if aliases is not None else [0]):
+            value = r.alias(int(i))[k]
+            phase = float(np.angle(value, deg=True))
+            phase = phase + 360.0 if phase <= -180.0 else phase   # (-180, 180]
+            row = {"omega": float(b), "magnitude_db": float(20 * np.log10(abs(value))) if value else float("-inf"),
+                   "phase_deg": phase}
+            if aliases is not None:
+                row = {"alias": int(i), "omega": float(b), "omega_alias": float(b + 2 * np.pi * i / r.T),
+                       "magnitude_db": row["magnitude_db"], "phase_deg": phase}
+            rows.append(row)
+    return rows
+
+
+def _response(args) -> int:
+    def run() -> int:
+        from .program.config import load_configuration
+        from .responses.hybrid import UnstableLoopError, hybrid_model
+        from .seed.sources import builtin_configuration
+
+        cfg = (builtin_configuration(f"case{args.case}") if args.case is not None
+               else load_configuration(args.config, allow_outside=args.allow_outside))
+        model = hybrid_model(cfg)
+        try:
+            rows = _response_rows(model, args.omega, args.aliases)
+        except UnstableLoopError as exc:
+            _error(exc)
+            return 3
+        if args.format == "json":
+            print(json.dumps(rows, indent=1))
+        else:
+            header = list(rows[0])
+            print(",".join(header))
+            for row in rows:
+                print(",".join(repr(row[h]) for h in header))
+        return 0
+    return _guard(run, "response")
+
+
 # --- parser ------------------------------------------------------------------------------
 
 class _Parser(argparse.ArgumentParser):
@@ -304,7 +375,7 @@ def _parser() -> argparse.ArgumentParser:
                          "is `python build.py build --config FILE --out DIR`.\n\n"
                          "exit status: 0 done; 1 a build or check failed (one line says why); 2 bad input,\n"
                          "option or output directory (one line `where: what`); 130/143 interrupted.")
-    sub = top.add_subparsers(dest="command", metavar="{build,audit,check}", parser_class=_Parser)
+    sub = top.add_subparsers(dest="command", metavar="{build,audit,check,response}", parser_class=_Parser)
 
     build = sub.add_parser(
         "build", help="write the report (the default)", formatter_class=argparse.RawDescriptionHelpFormatter,
@@ -358,6 +429,27 @@ def _parser() -> argparse.ArgumentParser:
     check.add_argument("--quiet", "-q", action="store_true", help="no progress lines")
     check.add_argument("--progress", action="store_true", help="progress lines even when stderr is not a terminal")
     check.set_defaults(run=_check)
+
+    response = sub.add_parser(
+        "response", help="the hybrid frequency response d/d_c(jb) with aliases (Eqs. 16-17)",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        description="Print the continuous response of a closed loop to d_c = sin(bt): the fundamental of\n"
+                    "d/d_c (Eq. 17, i = 0) at each --omega, magnitude in dB and phase in degrees wrapped to\n"
+                    "(-180, 180]; with --aliases K also the aliases i = -K..K (omega_alias = b + 2 pi i/T).\n"
+                    "Exit 3 (one line on stderr naming the poles outside the unit circle) for an unstable loop.",
+        epilog="examples:\n  python build.py response --case 2 --omega 0.3 1 3\n"
+               "  python build.py response --config examples/pi_euler/system.toml --omega 1 --aliases 2 --format csv")
+    which = response.add_mutually_exclusive_group(required=True)
+    which.add_argument("--case", type=int, choices=(1, 2, 3), help="one of the seed's Cases 1-3")
+    which.add_argument("--config", type=Path, metavar="FILE", help="a configuration (TOML) with a closed loop")
+    response.add_argument("--omega", type=_omega, nargs="+", required=True, metavar="W",
+                          help="test frequencies b in rad/s (> 0)")
+    response.add_argument("--aliases", type=_aliases, metavar="K", help="also the aliases i = -K..K (K >= 0)")
+    response.add_argument("--format", choices=("json", "csv"), default="json",
+                          help="json (default): a list of row objects; csv: a header line and one line per row")
+    response.add_argument("--allow-outside", action="store_true",
+                          help="let the configuration name program files outside its own directory")
+    response.set_defaults(run=_response)
     return top
 
 

@@ -23,12 +23,14 @@ def user_sections(path: Path, progress: Callable[[str], None],
 
     ``allow_outside``: the configuration may name program files outside its directory.
     """
+    from .response_figures import response_section
     from .translation import build_sections
 
     progress(f"reading {path}")
     configuration = load_configuration(path, allow_outside=allow_outside)
     progress(f"translating {configuration.title}")
     sections = build_sections(configuration)
+    sections.append(response_section(configuration))  # Eqs. 16-19, Sec. IV.A
     meta = {"title": configuration.title,
             "subtitle": f"Configuration {Path(path).name}, analysed by the procedure of NASA CR-152340, Sec. II.D",
             "abstract": configuration.description or ""}

@@ -14,6 +14,7 @@ Case 1 (Table 8, Eq. 15)               :mod:`derivations.seed.case1`
 Case 2 (Tables 9-11)                   :mod:`derivations.seed.case2`
 Case 3 (Tables 12-14)                  :mod:`derivations.seed.case3`
 Pole-zero figures of the closed loops  :mod:`derivations.report.pole_zero`
+Figs. 14-22, Sec. IV.A metrics         :mod:`derivations.seed.responses`
 Published vs regenerated, errata       :mod:`derivations.checks.registry`,
                                        :mod:`derivations.checks.status`
 =====================================  ==================================================
@@ -26,6 +27,7 @@ from . import algorithmic_delay
 from . import case1
 from . import case2
 from . import case3
+from . import responses
 from . import translation as seed_translation
 from .case_result import CaseResult
 from .sources import REGISTRY_DIR
@@ -53,7 +55,7 @@ META = {
 }
 #: The sections' keys, in the report's order (``build.py --only KEY``).
 SECTION_KEYS = ("algorithmic_delay", "formulation", "translation", "parameters", "case1", "case2", "case3",
-                "checks", "errata")
+                "responses", "checks", "errata")
 
 
 def _case_section(result: CaseResult, title: str, cite: str, checks: list[CheckResult], intro: str,
@@ -105,7 +107,7 @@ def _summary(checks: list[CheckResult]) -> dict:
 
 def _checks(computed: dict, formula_checks: list[CheckResult]):
     entries = [e for name in ("cases_1_3.toml", "table2.toml") for e in load_registry(REGISTRY_DIR / name)]
-    return check_all(entries, computed) + formula_checks + algorithmic_delay.extra_checks(), entries
+    return check_all(entries, computed) + formula_checks + algorithmic_delay.extra_checks() + responses.claim_checks(), entries
 
 
 def seed_checks(results: list[CaseResult]) -> list[CheckResult]:
@@ -146,6 +148,8 @@ def seed_sections(progress: Callable[[str], None] = lambda m: None) -> tuple[lis
         extra_checks += result.formula_checks
     checks = _checks(computed, extra_checks)[0]
     sections += [_case_section(r, t, c, checks, i, entries) for r, t, c, i in results]
+    progress("computing the hybrid responses (Eqs. 16-19, Sec. IV.A)")
+    sections.append(responses.section(checks))
     sections.append(Section("checks", "Published values against regenerated values", "all printed numbers", {
         "summary": _summary(checks), "rows": [_row(c) for c in checks if not c.formulas],
         "formula_checks": [_row(c) for c in checks if c.formulas]}))

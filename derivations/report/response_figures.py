@@ -1,0 +1,331 @@
+"""Hybrid responses in the report: Figs. 14-22's kinds of figure and the Sec. IV.A metrics table.
+
+Data and plot functions in pairs (each ``*_data`` returns plain arrays, each ``*_plot``
+draws them and returns a matplotlib figure):
+
+:func:`frequency_data` / :func:`frequency_plot`
+    d/d_c(jb) with its aliases, Eqs. 16-17 (the seed's Figs. 14, 17, 21): the fundamental's
+    amplitude and unwrapped phase, and the amplitude of each alias i = +-1..+-N.
+:func:`sinusoid_data` / :func:`sinusoid_plot`
+    the steady-state d(t) for d_c = sin(bt) at the phantom-sampler instants kT/N, Eqs. 18-19
+    (the seed's Figs. 15, 18, 22).
+:func:`overlay_data` / :func:`overlay_plot`
+    the fundamentals of several configurations on one pair of axes.
+
+:func:`metrics_data` gathers the fidelity metrics of :mod:`derivations.responses.fidelity`
+for one configuration as table rows; :func:`system_data` makes one configuration's figures
+and metrics; :func:`response_section` is the section of a user's report.  An unstable loop
+has no steady state: it gets its closed-loop poles outside the unit circle and no
+response numbers or figures.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..responses import fidelity as F
+from ..responses.hybrid import HybridModel, hybrid_model
+from ..responses.intersample import intersample_model
+from .output import Artifact, csv_artifact, figure_artifacts
+from .render import Section
+
+__all__ = ["frequency_data", "frequency_plot", "sinusoid_data", "sinusoid_plot", "overlay_data", "overlay_plot",
+           "figure_with_csv", "frequency_grid", "bandwidth", "metrics_data", "system_data", "response_section",
+           "HOLD_NOTES", "ALIASES", "PHANTOM_N", "MISMATCH_POINTS"]
+
+#: Aliases plotted on each side of the fundamental.
+ALIASES = 2
+#: Phantom samples per frame for the sinusoid figures (Eq. 18: exact at kT/N).
+PHANTOM_N = 16
+#: Frequencies of the mismatch band (geometric).
+MISMATCH_POINTS = 200
+_POINTS = 400
+
+#: What the continuous output is, per hold (:mod:`derivations.responses.hybrid`), for the report.
+HOLD_NOTES = {
+    "plant": "a plant output: continuous, driven through the DAC (zero-order hold) by the value its "
+             "writer computed in the previous frame (Eq. 17, G(s) M_0(s))",
+    "zoh": "a computer's output: the sequence the computer writes at each frame start (the value computed "
+           "in its previous frame) held by the DAC, a zero-order hold M_0(s) (Eq. 17 with G = 1), as a display "
+           "or motion base receives it",
+    "impulse": "a computer's output sequence taken impulse-sampled, not held",
+}
+
+
+def _pyplot():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _db(x) -> np.ndarray:
+    with np.errstate(divide="ignore"):
+        return 20 * np.log10(np.abs(x))
+
+
+def _unwrapped_deg(values) -> np.ndarray:
+    phase = np.unwrap(np.angle(values))
+    return np.degrees(phase - 2 * np.pi * np.round(phase[0] / (2 * np.pi)))
+
+
+def frequency_grid(T: float, low: float = 0.01, points: int = _POINTS) -> np.ndarray:
+    """b from ``low`` to the Nyquist frequency pi/T, geometric."""
+    return np.geomspace(low, np.pi / T, points)
+
+
+def bandwidth(model: HybridModel) -> float:
+    """The lowest b where |d/d_c| falls 3 dB below its low-frequency level (pi/(10 T) if it does
+    not below pi/T): the frequency at which a user's sinusoid figure is drawn."""
+    grid = frequency_grid(model.T, 1e-4 * np.pi / model.T, 2000)
+    level = _db(model.response(grid).fundamental)
+    below = np.nonzero(level <= level[0] - 3.0)[0]
+    return float(grid[below[0]]) if len(below) else float(np.pi / (10 * model.T))
+
+
+# --------------------------------------------------------------------------- frequency response
+
+def frequency_data(model: HybridModel, omega, aliases: int = ALIASES) -> dict:
+    """Eqs. 16-17 at ``omega``: ``fundamental_db``, ``phase_deg`` (unwrapped, from 0 at low b) and
+    ``alias_db`` {i: 20 log10 |A_i + jB_i|} for i = -N..N, i != 0."""
+    r = model.response(omega, aliases)
+    return {"omega": r.omega, "fundamental_db": _db(r.fundamental), "phase_deg": _unwrapped_deg(r.fundamental),
+            "alias_db": {int(i): _db(r.alias(int(i))) for i in r.aliases if i != 0}}
+
+
+def frequency_plot(data: dict, title: str):
+    """Two panels on a log b axis: amplitude of the fundamental (solid) and aliases (dashed), phase."""
+    plt = _pyplot()
+    fig, (amp, ph) = plt.subplots(2, 1, figsize=(6.4, 5.2), sharex=True)
+    fig.suptitle(title, fontsize=10)
+    w = data["omega"]
+    amp.plot(w, data["fundamental_db"], color="k", lw=1.3, label="fundamental i = 0")
+    styles = ("--", ":", "-.")
+    for n, (i, level) in enumerate(sorted(data["alias_db"].items(), key=lambda q: (abs(q[0]), q[0]))):
+        amp.plot(w, level, color="C0" if i > 0 else "C3", lw=0.9, ls=styles[(abs(i) - 1) % len(styles)],
+                 label=f"alias i = {i:+d}")
+    amp.set_ylabel("|A_i + jB_i| (dB)")
+    amp.legend(fontsize=7, loc="lower left", ncol=2)
+    ph.plot(w, data["phase_deg"], color="k", lw=1.3)
+    ph.set_ylabel("phase of i = 0 (deg)")
+    ph.set_xlabel("b (rad/s)")
+    for ax in (amp, ph):
+        ax.set_xscale("log")
+        ax.grid(True, which="both", lw=0.3, color="0.85")
+    ph.set_xlim(w[0], w[-1])
+    fig.tight_layout()
+    return fig
+
+
+# --------------------------------------------------------------------------- sinusoids
+
+def sinusoid_data(cfg, model: HybridModel, b: float, periods: float = 2.0, N: int = PHANTOM_N) -> dict:
+    """Eq. 18: the steady-state d(kT/N) for d_c = sin(bt) over ``periods`` periods from t = 0."""
+    m = intersample_model(cfg, N, hybrid=model)
+    count = int(np.ceil(periods * 2 * np.pi / b / (model.T / N))) + 1
+    t = np.arange(count) * model.T / N
+    return {"t": t, "input": np.sin(b * t), "output": m.sinusoid(b, t), "b": float(b), "N": int(N),
+            "names": (model.input, model.output)}
+
+
+def sinusoid_plot(data: dict, title: str):
+    """Two panels against t: the command sin(bt) and the continuous d at the phantom instants."""
+    plt = _pyplot()
+    fig, (top, bottom) = plt.subplots(2, 1, figsize=(6.4, 4.6), sharex=True)
+    fig.suptitle(title, fontsize=10)
+    top.plot(data["t"], data["input"], color="0.4", lw=1.0)
+    names = data.get("names", ("d_c", "d"))
+    top.set_ylabel(f"{names[0]} = sin(bt)")
+    bottom.plot(data["t"], data["output"], color="k", lw=1.0)
+    bottom.set_ylabel(f"{names[1]} (steady state)")
+    bottom.set_xlabel("t (s)")
+    for ax in (top, bottom):
+        ax.grid(True, lw=0.3, color="0.85")
+    bottom.set_xlim(data["t"][0], data["t"][-1])
+    fig.tight_layout()
+    return fig
+
+
+# --------------------------------------------------------------------------- overlay
+
+def overlay_data(models: dict, omega) -> dict:
+    """The fundamental of each model (``{label: HybridModel}``) at ``omega``: dB and unwrapped phase."""
+    out = {"omega": np.asarray(omega, dtype=float), "curves": {}}
+    for label, m in models.items():
+        f = m.response(omega).fundamental
+        out["curves"][label] = (_db(f), _unwrapped_deg(f))
+    return out
+
+
+def overlay_plot(data: dict, title: str):
+    """Amplitude and phase of every curve on shared axes, one colour each."""
+    plt = _pyplot()
+    fig, (amp, ph) = plt.subplots(2, 1, figsize=(6.4, 5.2), sharex=True)
+    fig.suptitle(title, fontsize=10)
+    w = data["omega"]
+    for n, (label, (level, phase)) in enumerate(data["curves"].items()):
+        amp.plot(w, level, color=f"C{n}", lw=1.1, label=label)
+        ph.plot(w, phase, color=f"C{n}", lw=1.1)
+    amp.set_ylabel("|d/d_c| (dB)")
+    amp.legend(fontsize=8, loc="lower left")
+    ph.set_ylabel("phase (deg)")
+    ph.set_xlabel("b (rad/s)")
+    for ax in (amp, ph):
+        ax.set_xscale("log")
+        ax.grid(True, which="both", lw=0.3, color="0.85")
+    ph.set_xlim(w[0], w[-1])
+    fig.tight_layout()
+    return fig
+
+
+def figure_with_csv(fig, stem: str, header: list[str], columns: list, caption: str) -> tuple[dict, list[Artifact]]:
+    """``figures/<stem>.pdf``, ``.svg`` and ``.csv`` (the plotted data); closes ``fig``.
+
+    Returns the template's figure dict and the artifacts.
+    """
+    plt = _pyplot()
+    try:
+        out = figure_artifacts(fig, stem)
+    finally:
+        plt.close(fig)
+    out.append(csv_artifact(f"figures/{stem}.csv", header, list(zip(*columns))))
+    return {"pdf": f"figures/{stem}.pdf", "svg": f"figures/{stem}.svg", "csv": f"figures/{stem}.csv",
+            "caption": caption}, out
+
+
+def frequency_columns(data: dict) -> tuple[list[str], list]:
+    """CSV header and columns of :func:`frequency_data`."""
+    order = sorted(data["alias_db"])
+    return (["omega_rad_s", "fundamental_db", "phase_deg"] + [f"alias_{i:+d}_db" for i in order],
+            [data["omega"], data["fundamental_db"], data["phase_deg"]] + [data["alias_db"][i] for i in order])
+
+
+def overlay_columns(data: dict) -> tuple[list[str], list]:
+    header, columns = ["omega_rad_s"], [data["omega"]]
+    for n, (label, (level, phase)) in enumerate(data["curves"].items(), 1):
+        header += [f"curve{n}_db", f"curve{n}_phase_deg"]
+        columns += [level, phase]
+    return header, columns
+
+
+# --------------------------------------------------------------------------- metrics
+
+def _g(value, digits: int = 4) -> str:
+    if value is None:
+        return "—"
+    if isinstance(value, float) and math.isinf(value):
+        return "∞ (no crossover)"
+    return f"{value:.{digits}g}"
+
+
+def _pole(p: complex) -> str:
+    return f"{p.real:.6f} {'+' if p.imag >= 0 else '−'} {abs(p.imag):.6f}j (|z| = {abs(p):.6f})"
+
+
+def metrics_data(cfg, model: HybridModel, translation, alias_b, reference=None, reference_label: str = "",
+                 band: tuple[float, float] | None = None) -> dict:
+    """The Sec. IV.A metrics of one configuration as table rows (strings), and the raw values.
+
+    ``alias_b``: the test frequencies (rad/s) of the first-alias attenuation; ``reference``: a
+    :class:`HybridModel` or (num, den) in s to measure the mismatch and the excess delay against
+    (``reference_label`` names it), or None; ``band``: the mismatch band (default 0.01 pi/T to pi/T).
+    """
+    st = F.stability(cfg, translation)
+    margins = F.loop_margins(cfg, translation)
+    out = {"stable": st.stable, "largest": f"{st.largest:.6f}", "poles": [_pole(p) for p in st.poles],
+           "outside": [_pole(p) for p in st.outside],
+           "margins": [{"loop": q.loop, "gain_margin": _g(q.gain_margin_db), "phase_crossover": _g(q.phase_crossover),
+                        "phase_margin": _g(q.phase_margin_deg), "gain_crossover": _g(q.gain_crossover)}
+                       for q in margins],
+           "values": {"largest_pole": st.largest,
+                      "margins": {q.loop: (q.gain_margin_db, q.phase_crossover, q.phase_margin_deg, q.gain_crossover)
+                                  for q in margins}},
+           "reference": reference_label or "no reference given", "has_reference": reference is not None}
+    if not st.stable or not model.stable:
+        return out
+    a = F.alias_attenuation(model, np.asarray(alias_b, dtype=float))
+    out["aliases"] = [{"b": _g(float(b)), "fundamental": f"{f:.2f}", "minus": f"{m:.2f}", "plus": f"{p:.2f}",
+                       "attenuation": f"{att:.2f}"}
+                      for b, f, m, p, att in zip(a.omega, a.fundamental_db, a.minus_attenuation_db,
+                                                 a.plus_attenuation_db, a.attenuation_db)]
+    own = F.effective_delay(model)
+    out["delay"] = {"delay": f"{own.delay:.4f}", "initial": f"{own.initial:.4f}", "omega_180": _g(own.omega_180),
+                    "band": f"{own.band[0]:.4g} to {own.band[1]:.4g}"}
+    out["values"].update(attenuation_db=dict(zip(map(float, a.omega), map(float, a.attenuation_db))),
+                         delay_s=own.delay, omega_180=own.omega_180)
+    judged, judged_what = own.delay, "the effective delay of the loop (its own dynamics included: no reference)"
+    if reference is not None:
+        band = band or (0.01 * np.pi / model.T, np.pi / model.T)
+        mm = F.mismatch(model, reference, band, MISMATCH_POINTS)
+        rel = F.effective_delay(model, reference)
+        out["mismatch"] = {"band": f"{band[0]:.4g} to {band[1]:.4g}", "amplitude": f"{mm.max_amplitude_db:.3f}",
+                           "phase": f"{mm.max_phase_deg:.2f}", "excess_delay": f"{rel.delay:.4f}",
+                           "excess_band": f"{rel.band[0]:.4g} to {rel.band[1]:.4g}"}
+        out["values"].update(max_amplitude_db=mm.max_amplitude_db, max_phase_deg=mm.max_phase_deg,
+                             excess_delay_s=rel.delay)
+        judged, judged_what = rel.delay, f"the excess delay against {reference_label}"
+    source, _ = F.load_standards()
+    out["standards"] = {"source": source, "delay": f"{judged * 1000:.1f}", "what": judged_what,
+                        "rows": [{"name": v.name, "limit": f"{v.limit * 1000:.0f}",
+                                  "verdict": "within" if v.within else "exceeds"}
+                                 for v in F.delay_against_standards(judged)]}
+    return out
+
+
+# --------------------------------------------------------------------------- one configuration
+
+def system_data(cfg, model: HybridModel, translation, label: str, stem: str | tuple[str, str], *, sinusoid_b: float | None = None,
+                alias_b=None, reference=None, reference_label: str = "", frequency_caption: str = "",
+                sinusoid_caption: str = "") -> tuple[dict, list[Artifact]]:
+    """One configuration's figures (frequency response with aliases, sinusoid) and metrics.
+
+    ``stem``: the figures' file stem (``<stem>_frequency``, ``<stem>_sinusoid``) or both stems.
+    An unstable loop gets its metrics (poles, margins) and no figure.
+    """
+    stems = (f"{stem}_frequency", f"{stem}_sinusoid") if isinstance(stem, str) else tuple(stem)
+    data = {"label": label, "output": model.output, "input": model.input, "hold": model.hold,
+            "hold_note": HOLD_NOTES[model.hold], "T": f"{model.T:g}", "figures": []}
+    artifacts: list[Artifact] = []
+    b_sin = sinusoid_b
+    if model.stable:
+        b_sin = b_sin or bandwidth(model)
+    alias_b = alias_b if alias_b is not None else ([b_sin] if b_sin else [])
+    data["metrics"] = metrics_data(cfg, model, translation, alias_b, reference, reference_label)
+    if not model.stable or not data["metrics"]["stable"]:
+        return data, artifacts
+    fd = frequency_data(model, frequency_grid(model.T))
+    header, columns = frequency_columns(fd)
+    title = f"{label}\nd/d_c = {model.output}/{model.input} with aliases"
+    f, arts = figure_with_csv(frequency_plot(fd, title), stems[0], header, columns,
+                              frequency_caption or f"{title.replace(chr(10), ': ')} (Eqs. 16-17)")
+    data["figures"].append(f)
+    artifacts += arts
+    if model.hold != "impulse":
+        sd = sinusoid_data(cfg, model, b_sin)
+        title = f"{label}\n{model.output} for {model.input} = sin({b_sin:.4g} t), steady state"
+        f, arts = figure_with_csv(sinusoid_plot(sd, title), stems[1], ["t_s", "input", "output"],
+                                  [sd["t"], sd["input"], sd["output"]],
+                                  sinusoid_caption or f"{title.replace(chr(10), ': ')}, exact at t = kT/{sd['N']} "
+                                                      "(Eqs. 18-19)")
+        data["figures"].append(f)
+        artifacts += arts
+    data["sinusoid_b"] = f"{b_sin:.4g}"
+    return data, artifacts
+
+
+def response_section(cfg, translation=None) -> Section:
+    """The hybrid-response section of a user's report (``build.py --config``): figures and metrics."""
+    from ..loops.translate import translate
+
+    translation = translation or translate(cfg)
+    model = hybrid_model(cfg, translation=translation)
+    system, artifacts = system_data(cfg, model, translation, cfg.title, "responses")
+    return Section("responses", "Fidelity: hybrid frequency response, response between samples, metrics",
+                   "Eqs. 16-19; Sec. IV.A", artifacts=artifacts, template="responses", data={
+                       "intro": "The continuous response of the configuration's closed loop with its aliases "
+                                "(Eqs. 16-17), its steady-state response to a sinusoid between samples (Eqs. 18-19) "
+                                "and the fidelity metrics of Sec. IV.A.",
+                       "systems": [system], "overlay": None, "claims": [], "notes": []})

@@ -1,0 +1,152 @@
+"""The seed's hybrid responses: Figs. 14, 15, 17, 18, 21, 22 regenerated, the Sec. IV.A metrics, and its claim.
+
+Figures (captions as the transcription prints them; the figures themselves are lost):
+
+======  =====================================================  ==============================
+Figure  Caption                                                Here
+======  =====================================================  ==============================
+14      Case 1 Frequency Response of d/d_c                     Eqs. 16-17, aliases i = +-1, +-2
+15      Case 1 Response of d to Sinusoidal Inputs of d_c       Eqs. 18-19 at b = SINUSOID_B
+17, 18  the same for Case 2                                    d held by the DAC (M_0)
+21, 22  the same for Case 3                                    d held by the DAC (M_0)
+======  =====================================================  ==============================
+
+In Cases 2-3 d is a computer's variable: the continuous d is the computer's output d^T (the
+value computed in the previous frame, written at frame start) held by a zero-order hold,
+M_0(s) in Eq. 17 -- what a display or motion base receives.
+
+The claim of Sec. IV.A ("the first alias was down more than 120 db" for Case 1, "down 50 to
+60 db" for Cases 2 and 3) gives no frequency; it is checked at :data:`ALIAS_B`, stated
+before computing: 0.3 rad/s, the frequency the design is built around (K = 0.3^2 sqrt 2 with
+Z_w = -0.3; the closed loop's dominant pole pair lies near 0.32 rad/s and the loops' gain
+crossovers at 0.300 rad/s).  The table shows the attenuation at :data:`ALIAS_TABLE_B` too,
+for the reader to see how strongly it depends on b.
+"""
+from __future__ import annotations
+
+import functools
+import re
+import tomllib
+from decimal import Decimal
+from pathlib import Path
+
+from ..checks.registry import CheckResult
+from ..checks.status import Status
+from ..report.output import Artifact
+from ..report.render import Section
+from ..report.response_figures import (figure_with_csv, frequency_grid, overlay_columns, overlay_data, overlay_plot,
+                                       system_data)
+from ..responses.hybrid import hybrid_model
+from ..responses import fidelity as F
+from .sources import BUILTIN, REGISTRY_DIR, builtin_configuration
+from .translation import seed_translations
+
+__all__ = ["ALIAS_B", "ALIAS_TABLE_B", "SINUSOID_B", "FIGURES", "CLAIMS_FILE", "models", "computed_values",
+           "claim_checks", "check_claim", "section"]
+
+#: The b (rad/s) at which the printed first-alias claim is checked (module docstring).
+ALIAS_B = 0.3
+#: The frequencies of the attenuation table (ALIAS_B among them).
+ALIAS_TABLE_B = (0.1, ALIAS_B, 1.0, 3.0)
+#: The sinusoid of Figs. 15, 18, 22 (rad/s): above the resonance near 0.3 rad/s, where the
+#: held output's steps show, within a decade of it.
+SINUSOID_B = 1.0
+#: Case -> (frequency-response figure, sinusoid figure), the seed's numbers.
+FIGURES = {"case1": (14, 15), "case2": (17, 18), "case3": (21, 22)}
+CLAIMS_FILE = REGISTRY_DIR / "responses.toml"
+_LABELS = {"case1": "Case 1", "case2": "Case 2", "case3": "Case 3"}
+
+
+@functools.lru_cache(maxsize=1)
+def models() -> dict:
+    """Case key -> (configuration, translation, HybridModel), compiled once per process."""
+    out = {}
+    for key, tr in zip(BUILTIN, seed_translations()):
+        cfg = builtin_configuration(key)
+        out[key] = (cfg, tr, hybrid_model(cfg, translation=tr))
+    return out
+
+
+def computed_values() -> dict:
+    """``responses.<case>.first_alias_db``: the nearer first alias's attenuation at ALIAS_B."""
+    return {f"responses.{key}.first_alias_db": float(F.alias_attenuation(m, [ALIAS_B]).attenuation_db[0])
+            for key, (_, _, m) in models().items()}
+
+
+def _holds(printed: str, value: float) -> bool:
+    """The claim's reading (the registry file's header): "> X" or "A to B" at printed precision."""
+    m = re.fullmatch(r">\s*(\d+(?:\.\d+)?)", printed.strip())
+    if m:
+        return value > float(m.group(1))
+    m = re.fullmatch(r"(\d+(?:\.\d+)?)\s+to\s+(\d+(?:\.\d+)?)", printed.strip())
+    if not m:
+        raise ValueError(f"cannot read {printed!r} as a claim ('> X' or 'A to B')")
+    lo, hi = m.groups()
+    digits = len(hi.split(".")[1]) if "." in hi else 0
+    rounded = Decimal(repr(value)).quantize(Decimal(1).scaleb(-digits))
+    return Decimal(lo) <= rounded <= Decimal(hi)
+
+
+def check_claim(entry: dict, computed: dict) -> CheckResult:
+    """One ``[[claim]]`` against ``computed[entry["source"]]``: agrees, or disagrees (no reading stated)."""
+    value = computed[entry["source"]]
+    ok = _holds(entry["printed"], value)
+    note = f"first-alias attenuation at b = {ALIAS_B} rad/s (stated in derivations.seed.responses)"
+    if not ok:
+        note += "; the claim does not hold there"
+    return CheckResult(entry["id"], entry["where"], entry["quantity"], entry["printed"], f"{value:.4g}",
+                       Status.AGREES if ok else Status.DISAGREES, note)
+
+
+def claim_checks(path: Path = CLAIMS_FILE) -> list[CheckResult]:
+    """The check rows of the ``[[claim]]`` entries (appended to checks.json)."""
+    claims = tomllib.loads(Path(path).read_text(encoding="utf-8")).get("claim", [])
+    computed = computed_values()
+    return [check_claim(c, computed) for c in claims]
+
+
+def section(checks: list[CheckResult]) -> Section:
+    """The section after Cases 1-3: the regenerated figures, the overlay, the metrics and the claim."""
+    ms = models()
+    systems, artifacts = [], []
+    reference = ms["case1"][2]
+    for key, (cfg, tr, model) in ms.items():
+        label = _LABELS[key]
+        f_freq, f_sin = FIGURES[key]
+        ref = None if key == "case1" else reference
+        data, arts = system_data(
+            cfg, model, tr, f"{label} (Figs. {f_freq}, {f_sin})", (f"fig{f_freq}_{key}_frequency", f"fig{f_sin}_{key}_sinusoid"),
+            sinusoid_b=SINUSOID_B, alias_b=ALIAS_TABLE_B, reference=ref,
+            reference_label="Case 1, the system to be simulated" if ref is not None else "",
+            frequency_caption=f"Figure {f_freq} regenerated: {label} frequency response of d/d_c, the fundamental "
+                              "and the aliases i = ±1, ±2 (Eqs. 16-17)",
+            sinusoid_caption=f"Figure {f_sin} regenerated: {label} response of d to the sinusoidal input "
+                             f"d_c = sin({SINUSOID_B:g} t), steady state, exact at t = kT/16 (Eqs. 18-19)")
+        if key == "case1":
+            data["metrics"]["reference"] = "Case 1 is the reference itself (the system to be simulated)"
+        systems.append(data)
+        artifacts += arts
+    od = overlay_data({_LABELS[k]: m for k, (_, _, m) in ms.items()}, frequency_grid(reference.T))
+    header, columns = overlay_columns(od)
+    overlay, arts = figure_with_csv(overlay_plot(od, "Cases 1-3: d/d_c, fundamental"), "responses_overlay",
+                                    header, columns, "Cases 1-3 together: the fundamental of d/d_c "
+                                    "(curve1 = Case 1, curve2 = Case 2, curve3 = Case 3 in the CSV)")
+    artifacts += arts
+    return Section("responses", "Fidelity of the simulations: Figs. 14-22 regenerated and the metrics of Sec. IV.A",
+                   "Eqs. 16-19; Figs. 14, 15, 17, 18, 21, 22; Sec. IV.A", artifacts=artifacts, template="responses",
+                   data={"intro": "The continuous frequency response of d/d_c with its aliases (Eqs. 16-17) and the "
+                                  "steady-state response to sinusoids between samples by the phantom sampler "
+                                  "(Eqs. 18-19), for each case; then the fidelity metrics of Sec. IV.A.",
+                         "notes": ["In Case 1 d is the airframe's continuous flight path. In Cases 2 and 3 d is a "
+                                   "computer's variable: the continuous d here is the simulator computer's output "
+                                   "d^T, the value computed in the previous frame and written at frame start, held "
+                                   "by the DAC, a zero-order hold M_0(s) (Eq. 17) -- what a display or motion base "
+                                   "receives.",
+                                   f"The printed claim on the first alias gives no frequency; it is checked at "
+                                   f"b = {ALIAS_B} rad/s, stated before computing: the frequency the design is built "
+                                   "around (K = 0.3^2 sqrt 2, Z_w = -0.3; dominant closed-loop poles near 0.32 "
+                                   "rad/s, gain crossovers at 0.300 rad/s). The attenuation tables give other b too.",
+                                   "Mismatch and excess delay of Cases 2 and 3 are measured against Case 1, the "
+                                   "system the simulations imitate."],
+                         "systems": systems, "overlay": overlay,
+                         "claims": [c.to_json() for c in checks if c.id.startswith("responses.")]})
