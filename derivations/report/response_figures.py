@@ -108,6 +108,12 @@ def frequency_plot(data: dict, title: str):
         amp.plot(w, level, color="C0" if i > 0 else "C3", lw=0.9, ls=styles[(abs(i) - 1) % len(styles)],
                  label=f"alias i = {i:+d}")
     amp.set_ylabel("|A_i + jB_i| (dB)")
+    # a zero of H on the unit circle (z = -1 for a trapezoidal integrator) sends every curve to
+    # -inf at pi/T; keep the axis on the curves' span above it
+    levels = np.concatenate([data["fundamental_db"], *data["alias_db"].values()])
+    top = float(np.max(data["fundamental_db"][np.isfinite(data["fundamental_db"])]))
+    finite = levels[np.isfinite(levels)]
+    amp.set_ylim(max(float(np.percentile(finite, 1.0)), top - 250.0) - 10.0, top + 10.0)
     amp.legend(fontsize=7, loc="lower left", ncol=2)
     ph.plot(w, data["phase_deg"], color="k", lw=1.3)
     ph.set_ylabel("phase of i = 0 (deg)")

@@ -81,10 +81,10 @@ def _holds(printed: str, value: float) -> bool:
     m = re.fullmatch(r"(\d+(?:\.\d+)?)\s+to\s+(\d+(?:\.\d+)?)", printed.strip())
     if not m:
         raise ValueError(f"cannot read {printed!r} as a claim ('> X' or 'A to B')")
-    lo, hi = m.groups()
-    digits = len(hi.split(".")[1]) if "." in hi else 0
-    rounded = Decimal(repr(value)).quantize(Decimal(1).scaleb(-digits))
-    return Decimal(lo) <= rounded <= Decimal(hi)
+    lo, hi = (Decimal(g) for g in m.groups())
+    # half a unit of the last printed digit, inclusive, as the registry compares a number
+    half = Decimal(5) * Decimal(10) ** (min(lo.as_tuple().exponent, hi.as_tuple().exponent) - 1)
+    return lo - half <= Decimal(repr(value)) <= hi + half
 
 
 def check_claim(entry: dict, computed: dict) -> CheckResult:
@@ -118,9 +118,9 @@ def section(checks: list[CheckResult]) -> Section:
             cfg, model, tr, f"{label} (Figs. {f_freq}, {f_sin})", (f"fig{f_freq}_{key}_frequency", f"fig{f_sin}_{key}_sinusoid"),
             sinusoid_b=SINUSOID_B, alias_b=ALIAS_TABLE_B, reference=ref,
             reference_label="Case 1, the system to be simulated" if ref is not None else "",
-            frequency_caption=f"Figure {f_freq} regenerated: {label} frequency response of d/d_c, the fundamental "
+            frequency_caption=f"The seed's Figure {f_freq} regenerated: {label} frequency response of d/d_c, the fundamental "
                               "and the aliases i = ±1, ±2 (Eqs. 16-17)",
-            sinusoid_caption=f"Figure {f_sin} regenerated: {label} response of d to the sinusoidal input "
+            sinusoid_caption=f"The seed's Figure {f_sin} regenerated: {label} response of d to the sinusoidal input "
                              f"d_c = sin({SINUSOID_B:g} t), steady state, exact at t = kT/16 (Eqs. 18-19)")
         if key == "case1":
             data["metrics"]["reference"] = "Case 1 is the reference itself (the system to be simulated)"
