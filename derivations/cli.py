@@ -391,7 +391,7 @@ def _parser() -> argparse.ArgumentParser:
                        help="output directory (default: report/ in the repository)")
     build.add_argument("--only", metavar="SECTION",
                        help=f"only this section, by key (the seed's: {', '.join(SECTION_KEYS)}; "
-                            "a configuration's: translation)")
+                            "a configuration's: translation, responses)")
     build.add_argument("--format", choices=("pdf", "html", "all"), default="all",
                        help="pdf: report.tex, report.pdf and PDF figures; html: report.html and SVG figures; "
                             "all (default): both; checks.json and the CSVs come with either")

@@ -85,7 +85,8 @@ def test_a_quiet_build_prints_nothing_and_publishes_a_link(report):
     out, _ = report
     assert out.is_symlink() and (out / "report.html").is_file() and not (out / "report.pdf").exists()
     manifest = json.loads((out / MANIFEST).read_text())
-    assert set(manifest["files"]) == {"checks.json", "report.html"} and manifest["not_produced"] == {}
+    figures = {f"figures/responses_{k}.{e}" for k in ("frequency", "sinusoid") for e in ("svg", "csv")}
+    assert set(manifest["files"]) == {"checks.json", "report.html"} | figures and manifest["not_produced"] == {}
 
 
 def test_bad_input_is_one_line_exit_2_and_the_report_unchanged(report, tmp_path):
@@ -117,7 +118,7 @@ def test_unknown_section_lists_the_keys(tmp_path):
     result = run("--quiet", "--only", "case9", "--out", str(tmp_path / "r"))
     assert result.returncode == 2
     assert one_line(result) == ("--only: no section 'case9' (sections: algorithmic_delay, formulation, "
-                                "translation, parameters, case1, case2, case3, checks, errata)")
+                                "translation, parameters, case1, case2, case3, responses, checks, errata)")
     assert not (tmp_path / "r").exists()
 
 
@@ -217,7 +218,7 @@ def test_format_html_only_section(tmp_path):
     assert result.returncode == 0 and result.stderr == ""
     assert {p.name for p in out.iterdir()} == {"report.html", "checks.json", MANIFEST}
     result = run("--quiet", "--config", str(EXAMPLE), "--only", "case1", "--out", str(out))
-    assert result.returncode == 2 and one_line(result) == "--only: no section 'case1' (sections: translation)"
+    assert result.returncode == 2 and one_line(result) == "--only: no section 'case1' (sections: translation, responses)"
 
 
 def _read_pty(fd) -> str:
