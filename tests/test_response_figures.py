@@ -105,3 +105,12 @@ def test_response_section_of_a_user_configuration():
                            for e in ("pdf", "svg", "csv"))
     (system,) = sec.data["systems"]
     assert system["metrics"]["reference"] == "no reference given" and system["hold"] == "plant"
+
+
+def test_a_configuration_without_a_closed_loop_gets_a_note_not_a_failure(tmp_path):
+    import dataclasses
+    cfg = configuration("pi_euler")
+    open_only = dataclasses.replace(cfg, transfer={k: w for k, w in cfg.transfer.items() if w.cut is not None})
+    sec = RF.response_section(open_only, translation("pi_euler"))
+    assert sec.data["systems"] == [] and sec.artifacts == []
+    assert len(sec.data["notes"]) == 1 and "no closed loop" in sec.data["notes"][0]

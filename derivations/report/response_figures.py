@@ -24,6 +24,7 @@ import math
 
 import numpy as np
 
+from ..core.errors import InputError
 from ..responses import fidelity as F
 from ..responses.hybrid import HybridModel, hybrid_model
 from ..responses.intersample import intersample_model
@@ -327,11 +328,16 @@ def response_section(cfg, translation=None) -> Section:
     from ..loops.translate import translate
 
     translation = translation or translate(cfg)
-    model = hybrid_model(cfg, translation=translation)
-    system, artifacts = system_data(cfg, model, translation, cfg.title, "responses")
+    data = {"intro": "The continuous response of the configuration's closed loop with its aliases (Eqs. 16-17), "
+                     "its steady-state response to a sinusoid between samples (Eqs. 18-19) and the fidelity "
+                     "metrics of Sec. IV.A.", "systems": [], "overlay": None, "claims": [], "notes": []}
+    artifacts: list[Artifact] = []
+    try:
+        model = hybrid_model(cfg, translation=translation)
+    except InputError as exc:  # no closed loop to respond: the rest of the report stands
+        data["notes"].append(f"No hybrid response: {exc}.")
+    else:
+        system, artifacts = system_data(cfg, model, translation, cfg.title, "responses")
+        data["systems"].append(system)
     return Section("responses", "Fidelity: hybrid frequency response, response between samples, metrics",
-                   "Eqs. 16-19; Sec. IV.A", artifacts=artifacts, template="responses", data={
-                       "intro": "The continuous response of the configuration's closed loop with its aliases "
-                                "(Eqs. 16-17), its steady-state response to a sinusoid between samples (Eqs. 18-19) "
-                                "and the fidelity metrics of Sec. IV.A.",
-                       "systems": [system], "overlay": None, "claims": [], "notes": []})
+                   "Eqs. 16-19; Sec. IV.A", data, artifacts, template="responses")
