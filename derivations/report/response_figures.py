@@ -238,7 +238,7 @@ def metrics_data(cfg, model: HybridModel, translation, alias_b, reference=None, 
 
     ``alias_b``: the test frequencies (rad/s) of the first-alias attenuation; ``reference``: a
     :class:`HybridModel` or (num, den) in s to measure the mismatch and the excess delay against
-    (``reference_label`` names it), or None; ``band``: the mismatch band (default 0.01 pi/T to pi/T).
+    (``reference_label`` names it), or None; ``band``: the mismatch band (default 1e-3 pi/T to the first -180 deg of the phase of d/d_c, or pi/T).
     """
     st = F.stability(cfg, translation)
     margins = F.loop_margins(cfg, translation)
@@ -265,7 +265,9 @@ def metrics_data(cfg, model: HybridModel, translation, alias_b, reference=None, 
                          delay_s=own.delay, omega_180=own.omega_180)
     judged, judged_what = own.delay, "the effective delay of the loop (its own dynamics included: no reference)"
     if reference is not None:
-        band = band or (0.01 * np.pi / model.T, np.pi / model.T)
+        # the initial phase roll-off up to the first -180 deg (Sec. IV.A), where the loops are
+        # compared; beyond it a zero of H on the unit circle (z = -1) makes the ratio meaningless
+        band = band or (1e-3 * np.pi / model.T, own.omega_180 or np.pi / model.T)
         mm = F.mismatch(model, reference, band, MISMATCH_POINTS)
         rel = F.effective_delay(model, reference)
         out["mismatch"] = {"band": f"{band[0]:.4g} to {band[1]:.4g}", "amplitude": f"{mm.max_amplitude_db:.3f}",
