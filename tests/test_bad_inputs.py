@@ -41,10 +41,14 @@ def make_case(case: dict, where: Path) -> Path:
     shutil.copytree(EXAMPLE, where)
     _patch(where / "system.toml", case.get("replace", []))
     _patch(where / "pi.f", case.get("program", []))
+    if "prepend" in case:  # a top-level key: `append` would land in the last TOML table
+        text = (where / "system.toml").read_text()
+        (where / "system.toml").write_text(case["prepend"] + "\n" + text)
     if "append" in case:
         with open(where / "system.toml", "a") as f:
             f.write("\n" + case["append"] + "\n")
     for name, text in case.get("files", {}).items():
+        (where / name).parent.mkdir(parents=True, exist_ok=True)
         (where / name).write_text(_fill(text))
     for name, hexed in case.get("bytes", {}).items():
         (where / name).write_bytes(bytes.fromhex(hexed))
@@ -68,7 +72,7 @@ def test_the_corpus_covers_every_category():
     counts = collections.Counter(c["category"] for c in CASES)
     assert len(CASES) >= 60
     assert {"structure", "reference", "path", "encoding", "text", "name", "number", "program",
-            "timing"} <= set(counts)
+            "timing", "output"} <= set(counts)
     assert len({c["name"] for c in CASES}) == len(CASES), "case names must be unique"
 
 
@@ -77,7 +81,12 @@ def test_bad_input_is_one_clean_line(case, tmp_path, previous, capfd):
     out, before = previous
     config = make_case(case, tmp_path / "case")
     capfd.readouterr()
-    status = cli.main(["--config", str(config), "--out", str(out), "--quiet", "--format", "html"])
+    # a case's own arguments come last, so that its --out replaces the previous report's
+    args = [a.replace("{config}", str(config)).replace("{dir}", str(config.parent)) for a in case.get("args", [])]
+    try:
+        status = cli.main(["--config", str(config), "--out", str(out), "--quiet", "--format", "html", *args])
+    except SystemExit as exc:  # argparse ends a usage error (already one line) this way
+        status = exc.code
     err = capfd.readouterr().err.splitlines()
     assert len(err) == 1, f"expected one line on stderr, got {len(err)}: {err[:5]}"
     assert re.search(case["expect"], err[0]), err[0]
