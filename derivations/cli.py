@@ -144,23 +144,56 @@ def _build(args) -> int:
         formats = ("pdf", "html") if args.format == "all" else (args.format,)
         if "html" not in formats and not latexmk_available():
             raise InputError("--format pdf", f"latexmk not found (install: {TEX_INSTALL_HINT})")
+        cache = _cache(args)
         if args.config:
             from .report.user import user_sections
-            sections, extra, meta = user_sections(args.config, say, allow_outside=args.allow_outside)
+            name, inputs, extra_key = _user_unit(args)
+            sections, extra, meta = cache.memo(name, lambda: user_sections(
+                args.config, say, allow_outside=args.allow_outside), inputs, extra_key)
         else:
             from .seed.contents import META, SECTION_KEYS, seed_sections
             _known_section(args.only, SECTION_KEYS)
-            sections, extra = seed_sections(say)
+            sections, extra = seed_sections(say, cache)
             meta = META
         if args.only:
             _known_section(args.only, [s.key for s in sections])
             sections = [s for s in sections if s.key == args.only]
         written = build_report(sections, meta, out, extra, progress=say, formats=formats,
-                               warn=_error)
+                               warn=_error, cache=cache)
         say(f"wrote {len(written)} files to {args.out}: " + ", ".join(n for n in written if "/" not in n))
         return 0
 
     return _guard(run, "build", state)
+
+
+def _cache(args):
+    """The build's cache (:mod:`derivations.report.cache`): ``--cache-dir``, else
+    ``$DERIVATIONS_CACHE`` (``off`` disables it), else ``.cache/`` in a source tree (beside
+    build.py) or ``$XDG_CACHE_HOME/delay-report`` for an installed package; ``--no-cache``
+    builds cold and stores nothing.  A configuration's report goes to the same cache: its key
+    holds the configuration's path and contents, so one directory serves them all, and the
+    toolkit writes nothing beside a user's files or into the swapped output directory."""
+    from .report.cache import OFF, Cache
+    from .seed.contents import SEED_SOURCES
+
+    installed = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "delay-report"
+    where = (args.cache_dir or os.environ.get("DERIVATIONS_CACHE")
+             or (ROOT / ".cache" if (ROOT / "build.py").is_file() else installed))
+    if args.no_cache or str(where) == "off":
+        return OFF
+    return Cache(Path(where), per_unit=SEED_SOURCES)
+
+
+def _user_unit(args) -> tuple[str, list[Path], bytes]:
+    """A configuration's report as one cache unit: its file, the program files it names (read
+    and validated first, so a bad input fails as it would without the cache), its path (the
+    report names it) and ``--allow-outside``."""
+    from .program.config import load_configuration
+
+    configuration = load_configuration(args.config, allow_outside=args.allow_outside)
+    programs = "\0".join(f"{p.name}\0{p.text}" for p in configuration.programs)
+    where = f"{Path(args.config).resolve()}\0{args.allow_outside}\0{programs}"
+    return "configuration", [Path(args.config)], where.encode("utf-8")
 
 
 def _known_section(key: str | None, keys) -> None:
@@ -329,6 +362,11 @@ def _parser() -> argparse.ArgumentParser:
                        help="let the configuration name program files outside its own directory")
     build.add_argument("--progress", action="store_true",
                        help="progress lines even when stderr is not a terminal (they are on for a terminal)")
+    build.add_argument("--no-cache", action="store_true",
+                       help="build cold: recompute every section and the PDF, store nothing")
+    build.add_argument("--cache-dir", type=Path, metavar="DIR",
+                       help="where results are cached by content (default: $DERIVATIONS_CACHE, else .cache/ "
+                            "in the repository)")
     build.set_defaults(run=_build)
 
     audit = sub.add_parser(

@@ -407,8 +407,8 @@ def test_only_one_section_of_the_seed(tmp_path, monkeypatch, capsys):
     keys = []
     real = contents.seed_sections
 
-    def recording(progress):
-        sections, extra = real(progress)
+    def recording(progress, *rest):
+        sections, extra = real(progress, *rest)
         keys.extend(s.key for s in sections)
         return sections, extra
     monkeypatch.setattr(contents, "seed_sections", recording)

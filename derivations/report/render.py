@@ -224,7 +224,7 @@ def _format_of(name: str) -> str | None:
 
 def build_report(sections: list[Section], meta: dict, out_dir: Path, extra: list[Artifact],
                  progress=lambda msg: None, formats=FORMATS,
-                 warn=lambda msg: print(msg, file=sys.stderr)) -> list[str]:
+                 warn=lambda msg: print(msg, file=sys.stderr), cache=None) -> list[str]:
     """Render, compile and publish the report into ``out_dir`` all at once.
 
     Returns the names written.  Nothing in ``out_dir`` changes unless every step
@@ -232,6 +232,7 @@ def build_report(sections: list[Section], meta: dict, out_dir: Path, extra: list
     :data:`FORMATS`.  Without latexmk the PDF is not produced and ``warn`` says so in one
     line; the previous PDF is not carried over, since it would disagree with the new
     HTML and checks.json beside it, and the manifest records what was not produced.
+    ``cache`` (a :class:`~derivations.report.cache.Cache`) may hold the PDF of this .tex.
     """
     out_dir = Path(out_dir)
     artifacts = [a for sec in sections for a in sec.artifacts] + list(extra)
@@ -244,7 +245,7 @@ def build_report(sections: list[Section], meta: dict, out_dir: Path, extra: list
     not_produced = {}
     if "pdf" in formats and latexmk_available():
         progress("compiling report.pdf with latexmk")
-        files["report.pdf"] = _compile_pdf(tex, artifacts)
+        files["report.pdf"] = cache.pdf(tex, artifacts, _compile_pdf) if cache else _compile_pdf(tex, artifacts)
     elif "pdf" in formats:
         not_produced["report.pdf"] = "latexmk not found"
         warn(f"report.pdf not produced: latexmk not found (install: {TEX_INSTALL_HINT}); "

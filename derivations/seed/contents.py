@@ -28,10 +28,11 @@ from . import case2
 from . import case3
 from . import translation as seed_translation
 from .case_result import CaseResult
-from .sources import REGISTRY_DIR
+from .sources import CONFIGS_DIR, PROGRAMS_DIR, REGISTRY_DIR
 from ..checks.registry import CheckResult, check_all, load_registry
 from ..checks.status import Status, count_statuses
 from .formulation import control_ledger
+from ..report.cache import OFF, Cache
 from ..report.output import Artifact
 from .parameters import infer_T_L, seed_parameters
 from ..report.pole_zero import pole_zero_artifacts
@@ -39,7 +40,7 @@ from ..core import symbols
 from ..core.printing import Math
 from ..report.render import Section, json_bytes
 
-__all__ = ["seed_sections", "seed_checks", "META", "SECTION_KEYS"]
+__all__ = ["seed_sections", "seed_checks", "META", "SECTION_KEYS", "SEED_SOURCES"]
 
 META = {
     "title": "The Analysis of Delays in Simulator Digital Computing Systems, Volume One — regenerated",
@@ -57,13 +58,14 @@ SECTION_KEYS = ("algorithmic_delay", "formulation", "translation", "parameters",
 
 
 def _case_section(result: CaseResult, title: str, cite: str, checks: list[CheckResult], intro: str,
-                  entries: list) -> Section:
+                  entries: list, cache: Cache = OFF) -> Section:
     rows = [c for c in checks if c.id.startswith(result.key + ".")]
     name, label = result.closed_loop  # named where the case derives it
-    figure, artifacts = pole_zero_artifacts(
+    # the figure is a function of the case's derivation and the registry: the code's key
+    figure, artifacts = cache.memo(f"{result.key}.pole_zero", lambda: pole_zero_artifacts(
         result.forms[label], entries, f"{result.key}.{name}",
         f"{title.split(':')[0]}: poles and zeros of {label}, computed (blue) and as printed (red)",
-        f"{result.key}_pole_zero", short_title=f"{title.split(':')[0]}: {label}")
+        f"{result.key}_pole_zero", short_title=f"{title.split(':')[0]}: {label}"))
     return Section(result.key, title, cite, template="case", artifacts=artifacts, data={
         "figure": figure,
         "intro": intro,
@@ -103,9 +105,11 @@ def _summary(checks: list[CheckResult]) -> dict:
     return {"counts": counts, "total": len(checks)}
 
 
-def _checks(computed: dict, formula_checks: list[CheckResult]):
+def _checks(computed: dict, formula_checks: list[CheckResult], delay_checks: list[CheckResult] | None = None):
     entries = [e for name in ("cases_1_3.toml", "table2.toml") for e in load_registry(REGISTRY_DIR / name)]
-    return check_all(entries, computed) + formula_checks + algorithmic_delay.extra_checks(), entries
+    if delay_checks is None:
+        delay_checks = algorithmic_delay.extra_checks()
+    return check_all(entries, computed) + formula_checks + delay_checks, entries
 
 
 def seed_checks(results: list[CaseResult]) -> list[CheckResult]:
@@ -116,21 +120,44 @@ def seed_checks(results: list[CaseResult]) -> list[CheckResult]:
     return _checks(computed, [c for r in results for c in r.formula_checks])[0]
 
 
-def seed_sections(progress: Callable[[str], None] = lambda m: None) -> tuple[list[Section], list[Artifact]]:
-    """All sections of the regenerated seed report, and ``checks.json``."""
+def _formulation_section() -> Section:
+    return Section("formulation", "II.D Formulation of analysis cases", "Table 6; Fig. 10; rules (a)-(d)",
+                   {"ledger": control_ledger().to_data()})
+
+
+def _algorithmic_delay():
+    return algorithmic_delay.section(), algorithmic_delay.computed_values(), algorithmic_delay.extra_checks()
+
+
+#: The seed's FORTRAN and configurations: inputs of the units that read them (the translation
+#: and the parameters), kept out of the other units' cache keys (:mod:`derivations.report.cache`).
+SEED_SOURCES = (PROGRAMS_DIR, CONFIGS_DIR)
+
+
+def _sources() -> list:
+    return sorted(p for d in SEED_SOURCES for p in d.iterdir() if p.is_file())
+
+
+def seed_sections(progress: Callable[[str], None] = lambda m: None,
+                  cache: Cache = OFF) -> tuple[list[Section], list[Artifact]]:
+    """All sections of the regenerated seed report, and ``checks.json``.
+
+    Each unit is ``cache.memo(name, function, inputs)``: a new section is cached by wrapping
+    its function the same way, with the seed files it reads (beyond the code) as ``inputs``.
+    """
     sections: list[Section] = []
     computed: dict = {}
     extra_checks: list[CheckResult] = []
     progress("deriving Section II.A.3 (algorithmic delay)")
-    sections.append(algorithmic_delay.section())
-    computed.update(algorithmic_delay.computed_values())
+    delay_section, delay_values, delay_checks = cache.memo("algorithmic_delay", _algorithmic_delay)
+    sections.append(delay_section)
+    computed.update(delay_values)
     progress("deriving Section II.D (formulation)")
-    sections.append(Section("formulation", "II.D Formulation of analysis cases", "Table 6; Fig. 10; rules (a)-(d)",
-                            {"ledger": control_ledger().to_data()}))
+    sections.append(cache.memo("formulation", _formulation_section))
     progress("translating the seed's FORTRAN (Sec. II.D, Tables 10, 11, 13, 14)")
-    sections.append(seed_translation.seed_translation_section())
+    sections.append(cache.memo("translation", seed_translation.seed_translation_section, _sources()))
     entries = [e for name in ("cases_1_3.toml", "table2.toml") for e in load_registry(REGISTRY_DIR / name)]
-    sections.append(_parameters_section(entries))
+    sections.append(cache.memo("parameters", lambda: _parameters_section(entries), _sources()))
     results = []
     for module, title, cite, intro in (
             (case1, "Case 1: the system to be simulated", "Table 8; Fig. 13; Eq. 15",
@@ -140,12 +167,12 @@ def seed_sections(progress: Callable[[str], None] = lambda m: None) -> tuple[lis
             (case3, "Case 3: plant controlled by a second computer, common synchronous frames", "Tables 12-14; Figs. 19-20",
              "The same programs split between two computers; ENGINE receives DELTC from the control computer's previous frame.")):
         progress(f"deriving {title}")
-        result = module.derive()
+        result = cache.memo(module.__name__.rsplit(".", 1)[-1], module.derive)
         results.append((result, title, cite, intro))
         computed.update(result.computed)
         extra_checks += result.formula_checks
-    checks = _checks(computed, extra_checks)[0]
-    sections += [_case_section(r, t, c, checks, i, entries) for r, t, c, i in results]
+    checks = _checks(computed, extra_checks, delay_checks)[0]
+    sections += [_case_section(r, t, c, checks, i, entries, cache) for r, t, c, i in results]
     sections.append(Section("checks", "Published values against regenerated values", "all printed numbers", {
         "summary": _summary(checks), "rows": [_row(c) for c in checks if not c.formulas],
         "formula_checks": [_row(c) for c in checks if c.formulas]}))

@@ -1,0 +1,130 @@
+"""The content cache (issue 9, item 6) measured in one run, on a temporary copy of the repository.
+
+    python benchmarks/cache.py [--profile N]
+
+1. cold: ``build.py`` with an empty cache directory;
+2. warm: the same build again, nothing changed (goal: at most 0.1 times the cold build), and
+   every output byte compared with the cold build's;
+3. one program changed: a comment added to the copy's ``derivations/seed/programs/engine.f``
+   (Cases 2 and 3); the units written anew are listed (they must be the ones that read the
+   seed's programs: the translation and the parameters) and the outputs compared with a cold
+   build of the changed copy;
+4. a bare ``latexmk`` of the generated report.tex and its figures (goal: cold at most 5 times it).
+
+``--profile N`` also runs the cold build under cProfile in this process and prints the N
+most expensive functions (cumulative time).  Every build is a fresh process (``python
+build.py ... --quiet``), so imports are timed as a user would see them.
+"""
+from __future__ import annotations
+
+import argparse
+import cProfile
+import io
+import pstats
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _copy_repository(where: Path) -> Path:
+    """The tracked files (as they are in the work tree) in ``where``."""
+    names = subprocess.run(["git", "ls-files", "-z"], cwd=ROOT, capture_output=True, check=True).stdout
+    for name in filter(None, names.decode().split("\0")):
+        source = ROOT / name
+        if source.is_file():
+            (where / name).parent.mkdir(parents=True, exist_ok=True)
+            shutil.copy2(source, where / name)
+    return where
+
+
+def _build(repo: Path, out: Path, cache: Path, *extra: str) -> float:
+    start = time.perf_counter()
+    subprocess.run([sys.executable, "build.py", "--out", str(out), "--quiet", "--cache-dir", str(cache), *extra],
+                   cwd=repo, check=True)
+    return time.perf_counter() - start
+
+
+def _files(directory: Path) -> dict[str, bytes]:
+    return {str(p.relative_to(directory)): p.read_bytes() for p in sorted(directory.rglob("*")) if p.is_file()}
+
+
+def _entries(cache: Path) -> set[str]:
+    return {p.name for p in cache.glob("*.pickle")}
+
+
+def _units(names) -> list[str]:
+    return sorted(name.split("--")[0] for name in names)
+
+
+def _same(a: Path, b: Path) -> str:
+    fa, fb = _files(a), _files(b)
+    if fa == fb:
+        return f"identical ({len(fa)} files)"
+    differ = sorted(n for n in fa.keys() | fb.keys() if fa.get(n) != fb.get(n))
+    return "DIFFER: " + ", ".join(differ)
+
+
+def _bare_latexmk(out: Path, where: Path) -> float:
+    shutil.copy(out / "report.tex", where / "report.tex")
+    shutil.copytree(out / "figures", where / "figures")
+    start = time.perf_counter()
+    subprocess.run(["latexmk", "-pdf", "-no-shell-escape", "-interaction=nonstopmode", "-halt-on-error",
+                    "report.tex"], cwd=where, check=True, capture_output=True)
+    return time.perf_counter() - start
+
+
+def _profile(repo: Path, out: Path, top: int) -> str:
+    sys.path.insert(0, str(repo))
+    from derivations import cli
+
+    profile = cProfile.Profile()
+    profile.enable()
+    cli.main(["--out", str(out), "--quiet", "--no-cache"])
+    profile.disable()
+    text = io.StringIO()
+    pstats.Stats(profile, stream=text).sort_stats("cumulative").print_stats(top)
+    return text.getvalue()
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--profile", type=int, default=0, metavar="N",
+                        help="also profile a cold build and print the N costliest functions")
+    args = parser.parse_args()
+    with tempfile.TemporaryDirectory(prefix="cache-bench-") as tmp:
+        tmp = Path(tmp)
+        repo = _copy_repository(tmp / "repo")
+        cache = tmp / "cache"
+        cold = _build(repo, tmp / "cold", cache)
+        print(f"cold build (empty cache):         {cold:7.1f} s  ({len(_entries(cache))} entries written)")
+        warm = _build(repo, tmp / "warm", cache)
+        print(f"warm build (nothing changed):     {warm:7.1f} s  ratio {warm / cold:.3f} (goal <= 0.1); "
+              f"outputs against cold: {_same(tmp / 'cold', tmp / 'warm')}")
+
+        engine = repo / "derivations" / "seed" / "programs" / "engine.f"
+        engine.write_text("C     a comment added by benchmarks/cache.py\n" + engine.read_text())
+        before = _entries(cache)
+        changed = _build(repo, tmp / "changed", cache)
+        rebuilt = _units(_entries(cache) - before)
+        kept = _units(_entries(cache) & before)
+        print(f"engine.f changed:                 {changed:7.1f} s  ratio {changed / cold:.3f}; rebuilt: "
+              f"{', '.join(rebuilt)}; reused: {', '.join(kept)}")
+        cold_changed = _build(repo, tmp / "changed-cold", cache, "--no-cache")
+        print(f"engine.f changed, --no-cache:     {cold_changed:7.1f} s; outputs against the cached build: "
+              f"{_same(tmp / 'changed', tmp / 'changed-cold')}")
+
+        (tmp / "bare").mkdir()
+        bare = _bare_latexmk(tmp / "cold", tmp / "bare")
+        print(f"bare latexmk of report.tex:       {bare:7.1f} s  cold/latexmk {cold / bare:.1f} (goal <= 5); "
+              f"warm/latexmk {warm / bare:.2f}")
+        if args.profile:
+            print(_profile(repo, tmp / "profiled", args.profile))
+
+
+if __name__ == "__main__":
+    main()

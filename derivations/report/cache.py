@@ -1,0 +1,183 @@
+"""A cache keyed by content: sections, figures and the compiled PDF (issue 9, item 6).
+
+A value is stored under the SHA-256 of everything that determines it:
+
+- the code: every file of the ``derivations`` package (Python and data alike) except the
+  directories named ``per_unit`` (the seed's programs and configurations, which enter the
+  key only of the units that read them), every template, and the versions of Python and of
+  the libraries that shape the output (sympy's printing, latex2mathml's MathML, ...);
+- the unit's name and the path and bytes of each of its own input files;
+- for the PDF: the .tex, every artifact it includes, and the TeX programs' versions.
+
+A hit returns the unpickled value of the cold computation, so a warm build renders the
+same objects and writes the same bytes (``tests/test_cache.py`` compares every byte).
+An entry is written to a temporary file and renamed into place (``os.replace``), so a
+killed build leaves either no entry or a whole one; a corrupt entry is recomputed.  One
+entry per unit name is kept (writing a new key removes the old), so the cache holds
+about one build's worth and never grows.  A cache that cannot be written (read-only, full)
+only makes the build cold: the cache is never a reason for a build to fail.
+
+The cache directory is the user's own (pickles are code: do not point it at files
+others can write).  :data:`OFF` is the cache that stores nothing (``--no-cache``).
+"""
+from __future__ import annotations
+
+import hashlib
+import os
+import pickle
+import platform
+import re
+import subprocess
+import tempfile
+import time
+from importlib import metadata
+from pathlib import Path
+from typing import Callable, Iterable, TypeVar
+
+__all__ = ["Cache", "OFF", "code_digest", "LIBRARIES"]
+
+T = TypeVar("T")
+PACKAGE = Path(__file__).resolve().parents[1]
+#: Libraries whose version can change an output byte.
+LIBRARIES = ("sympy", "mpmath", "numpy", "scipy", "matplotlib", "jinja2", "markupsafe", "latex2mathml",
+             "fparser")
+_STALE_TEMPORARY = 3600.0
+
+
+def _hash_files(digest, files: Iterable[Path], root: Path | None = None) -> None:
+    for path in files:
+        name = str(path.relative_to(root)) if root else str(Path(path).resolve())
+        data = Path(path).read_bytes()
+        digest.update(f"{name}\0{len(data)}\0".encode())
+        digest.update(data)
+
+
+def code_digest(per_unit: Iterable[Path] = ()) -> str:
+    """The hash of the code that computes every cached value (see the module docstring)."""
+    from .render import TEMPLATES
+
+    excluded = [Path(p).resolve() for p in per_unit]
+
+    def files(root: Path):
+        return sorted(p for p in root.rglob("*") if p.is_file() and "__pycache__" not in p.parts
+                      and p.suffix != ".pyc" and not any(p.resolve().is_relative_to(e) for e in excluded))
+
+    digest = hashlib.sha256()
+    _hash_files(digest, files(PACKAGE), PACKAGE)
+    _hash_files(digest, files(Path(TEMPLATES)), Path(TEMPLATES))
+    versions = [platform.python_implementation(), platform.python_version()]
+    for library in LIBRARIES:
+        try:
+            versions.append(f"{library}={metadata.version(library)}")
+        except metadata.PackageNotFoundError:
+            versions.append(f"{library}=absent")
+    digest.update("\0".join(versions).encode())
+    return digest.hexdigest()
+
+
+def _tex_versions() -> str:
+    lines = []
+    for program in ("latexmk", "pdflatex"):
+        try:
+            run = subprocess.run([program, "--version"], capture_output=True, text=True, errors="replace",
+                                 stdin=subprocess.DEVNULL, timeout=60)
+            lines.append(run.stdout.strip().splitlines()[0] if run.stdout.strip() else program)
+        except (OSError, subprocess.SubprocessError):
+            lines.append(f"{program} absent")
+    return "\n".join(lines)
+
+
+class Cache:
+    """Values stored in ``directory`` under content keys; ``directory=None`` stores nothing.
+
+    ``computed`` and ``reused`` list the unit names in the order they were asked for (the
+    benchmark reports them).
+    """
+
+    def __init__(self, directory: Path | None, per_unit: Iterable[Path] = ()):
+        self.directory = Path(directory) if directory is not None else None
+        self._per_unit = tuple(per_unit)
+        self._code: str | None = None
+        self.computed: list[str] = []
+        self.reused: list[str] = []
+        if self.directory is not None:
+            self._clean_temporaries()
+
+    @property
+    def enabled(self) -> bool:
+        return self.directory is not None
+
+    def key(self, name: str, inputs: Iterable[Path] = (), extra: bytes = b"") -> str:
+        if self._code is None:
+            self._code = code_digest(self._per_unit)
+        digest = hashlib.sha256(f"{self._code}\0{name}\0".encode())
+        _hash_files(digest, sorted(Path(p) for p in inputs))
+        digest.update(extra)
+        return digest.hexdigest()
+
+    def memo(self, name: str, compute: Callable[[], T], inputs: Iterable[Path] = (), extra: bytes = b"") -> T:
+        """``compute()``, or its stored value when the code, ``name``, the ``inputs`` files'
+        bytes and ``extra`` are the same as when it was stored."""
+        if not self.enabled:
+            return compute()
+        key = self.key(name, inputs, extra)
+        path = self.directory / f"{_safe(name)}--{key}.pickle"
+        try:
+            value = pickle.loads(path.read_bytes())
+        except FileNotFoundError:
+            pass
+        except Exception:  # noqa: BLE001 - a truncated or foreign entry is recomputed
+            pass
+        else:
+            self.reused.append(name)
+            return value
+        value = compute()
+        self.computed.append(name)
+        self._store(name, path, pickle.dumps(value, protocol=pickle.HIGHEST_PROTOCOL))
+        return value
+
+    def pdf(self, tex: str, artifacts, compile_pdf: Callable) -> bytes:
+        """``compile_pdf(tex, artifacts)``, keyed by the .tex, every artifact and the TeX versions."""
+        if not self.enabled:
+            return compile_pdf(tex, artifacts)
+        digest = hashlib.sha256(tex.encode("utf-8"))
+        for art in sorted(artifacts, key=lambda a: a.name):
+            digest.update(f"\0{art.name}\0{len(art.data)}\0".encode())
+            digest.update(art.data)
+        digest.update(_tex_versions().encode())
+        return self.memo("report.pdf", lambda: compile_pdf(tex, artifacts), extra=digest.digest())
+
+    def _store(self, name: str, path: Path, data: bytes) -> None:
+        temporary = None
+        try:
+            self.directory.mkdir(parents=True, exist_ok=True)
+            fd, temporary = tempfile.mkstemp(dir=self.directory, prefix=".tmp-")
+            with os.fdopen(fd, "wb") as f:
+                f.write(data)
+            os.replace(temporary, path)
+            temporary = None
+            for old in self.directory.glob(f"{_safe(name)}--*.pickle"):
+                if old != path:
+                    old.unlink(missing_ok=True)
+        except OSError:
+            pass  # a cache that cannot be written only costs time
+        finally:
+            if temporary is not None:
+                Path(temporary).unlink(missing_ok=True)
+
+    def _clean_temporaries(self) -> None:
+        """Remove temporaries of builds killed while writing an entry (an hour old: surely dead)."""
+        try:
+            for temporary in self.directory.glob(".tmp-*"):
+                if time.time() - temporary.stat().st_mtime > _STALE_TEMPORARY:
+                    temporary.unlink(missing_ok=True)
+        except OSError:
+            pass
+
+
+def _safe(name: str) -> str:
+    return re.sub(r"[^\w.]+", "_", name)
+
+
+#: The cache that stores nothing (``--no-cache``; also the default of the functions that take one).
+OFF = Cache(None)
