@@ -1,0 +1,124 @@
+"""The content cache (derivations/report/cache.py): keys, atomic entries, and a warm build
+whose every output byte equals the cold build's."""
+import pickle
+import shutil
+from pathlib import Path
+
+import pytest
+
+from derivations import cli
+from derivations.report import cache as cache_module
+from derivations.report.cache import OFF, Cache, code_digest
+from derivations.report.render import latexmk_available
+
+ROOT = Path(__file__).resolve().parent.parent
+EXAMPLE = ROOT / "examples" / "pi_euler"
+
+
+def _counter():
+    calls = []
+
+    def compute():
+        calls.append(1)
+        return {"value": len(calls)}
+    return compute, calls
+
+
+def test_a_value_is_computed_once_and_reused(tmp_path):
+    compute, calls = _counter()
+    first = Cache(tmp_path / "c").memo("unit", compute)
+    again = Cache(tmp_path / "c")
+    assert again.memo("unit", compute) == first == {"value": 1} and len(calls) == 1
+    assert again.reused == ["unit"] and again.computed == []
+
+
+def test_an_input_file_is_part_of_the_key(tmp_path):
+    source = tmp_path / "engine.f"
+    source.write_text("      X=Y\n")
+    compute, calls = _counter()
+    c = Cache(tmp_path / "c")
+    c.memo("unit", compute, [source])
+    c.memo("other", compute)  # another unit: its own entry
+    source.write_text("C     a comment\n      X=Y\n")
+    assert c.memo("unit", compute, [source]) == {"value": 3}
+    # one entry per unit: the changed input replaced the old one
+    assert sorted(p.name.split("--")[0] for p in (tmp_path / "c").glob("*.pickle")) == ["other", "unit"]
+    c.memo("other", compute)
+    assert len(calls) == 3 and c.reused == ["other"]
+
+
+def test_a_corrupt_entry_is_recomputed(tmp_path):
+    compute, calls = _counter()
+    c = Cache(tmp_path / "c")
+    c.memo("unit", compute)
+    (entry,) = (tmp_path / "c").glob("unit--*.pickle")
+    entry.write_bytes(pickle.dumps({"value": 1})[:5])
+    assert Cache(tmp_path / "c").memo("unit", compute) == {"value": 2}
+    assert not list((tmp_path / "c").glob(".tmp-*")), "no temporary left behind"
+
+
+def test_off_and_an_unwritable_cache_only_compute(tmp_path):
+    compute, calls = _counter()
+    assert OFF.memo("unit", compute) == {"value": 1} and OFF.memo("unit", compute) == {"value": 2}
+    blocked = tmp_path / "file"
+    blocked.write_text("not a directory")
+    c = Cache(blocked / "c")
+    assert c.memo("unit", compute) == {"value": 3} and c.memo("unit", compute) == {"value": 4}
+
+
+def test_the_code_digest_covers_the_package_but_not_per_unit_inputs(tmp_path, monkeypatch):
+    package = tmp_path / "derivations"
+    (package / "seed" / "programs").mkdir(parents=True)
+    (package / "core.py").write_text("x = 1\n")
+    (package / "seed" / "data.toml").write_text("a = 1\n")
+    (package / "seed" / "programs" / "engine.f").write_text("      X=Y\n")
+    monkeypatch.setattr(cache_module, "PACKAGE", package)
+    per_unit = [package / "seed" / "programs"]
+    before = code_digest(per_unit)
+    (package / "seed" / "programs" / "engine.f").write_text("C     changed\n      X=Y\n")
+    assert code_digest(per_unit) == before
+    (package / "seed" / "data.toml").write_text("a = 2\n")
+    changed = code_digest(per_unit)
+    assert changed != before
+    (package / "core.py").write_text("x = 2\n")
+    assert code_digest(per_unit) != changed
+
+
+def _files(directory: Path) -> dict:
+    return {str(p.relative_to(directory)): p.read_bytes() for p in sorted(directory.rglob("*")) if p.is_file()}
+
+
+def test_a_warm_build_writes_the_cold_build_bytes(tmp_path, monkeypatch):
+    from derivations.report import user
+
+    config = tmp_path / "case" / "system.toml"
+    shutil.copytree(EXAMPLE, config.parent)
+    formats = "all" if latexmk_available() else "html"
+    common = ["--config", str(config), "--quiet", "--format", formats, "--cache-dir", str(tmp_path / "cache")]
+    assert cli.main([*common, "--out", str(tmp_path / "cold"), "--no-cache"]) == 0
+    assert not (tmp_path / "cache").exists(), "--no-cache stores nothing"
+    assert cli.main([*common, "--out", str(tmp_path / "first")]) == 0
+    calls = []
+    real = user.user_sections
+    monkeypatch.setattr(user, "user_sections", lambda *a, **k: calls.append(1) or real(*a, **k))
+    assert cli.main([*common, "--out", str(tmp_path / "warm")]) == 0
+    assert calls == [], "the warm build recomputed the configuration's sections"
+    cold = _files(tmp_path / "cold")
+    assert _files(tmp_path / "first") == cold and _files(tmp_path / "warm") == cold
+    if formats == "all":
+        assert "report.pdf" in cold
+    # a changed program is a different key: recomputed, and the output follows it
+    program = config.parent / "pi.f"
+    program.write_text(program.read_text().replace("U=GP*ERR+GI*XI", "U=GI*XI+GP*ERR"))
+    assert cli.main([*common, "--out", str(tmp_path / "changed")]) == 0
+    assert calls == [1]
+
+
+@pytest.mark.slow
+def test_the_seed_report_warm_equals_cold(tmp_path):
+    common = ["--quiet", "--format", "html", "--cache-dir", str(tmp_path / "cache")]
+    assert cli.main([*common, "--out", str(tmp_path / "cold"), "--no-cache"]) == 0
+    assert cli.main([*common, "--out", str(tmp_path / "first")]) == 0
+    assert cli.main([*common, "--out", str(tmp_path / "warm")]) == 0
+    cold = _files(tmp_path / "cold")
+    assert _files(tmp_path / "first") == cold and _files(tmp_path / "warm") == cold
