@@ -61,17 +61,22 @@ def _case_section(result: CaseResult, title: str, cite: str, checks: list[CheckR
                   entries: list, cache: Cache = OFF) -> Section:
     rows = [c for c in checks if c.id.startswith(result.key + ".")]
     name, label = result.closed_loop  # named where the case derives it
-    # the figure is a function of the case's derivation and the registry: the code's key
-    figure, artifacts = cache.memo(f"{result.key}.pole_zero", lambda: pole_zero_artifacts(
-        result.forms[label], entries, f"{result.key}.{name}",
-        f"{title.split(':')[0]}: poles and zeros of {label}, computed (blue) and as printed (red)",
-        f"{result.key}_pole_zero", short_title=f"{title.split(':')[0]}: {label}"))
+
+    def shown():
+        figure, artifacts = pole_zero_artifacts(
+            result.forms[label], entries, f"{result.key}.{name}",
+            f"{title.split(':')[0]}: poles and zeros of {label}, computed (blue) and as printed (red)",
+            f"{result.key}_pole_zero", short_title=f"{title.split(':')[0]}: {label}")
+        return figure, artifacts, [L.to_data() for L in result.ledgers], [
+            {"label": Math(label.replace("^T", "^{T}")), "math": form.math()} for label, form in result.forms.items()]
+    # the figure and the typeset ledgers are functions of the case's derivation and the registry:
+    # the code's key, as the case's own
+    figure, artifacts, ledgers, forms = cache.memo(f"{result.key}.shown", shown)
     return Section(result.key, title, cite, template="case", artifacts=artifacts, data={
         "figure": figure,
         "intro": intro,
-        "ledgers": [L.to_data() for L in result.ledgers],
-        "forms": [{"label": Math(label.replace("^T", "^{T}")), "math": form.math()}
-                  for label, form in result.forms.items()],
+        "ledgers": ledgers,
+        "forms": forms,
         "checks": [_row(c) for c in rows if not c.formulas],
         "formula_checks": [_row(c) for c in rows if c.formulas],
     })
