@@ -122,3 +122,38 @@ def test_the_seed_report_warm_equals_cold(tmp_path):
     assert cli.main([*common, "--out", str(tmp_path / "warm")]) == 0
     cold = _files(tmp_path / "cold")
     assert _files(tmp_path / "first") == cold and _files(tmp_path / "warm") == cold
+
+
+_READS = r'''
+import os, sys
+import derivations.seed.contents as contents
+from derivations.seed import case1, case2, case3
+from derivations.seed.sources import builtin_configuration
+roots = [str(p.resolve()) + os.sep for p in contents.SEED_SOURCES]
+opened = []
+def hook(event, args):
+    if event == "open" and isinstance(args[0], (str, bytes, os.PathLike)):
+        path = os.path.abspath(os.fsdecode(args[0]))
+        if any(path.startswith(r) for r in roots):
+            opened.append(path)
+sys.addaudithook(hook)
+contents._algorithmic_delay(); contents._formulation_section()
+for module in (case1, case2, case3):
+    module.derive()
+print(len(opened))
+builtin_configuration("case2")  # the control: a unit that declares the sources reads them
+print(len(opened))
+'''
+
+
+@pytest.mark.slow
+def test_only_the_units_that_declare_the_seed_sources_read_them():
+    """The seed's programs and configurations are outside the code key: a unit that reads
+    them must name them as inputs (seed_sections does for the translation and the parameters)."""
+    import subprocess
+    import sys
+
+    run = subprocess.run([sys.executable, "-c", _READS], cwd=ROOT, capture_output=True, text=True, check=True)
+    undeclared, with_control = (int(n) for n in run.stdout.split())
+    assert undeclared == 0, "a unit without inputs reads the seed's programs or configurations"
+    assert with_control > 0, "the audit hook saw no read at all"
