@@ -366,7 +366,7 @@ def _parser() -> argparse.ArgumentParser:
                        help="build cold: recompute every section and the PDF, store nothing")
     build.add_argument("--cache-dir", type=Path, metavar="DIR",
                        help="where results are cached by content (default: $DERIVATIONS_CACHE, else .cache/ "
-                            "in the repository)")
+                            "in a source tree, $XDG_CACHE_HOME/delay-report when installed)")
     build.set_defaults(run=_build)
 
     audit = sub.add_parser(
