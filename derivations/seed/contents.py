@@ -182,10 +182,10 @@ def seed_sections(progress: Callable[[str], None] = lambda m: None,
         computed.update(result.computed)
         extra_checks += result.formula_checks
     progress("computing the hybrid responses (Eqs. 16-19, Sec. IV.A)")
-    claims = cache.memo("response_claims", responses.claim_checks)
+    claims = cache.memo("response_claims", responses.claim_checks, _sources())
     checks = _checks(computed, extra_checks, delay_checks, claims)[0]
     sections += [_case_section(r, t, c, checks, i, entries, cache) for r, t, c, i in results]
-    sections.append(cache.memo("responses", lambda: responses.section(checks)))
+    sections.append(cache.memo("responses", lambda: responses.section(checks), _sources()))
     sections.append(Section("checks", "Published values against regenerated values", "all printed numbers", {
         "summary": _summary(checks), "rows": [_row(c) for c in checks if not c.formulas],
         "formula_checks": [_row(c) for c in checks if c.formulas]}))
