@@ -7,8 +7,9 @@
    every output byte compared with the cold build's;
 3. one program changed: a comment added to the copy's ``derivations/seed/programs/engine.f``
    (Cases 2 and 3); the units written anew are listed (they must be the ones that read the
-   seed's programs: the translation and the parameters) and the outputs compared with a cold
-   build of the changed copy;
+   seed's programs and configurations: the translation, the parameters and the cases, whose
+   parameter values come from the configurations; not the algorithmic delay or the
+   formulation) and the outputs compared with a cold build of the changed copy;
 4. a bare ``latexmk`` of the generated report.tex and its figures (goal: cold at most 5 times it).
 
 ``--profile N`` also runs the cold build under cProfile in this process and prints the N

@@ -127,7 +127,6 @@ def test_the_seed_report_warm_equals_cold(tmp_path):
 _READS = r'''
 import os, sys
 import derivations.seed.contents as contents
-from derivations.seed import case1, case2, case3
 from derivations.seed.sources import builtin_configuration
 roots = [str(p.resolve()) + os.sep for p in contents.SEED_SOURCES]
 opened = []
@@ -138,8 +137,6 @@ def hook(event, args):
             opened.append(path)
 sys.addaudithook(hook)
 contents._algorithmic_delay(); contents._formulation_section()
-for module in (case1, case2, case3):
-    module.derive()
 print(len(opened))
 builtin_configuration("case2")  # the control: a unit that declares the sources reads them
 print(len(opened))
@@ -149,7 +146,8 @@ print(len(opened))
 @pytest.mark.slow
 def test_only_the_units_that_declare_the_seed_sources_read_them():
     """The seed's programs and configurations are outside the code key: a unit that reads
-    them must name them as inputs (seed_sections does for the translation and the parameters)."""
+    them must name them as inputs (seed_sections does for the translation, the parameters and
+    the cases); the algorithmic delay and the formulation do not, and must not read them."""
     import subprocess
     import sys
 

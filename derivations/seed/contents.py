@@ -69,9 +69,9 @@ def _case_section(result: CaseResult, title: str, cite: str, checks: list[CheckR
             f"{result.key}_pole_zero", short_title=f"{title.split(':')[0]}: {label}")
         return figure, artifacts, [L.to_data() for L in result.ledgers], [
             {"label": Math(label.replace("^T", "^{T}")), "math": form.math()} for label, form in result.forms.items()]
-    # the figure and the typeset ledgers are functions of the case's derivation and the registry:
-    # the code's key, as the case's own
-    figure, artifacts, ledgers, forms = cache.memo(f"{result.key}.shown", shown)
+    # the figure and the typeset ledgers are functions of the case's derivation and the
+    # registry: the case's own inputs
+    figure, artifacts, ledgers, forms = cache.memo(f"{result.key}.shown", shown, _sources())
     return Section(result.key, title, cite, template="case", artifacts=artifacts, data={
         "figure": figure,
         "intro": intro,
@@ -134,8 +134,9 @@ def _algorithmic_delay():
     return algorithmic_delay.section(), algorithmic_delay.computed_values(), algorithmic_delay.extra_checks()
 
 
-#: The seed's FORTRAN and configurations: inputs of the units that read them (the translation
-#: and the parameters), kept out of the other units' cache keys (:mod:`derivations.report.cache`).
+#: The seed's FORTRAN and configurations: inputs of the units that read them (the translation,
+#: the parameters and the cases, which load the configurations for their parameter values),
+#: kept out of the other units' cache keys (:mod:`derivations.report.cache`).
 SEED_SOURCES = (PROGRAMS_DIR, CONFIGS_DIR)
 
 
@@ -172,7 +173,8 @@ def seed_sections(progress: Callable[[str], None] = lambda m: None,
             (case3, "Case 3: plant controlled by a second computer, common synchronous frames", "Tables 12-14; Figs. 19-20",
              "The same programs split between two computers; ENGINE receives DELTC from the control computer's previous frame.")):
         progress(f"deriving {title}")
-        result = cache.memo(module.__name__.rsplit(".", 1)[-1], module.derive)
+        # the cases read their parameters from the seed's configurations (seed_parameters)
+        result = cache.memo(module.__name__.rsplit(".", 1)[-1], module.derive, _sources())
         results.append((result, title, cite, intro))
         computed.update(result.computed)
         extra_checks += result.formula_checks
