@@ -48,6 +48,10 @@ class Step:
     result: Any
     check: str
     evidence: str
+    #: the verification's measured difference (relative; 0.0 for an exact step) and the
+    #: tolerance it was held to; ``None`` for a premise (``given``)
+    measured: float | None = None
+    tolerance: float | None = None
 
     def math(self) -> list[Math]:
         items = self.result if isinstance(self.result, (list, tuple)) else [self.result]
@@ -106,7 +110,7 @@ def _sample(sym: sp.Symbol, rng: random.Random):
     return sp.Rational(rng.randint(-1500, 1500), 1000) + sp.I * sp.Rational(rng.randint(-1500, 1500), 1000)
 
 
-def _numerically_zero(diff: sp.Expr, scale: sp.Expr, seed: str) -> tuple[bool, str]:
+def _numerically_zero(diff: sp.Expr, scale: sp.Expr, seed: str) -> tuple[bool, str, float]:
     rng = random.Random(zlib.crc32(seed.encode()))
     symbols = sorted(diff.free_symbols | scale.free_symbols, key=lambda q: q.name)
     worst = sp.Float(0)
@@ -117,28 +121,37 @@ def _numerically_zero(diff: sp.Expr, scale: sp.Expr, seed: str) -> tuple[bool, s
         scaled = abs(sp.N(scale.subs(point), _DIGITS))
         m = max(scaled, sp.Float(1)) if scaled.is_number else sp.Float(1)
         if not d.is_number:
-            return False, "not a number at a sample point"
+            return False, "not a number at a sample point", float("nan")
         if not d.is_finite:
-            return False, "not finite at a sample point"
+            return False, "not finite at a sample point", float("inf")
         worst = max(worst, d / m)
-    return bool(worst <= _RTOL), f"max rel. difference {float(worst):.1e} at {_POINTS} seeded random points"
+    return (bool(worst <= _RTOL), f"max rel. difference {float(worst):.1e} at {_POINTS} seeded random points",
+            float(worst))
 
 
 def identical(result, expected, seed: str = "identical") -> tuple[str, str] | None:
     """Compare two sympy objects; return ``(check, evidence)`` or ``None`` if they differ."""
+    verdict = _verdict(result, expected, seed)
+    return None if verdict is None else verdict[:2]
+
+
+def _verdict(result, expected, seed: str) -> tuple[str, str, float, float] | None:
+    """:func:`identical` with the measured difference and its tolerance (0 and 0 when exact)."""
     got, want = _parts(result), _parts(expected)
     if len(got) != len(want):
         return None
     diffs = [sp.sympify(g) - sp.sympify(w) for g, w in zip(got, want)]
     if all(_exactly_zero(d) for d in diffs):
-        return "exact", "result - expected reduces to 0"
-    evidence = []
+        return "exact", "result - expected reduces to 0", 0.0, 0.0
+    evidence, worst = [], 0.0
     for k, (d, w) in enumerate(zip(diffs, want)):
-        ok, text = _numerically_zero(d, sp.sympify(w), f"{seed}/{k}")
+        ok, text, measured = _numerically_zero(d, sp.sympify(w), f"{seed}/{k}")
         if not ok:
             return None
         evidence.append(text)
-    return "numeric", evidence[0] if len(evidence) == 1 else "; ".join(sorted(set(evidence)))
+        worst = max(worst, measured)
+    return ("numeric", evidence[0] if len(evidence) == 1 else "; ".join(sorted(set(evidence))), worst,
+            float(_RTOL))
 
 
 @dataclass
@@ -164,8 +177,8 @@ class Ledger:
     cite: str = ""
     steps: list[Step] = field(default_factory=list)
 
-    def _add(self, action, cite, result, check, evidence):
-        self.steps.append(Step(len(self.steps) + 1, action, cite, result, check, evidence))
+    def _add(self, action, cite, result, check, evidence, measured=None, tolerance=None):
+        self.steps.append(Step(len(self.steps) + 1, action, cite, result, check, evidence, measured, tolerance))
         return result
 
     def given(self, action: str, cite: str, result):
@@ -178,7 +191,7 @@ class Ledger:
         ``expected`` is what the previous steps imply (e.g. the earlier expression with the
         substitution applied); ``result`` is the new form (factored, collected, solved...).
         """
-        verdict = identical(result, expected, seed=f"{self.title}/{len(self.steps) + 1}/{action}")
+        verdict = _verdict(result, expected, seed=f"{self.title}/{len(self.steps) + 1}/{action}")
         if verdict is None:
             raise DerivationError(
                 f"{self.title}: step {len(self.steps) + 1} ({action}, {cite}) does not verify: "
@@ -194,7 +207,8 @@ class Ledger:
             raise DerivationError(
                 f"{self.title}: step {len(self.steps) + 1} ({action}, {cite}): {route} disagrees, "
                 f"max rel. difference {rel:.2e} > {rtol:.0e}")
-        return self._add(action, cite, result, "cross-check", f"{route}: max rel. difference {rel:.1e} (<= {rtol:.0e})")
+        return self._add(action, cite, result, "cross-check", f"{route}: max rel. difference {rel:.1e} (<= {rtol:.0e})",
+                         rel, float(rtol))
 
     @property
     def result(self):

@@ -3,7 +3,9 @@
 The same pipeline as the seed's report: the configuration is read and validated
 (:mod:`derivations.program.config`), its programs translated (:mod:`derivations.loops.translate`)
 and the translation rendered.  A user's configuration has no published values, so its
-``checks.json`` is an empty list rather than absent.
+``checks.json`` lists the verifications the translation ran, with their measured
+differences and tolerances; ``results.json`` holds its transfer functions
+(:mod:`derivations.report.results`).
 """
 from __future__ import annotations
 
@@ -12,7 +14,7 @@ from typing import Callable
 
 from ..program.config import load_configuration
 from .output import Artifact
-from .render import Section, json_bytes
+from .render import Section
 
 __all__ = ["user_sections"]
 
@@ -23,13 +25,16 @@ def user_sections(path: Path, progress: Callable[[str], None],
 
     ``allow_outside``: the configuration may name program files outside its directory.
     """
-    from .translation import build_sections
+    from ..loops.translate import translate
+    from .results import checks_artifact, results_artifact
+    from .translation import translation_section
 
     progress(f"reading {path}")
     configuration = load_configuration(path, allow_outside=allow_outside)
     progress(f"translating {configuration.title}")
-    sections = build_sections(configuration)
+    translation = translate(configuration)
+    sections = [translation_section(translation)]
     meta = {"title": configuration.title,
             "subtitle": f"Configuration {Path(path).name}, analysed by the procedure of NASA CR-152340, Sec. II.D",
             "abstract": configuration.description or ""}
-    return sections, [Artifact("checks.json", json_bytes([]))], meta
+    return sections, [checks_artifact(translation), results_artifact(translation)], meta

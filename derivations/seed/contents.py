@@ -28,13 +28,14 @@ from . import case2
 from . import case3
 from . import translation as seed_translation
 from .case_result import CaseResult
-from .sources import REGISTRY_DIR
+from .sources import BUILTIN, REGISTRY_DIR
 from ..checks.registry import CheckResult, check_all, load_registry
 from ..checks.status import Status, count_statuses
 from .formulation import control_ledger
 from ..report.output import Artifact
 from .parameters import infer_T_L, seed_parameters
 from ..report.pole_zero import pole_zero_artifacts
+from ..report.results import results_artifact
 from ..core import symbols
 from ..core.printing import Math
 from ..report.render import Section, json_bytes
@@ -152,4 +153,5 @@ def seed_sections(progress: Callable[[str], None] = lambda m: None) -> tuple[lis
     sections.append(Section("errata", "Errata", "findings", {
         "rows": [_row(c) for c in checks if c.status is not Status.AGREES and not c.formulas],
         "formula_checks": [_row(c) for c in checks if c.status is not Status.AGREES and c.formulas]}))
-    return sections, [Artifact("checks.json", json_bytes([c.to_json() for c in checks]))]
+    return sections, [Artifact("checks.json", json_bytes([c.to_json() for c in checks])),
+                      results_artifact(seed_translation.seed_translations(), BUILTIN)]
