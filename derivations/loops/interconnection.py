@@ -154,5 +154,6 @@ def ratio(ledger: Ledger, wanted: Wanted, solution: dict, signals: SignalTable, 
                              f"alone: give input = \"{wanted.cut.variable}\" for the ratio to the cut "
                              "signal") from None
     H = sp.cancel(sp.together(H))
-    ledger.step(f"{wanted.name}: {wanted.title}", cite, presented(name, sp.factor(H)), presented(name, H))
+    # an untitled ratio's title is its name: say it once
+    ledger.step(wanted.name if wanted.title == wanted.name else f"{wanted.name}: {wanted.title}", cite, presented(name, sp.factor(H)), presented(name, H))
     return sp.factor(H)

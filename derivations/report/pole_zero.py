@@ -38,13 +38,19 @@ def pole_zero_data(form: SeedForm, printed: list[Published], source_prefix: str)
     }
 
 
-def plot_pole_zero(data: dict, title: str):
-    """Two panels: the unit disk, and a zoom on z = 1 where the slow roots crowd."""
+def plot_pole_zero(data: dict, title: str, printed: bool = True):
+    """Two panels: the unit disk, and a zoom on z = 1 where the slow roots crowd.
+
+    Without printed values (``printed=False``: a user's transfer function) one panel, the
+    unit disk widened to hold every root; there is no report to compare with.
+    """
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    if not printed:
+        return _plot_computed(plt, data, title)
     fig, axes = plt.subplots(1, 2, figsize=(8, 3.8))
     circle = np.exp(1j * np.linspace(0, 2 * np.pi, 400))
     for ax, (lo, hi) in zip(axes, ((-1.3, 1.3), (None, None))):
@@ -68,12 +74,34 @@ def plot_pole_zero(data: dict, title: str):
     return fig
 
 
+def _plot_computed(plt, data: dict, title: str):
+    fig, ax = plt.subplots(figsize=(4.2, 3.8))
+    circle = np.exp(1j * np.linspace(0, 2 * np.pi, 400))
+    ax.plot(circle.real, circle.imag, color="0.7", lw=0.8)
+    ax.plot(data["zeros"].real, data["zeros"].imag, "o", mfc="none", mec="C0", ms=8, label="zeros")
+    ax.plot(data["poles"].real, data["poles"].imag, "x", color="C0", ms=8, label="poles")
+    roots = np.concatenate([data["zeros"], data["poles"]])
+    reach = max([1.3] + [1.1 * float(np.max(np.abs(roots.real))), 1.1 * float(np.max(np.abs(roots.imag)))]
+                if roots.size else [1.3])
+    ax.set_xlim(-reach, reach), ax.set_ylim(-reach, reach)
+    ax.set_aspect("equal")
+    ax.grid(True, lw=0.3)
+    ax.set_xlabel("Re z"), ax.set_ylabel("Im z")
+    ax.set_title(title, fontsize=9)
+    ax.legend(fontsize=7, loc="lower left")
+    fig.tight_layout()
+    return fig
+
+
 def pole_zero_artifacts(form: SeedForm, printed: list[Published], source_prefix: str, title: str,
-                        stem: str, short_title: str = "") -> tuple[dict, list[Artifact]]:
-    """The figure's artifacts and the dict the templates render (``title`` is the caption)."""
+                        stem: str, short_title: str = "", compare: bool = True) -> tuple[dict, list[Artifact]]:
+    """The figure's artifacts and the dict the templates render (``title`` is the caption).
+
+    ``compare=False``: no printed values to set beside the computed roots (one panel).
+    """
     import matplotlib.pyplot as plt
 
-    fig = plot_pole_zero(pole_zero_data(form, printed, source_prefix), short_title or title)
+    fig = plot_pole_zero(pole_zero_data(form, printed, source_prefix), short_title or title, printed=compare)
     try:
         artifacts = figure_artifacts(fig, stem)
     finally:

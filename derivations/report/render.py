@@ -109,7 +109,47 @@ def latex_environment() -> jinja2.Environment:
     # long identifiers (case1.gm0.partial_fractions) may break after their dots
     env.filters["breakable"] = lambda text: markupsafe.Markup(
         escape_latex(text).replace(".", r".\allowbreak{}"))
+    env.filters["display"] = _tex_display
     return env
+
+
+#: A fraction whose longer side has more characters than this (commands and braces left
+#: out) may not fit the line; breqn breaks sums at their operators, never inside a \frac.
+_FRACTION_CHARS = 90
+
+
+def _groups(tex: str, start: int, count: int) -> list[str]:
+    """The ``count`` brace groups of ``tex`` from ``start`` (a \frac's numerator, denominator)."""
+    out, depth, begin, k = [], 0, None, start
+    while k < len(tex) and len(out) < count:
+        if tex[k] == "{":
+            depth, begin = depth + 1, (k + 1 if depth == 0 else begin)
+        elif tex[k] == "}":
+            depth -= 1
+            if depth == 0:
+                out.append(tex[begin:k])
+        k += 1
+    return out
+
+
+def _widest_fraction(tex: str) -> int:
+    """The printed length (roughly: characters less commands and braces) of the longest side
+    of any \frac in ``tex``."""
+    widest = 0
+    for match in re.finditer(r"\\frac(?=\{)", tex):
+        for side in _groups(tex, match.end(), 2):
+            widest = max(widest, len(re.sub(r"\\[a-zA-Z]+|[{}]", "", side)))
+    return widest
+
+
+def _tex_display(math, prefix: str = "") -> markupsafe.Markup:
+    """A displayed formula: breqn's ``dmath*``, which breaks long sums at their operators,
+    or, where a single fraction is too long for the line, ``\fitline`` (report.tex.j2), which
+    shrinks it to the line's width only if it is wider."""
+    tex = math.tex if isinstance(math, Math) else str(math)
+    if _widest_fraction(tex) > _FRACTION_CHARS:
+        return markupsafe.Markup(r"\[\fitline{" + prefix + tex + r"}\]")
+    return markupsafe.Markup(r"\begin{dmath*}" + prefix + tex + r"\end{dmath*}")
 
 
 def html_environment() -> jinja2.Environment:

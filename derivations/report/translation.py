@@ -17,7 +17,7 @@ import sympy as sp
 from ..program.model import Configuration
 from ..core.errors import UnshowableResult
 from ..core.ledger import Ledger
-from ..core.printing import Math, escape_latex
+from ..core.printing import Math, escape_latex, to_latex
 from .render import Section, TeX
 from ..core.notation import coefficients, seed_form
 from ..core.symbols import s, z
@@ -66,7 +66,7 @@ def _computer_data(tr: Translation, ct) -> dict:
         rows.append({"where": a.where, "file": a.file, "line": a.line, "subroutine": a.subroutine,
                      "fortran": " ".join(a.text.split()), "fortran_tex": _tt_statement(" ".join(a.text.split())),
                      "difference": Math.of(q.equation), "z": zq.math})
-    return {"name": c.name, "title": c.title, "frame_time": Math.of(cfg.timing.schedules[c.name].symbol),
+    return {"name": c.name, "title": c.title if c.title != c.name else "", "frame_time": Math.of(cfg.timing.schedules[c.name].symbol),
             "frame_time_fortran": c.frame_time, "calls": [s_.name for s_ in c.calls], "reads": reads,
             "writes": writes, "rows": rows}
 
@@ -104,9 +104,63 @@ def _note(tr: Translation, note: dict) -> dict:
     return {"where": note["where"], "printed": note.get("printed", ""), "text": note["text"], "derived": derived}
 
 
-def case_data(tr: Translation, key: str | None = None) -> dict:
-    """One configuration's translation as template data (formulas as :class:`Math`)."""
+def _trivial(q) -> bool:
+    """``X = X``: a label equal to what it names (``(GM_0)^T = (GM_0)^T``) says nothing."""
+    return isinstance(q, sp.Equality) and to_latex(q.lhs) == to_latex(q.rhs)
+
+
+def _dropped_names(a) -> list[str]:
+    """Names a statement reads that its value no longer holds (``U2=1/2*U1``: 1/2 is 0)."""
+    kept = {getattr(q, "name", str(q)).upper() for q in sp.sympify(a.value).free_symbols}
+    return [n for n in a.names if n.upper() not in kept]
+
+
+def _program_note(note: str) -> dict:
+    """A :attr:`ProgramFile.notes` line ``file:line: text`` as ``where`` and ``text``."""
+    where, sep, text = note.partition(": ")
+    return {"where": where, "text": text} if sep else {"where": "", "text": note}
+
+
+def _zero_causes(tr: Translation) -> list[dict]:
+    """The statements that cut signal paths: each reads names its value drops, with the
+    program's notes at that line (an integer division truncated to 0, Sec. II.D rule (a)
+    applies to what the compiler computes)."""
+    notes = {}
+    for p in tr.configuration.programs:
+        for q in map(_program_note, p.notes):
+            notes.setdefault(q["where"], []).append(q["text"])
+    causes = []
+    for ct in tr.computers:
+        for q in ct.equations.equations:
+            a = q.assignment
+            dropped = _dropped_names(a)
+            if dropped:
+                causes.append({"where": a.where, "fortran": " ".join(a.text.split()),
+                               "fortran_tex": _tt_statement(" ".join(a.text.split())),
+                               "dropped": ", ".join(dropped), "notes": notes.get(a.where, [])})
+    return causes
+
+
+def _figure(H, cfg: Configuration, name: str, label: str, stem: str):
+    """A pole-zero map of H at the parameter values (as the seed's cases have), or None for 0."""
+    from .pole_zero import pole_zero_artifacts
+
+    at_values = canonical(H.subs(cfg.values))
+    if at_values == 0:
+        return None, []
+    form = seed_form(*coefficients(at_values))
+    return pole_zero_artifacts(form, [], name, f"{label}: poles and zeros at the parameter values",
+                               stem, short_title=label, compare=False)
+
+
+def case_data(tr: Translation, key: str | None = None, figures: bool = False) -> dict:
+    """One configuration's translation as template data (formulas as :class:`Math`).
+
+    ``figures``: a pole-zero figure for each transfer function (its artifacts under ``artifacts``).
+    """
     cfg = tr.configuration
+    base = key or cfg.name.rsplit(".", 1)[0]
+    artifacts = []
     params = [{"fortran": p.name, "math": Math.of(p.symbol), "value": Math.of(p.value)} for p in cfg.parameters.values()]
     plant = []
     for k, p in enumerate(cfg.plant):
@@ -120,6 +174,7 @@ def case_data(tr: Translation, key: str | None = None) -> dict:
                                                      evaluate=False), evaluate=False)),
                       "numeric": _numeric(tr.plant_symbols[P], cfg, p.key) if P in tr.plant_symbols else None})
     tfs = []
+    causes = None
     for name, H in tr.transfer_functions.items():
         w = cfg.transfer[name]
         label = sp.Symbol("{%s}" % w.latex)
@@ -127,12 +182,24 @@ def case_data(tr: Translation, key: str | None = None) -> dict:
         explicit = []
         if compact.free_symbols & set(tr.plant_symbols) and compact not in tr.plant_symbols:
             shown = presented(label, H)
-            explicit = [Math.of(q) for q in shown] if len(shown) == 1 else []   # long: compact and numeric only
-        tfs.append({"name": name, "title": w.title, "math": [Math.of(q) for q in presented(label, compact)],
-                    "explicit": explicit, "numeric": _numeric(H, cfg, w.key)})
+            explicit = [Math.of(q) for q in shown if not _trivial(q)] if len(shown) == 1 else []   # long: compact and numeric only
+        zero = canonical(H) == 0
+        if zero and causes is None:
+            causes = _zero_causes(tr)
+        figure = None
+        if figures and not zero:
+            figure, arts = _figure(H, cfg, name, f"{name}" if w.title == name else f"{name}, {w.title}",
+                                   f"{base}_{name}_pole_zero")
+            artifacts += arts
+            figure = dict(figure, width="0.5")
+        tfs.append({"name": name, "title": w.title if w.title != name else "",
+                    "math": [Math.of(q) for q in presented(label, compact) if not _trivial(q)],
+                    "explicit": explicit, "numeric": None if zero else _numeric(H, cfg, w.key),
+                    "zero": zero, "causes": (causes or []) if zero else [], "figure": figure})
     corrections = [{"file": p.name, "text": t} for p in cfg.programs for t in p.corrections]
     return {
-        "key": key or cfg.name.rsplit(".", 1)[0], "title": cfg.title, "cite": cfg.cite,
+        "key": base, "title": cfg.title, "artifacts": artifacts,
+        "program_notes": [_program_note(q) for p in cfg.programs for q in p.notes], "cite": cfg.cite,
         "description": " ".join(cfg.description.split()), "config_name": cfg.name,
         "config": _listing(cfg.name, _source(cfg)) if _source(cfg) else None,
         "tables": dict(cfg.tables), "parameters": params,
@@ -155,7 +222,7 @@ _INTRO = [
 ]
 
 
-def translation_section(translations, keys=None, extra_ledgers=None) -> Section:
+def translation_section(translations, keys=None, extra_ledgers=None, figures: bool = False) -> Section:
     """One section (key ``translation``) showing each translation in ``translations``.
 
     Parameters
@@ -163,19 +230,22 @@ def translation_section(translations, keys=None, extra_ledgers=None) -> Section:
     translations : Translation or list of Translation
     keys : optional list of short keys (anchors) for the cases
     extra_ledgers : optional list (per translation) of further ledgers to show
+    figures : a pole-zero figure for every transfer function (a user's report; the seed's
+        cases have theirs in their own sections)
     """
     if isinstance(translations, Translation):
         translations = [translations]
-    cases = []
+    cases, artifacts = [], []
     for k, tr in enumerate(translations):
-        data = case_data(tr, keys[k] if keys else None)
+        data = case_data(tr, keys[k] if keys else None, figures)
+        artifacts += data.pop("artifacts")
         if extra_ledgers and extra_ledgers[k]:
             data["ledgers"] += [l.to_data() for l in extra_ledgers[k]]
         cases.append(data)
     return Section("translation", "Mechanical translation of the programs (Sec. II.D)",
-                   "Sec. II.D; Tables 9-14; Fig. 12", {"intro": _INTRO, "cases": cases})
+                   "Sec. II.D; Tables 9-14; Fig. 12", {"intro": _INTRO, "cases": cases}, artifacts=artifacts)
 
 
 def build_sections(configuration: Configuration) -> list[Section]:
-    """The report's sections for a user's own configuration: its translation."""
-    return [translation_section(translate(configuration))]
+    """The report's sections for a user's own configuration: its translation, with figures."""
+    return [translation_section(translate(configuration), figures=True)]

@@ -33,7 +33,7 @@ def user_sections(path: Path, progress: Callable[[str], None],
     configuration = load_configuration(path, allow_outside=allow_outside)
     progress(f"translating {configuration.title}")
     translation = translate(configuration)
-    sections = [translation_section(translation)]
+    sections = [translation_section(translation, figures=True)]
     meta = {"title": configuration.title,
             "subtitle": f"Configuration {Path(path).name}, analysed by the procedure of NASA CR-152340, Sec. II.D",
             "abstract": configuration.description or ""}
