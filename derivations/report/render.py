@@ -110,7 +110,23 @@ def latex_environment() -> jinja2.Environment:
     env.filters["breakable"] = lambda text: markupsafe.Markup(
         escape_latex(text).replace(".", r".\allowbreak{}"))
     env.filters["display"] = _tex_display
+    env.filters["breakwords"] = _break_long_words
     return env
+
+
+#: A word (no blanks) longer than this may not fit what is left of a line: it may break after
+#: its dots, slashes and underscores (scipy.signal.cont2discrete, examples/io_front_end).
+_LONG_WORD = 18
+
+
+def _break_long_words(text) -> markupsafe.Markup:
+    """``text`` escaped for LaTeX, long words breakable after ``.``, ``/`` and ``_``."""
+    def word(match):
+        raw = match.group()
+        tex = escape_latex(raw)
+        return tex if len(raw) <= _LONG_WORD else re.sub(r"(\.|/|\\_)", lambda m: m.group() + r"\allowbreak{}", tex)
+    return markupsafe.Markup("".join(word(m) if m.group().strip() else escape_latex(m.group())
+                                     for m in re.finditer(r"\S+|\s+", str(text))))
 
 
 #: A fraction whose longer side has more characters than this (commands and braces left
