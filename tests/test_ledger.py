@@ -46,3 +46,26 @@ def test_equations_and_lists_compare_side_by_side():
     assert identical(sp.Eq(z, a * (T + 1)), sp.Eq(z, a * T + a))
     assert identical([z + 1, z], [1 + z, z])
     assert identical([z + 1], [z + 1, z]) is None
+
+
+def test_steps_store_their_measured_difference_and_tolerance(monkeypatch):
+    import derivations.core.ledger as ledger_module
+
+    ledger = Ledger("demo")
+    premise = ledger.given("premise", "Eq. 1", (z - 1) * (z + 1))
+    ledger.step("expand", "algebra", z**2 - 1, premise)
+    monkeypatch.setattr(ledger_module, "_exactly_zero", lambda diff: False)  # exactness "out of reach"
+    ledger.step("gamma", "identity", sp.gamma(a + 1) / sp.gamma(a), a)
+    ledger.cross_check("route", "Eq. 2", z, np.array([1.0, 2.0]), np.array([1.0, 2.0 + 2e-12]), 1e-9, "numpy")
+    given, exact, numeric, cross = ledger.steps
+    assert (given.measured, given.tolerance) == (None, None)
+    assert (exact.measured, exact.tolerance) == (0.0, 0.0)
+    assert numeric.check == "numeric" and 0.0 <= numeric.measured <= numeric.tolerance == 1e-30
+    assert cross.measured == pytest.approx(1e-12, rel=1e-3) and cross.tolerance == 1e-9
+
+
+def test_a_step_that_says_nothing_shows_nothing():
+    P = sp.Symbol("{(GM_0)^T}")
+    ledger = Ledger("demo")
+    ledger.given("premise", "Eq. 1", [sp.Eq(P, P, evaluate=False), sp.Eq(P, 2 * P, evaluate=False)])
+    assert [m.tex for m in ledger.steps[0].math()] == ["{(GM_0)^T} = 2 {(GM_0)^T}"]

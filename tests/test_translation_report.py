@@ -71,3 +71,106 @@ def test_a_users_names_and_titles_are_escaped(tmp_path):
 def test_the_section_compiles(section, tmp_path):
     names = build_report([section], META, out_dir=tmp_path / "report", extra=[], progress=lambda m: None)
     assert "report.pdf" in names and (tmp_path / "report" / "report.pdf").stat().st_size > 10000
+
+
+def _user(tmp_path, program, toml_extra="", title_computer=""):
+    (tmp_path / "p.f").write_text(program)
+    (tmp_path / "c.toml").write_text(textwrap.dedent(f"""
+        title = "user"
+        [parameters]
+        G = {{ symbol = "g", value = 0.5 }}
+        DT = {{ symbol = "T", value = 0.1 }}
+        [computer.CPU]
+        {title_computer}
+        frame_time = "DT"
+        programs = ["p.f"]
+        calls = ["P"]
+        reads = {{ U = "outside" }}
+        writes = ["Y"]
+        [transfer.H]
+        output = "Y"
+        input = "U"
+        """) + toml_extra)
+    return build_sections(load_configuration(tmp_path / "c.toml"))
+
+
+def test_a_zero_transfer_function_names_the_statement_and_its_note(tmp_path):
+    sections = _user(tmp_path, "      SUBROUTINE P\n      V=1/2*U\n      Y=Y+G*V\n      END\n")
+    [tf] = sections[0].data["cases"][0]["transfer"]
+    assert tf["zero"] and tf["numeric"] is None and tf["figure"] is None
+    [cause] = tf["causes"]
+    assert cause["where"] == "p.f:2" and cause["dropped"] == "U"
+    assert any("integer division 1/2 truncates to 0" in q for q in cause["notes"])
+    tex, html = render(sections, META)
+    for text in (tex, html):
+        assert "Identically zero" in text and "The statement that makes it so:" in text
+        assert "p.f:2" in text and "integer division 1/2 truncates to 0" in text
+        assert "How the compiler reads the programs" in text   # every program note, as a note
+
+
+def test_a_nonzero_transfer_function_has_no_zero_note_and_a_figure(tmp_path):
+    sections = _user(tmp_path, "      SUBROUTINE P\n      Y=Y+G*U\n      END\n")
+    [tf] = sections[0].data["cases"][0]["transfer"]
+    assert not tf["zero"] and tf["causes"] == [] and tf["figure"]["pdf"].endswith("_H_pole_zero.pdf")
+    names = {a.name for a in sections[0].artifacts}
+    assert {tf["figure"]["pdf"], tf["figure"]["svg"]} <= names
+    tex, html = render(sections, META)
+    assert "Identically zero" not in tex and tf["figure"]["pdf"].replace("_", r"\_") in tex
+    assert tf["figure"]["svg"] in html
+
+
+def test_sequence_field_notes_are_shown(tmp_path):
+    line = "      Y=Y+G*U"
+    sections = _user(tmp_path, "      SUBROUTINE P\n" + line + " " * (72 - len(line)) + "SEQ00020\n      END\n")
+    notes = sections[0].data["cases"][0]["program_notes"]
+    assert notes == [{"where": "p.f:2", "text": notes[0]["text"]}] and "SEQ00020" in notes[0]["text"]
+    tex, html = render(sections, META)
+    assert "columns 73-80 ignored" in tex and "columns 73-80 ignored" in html
+
+
+def test_untitled_items_are_named_once(tmp_path):
+    tex, html = render(_user(tmp_path, "      SUBROUTINE P\n      Y=Y+G*U\n      END\n"), META)
+    assert r"\subsubsection*{\texttt{CPU}}" in tex and r"CPU (\texttt{CPU})" not in tex
+    assert r"\texttt{H}:" in tex and r"\texttt{H}, H:" not in tex
+    assert "<h4><code>CPU</code></h4>" in html and "<code>H</code>, H:" not in html
+    assert "H: H" not in tex   # the ledger's step for the ratio
+    titled, _ = render(_user(tmp_path, "      SUBROUTINE P\n      Y=Y+G*U\n      END\n",
+                             title_computer='title = "Host"'), META)
+    assert r"Host (\texttt{CPU})" in titled
+
+
+def test_trivial_lines_are_dropped(section):
+    tex, html = render([section], META)
+    assert "{(GM_0)^T} = {(GM_0)^T}" not in tex   # in the transfer functions and in the ledgers
+    gm0 = next(t for t in section.data["cases"][0]["transfer"] if t["name"] == "GM0")
+    assert gm0["math"] == [] and gm0["numeric"] is not None
+
+
+def test_a_long_fraction_is_split_into_numerator_and_denominator(tmp_path):
+    import sympy as sp
+    from derivations.report.translation import _shown
+    from derivations.core.symbols import z
+
+    label = sp.Symbol("H")
+    long = sum(sp.Symbol(f"k_{i}") * z ** i for i in range(12)) / (z ** 13 - sp.Symbol("a"))
+    shown = _shown(label, long)
+    assert [str(q.lhs) for q in shown] == ["H", "N(z)", "D(z)"]
+    assert sp.simplify(shown[1].rhs / shown[2].rhs - long) == 0
+    assert _shown(label, 1 / (z - 1)) == [sp.Eq(label, 1 / (z - 1), evaluate=False)]
+
+
+def test_displays_break_or_shrink():
+    from derivations.report.render import latex_environment
+
+    display = latex_environment().filters["display"]
+    assert str(display(Math(r"x = a + b"))).startswith(r"\begin{dmath*}")
+    wide = Math(r"x = \frac{" + " + ".join(f"k_{{{i}}} z^{{{i}}}" for i in range(30)) + "}{z - 1}")
+    assert str(display(wide)) == r"\[\fitline{" + wide.tex + r"}\]"
+
+
+def test_parameter_values_written_as_decimals_print_as_decimals():
+    import sympy as sp
+    from derivations.report.translation import _decimals
+
+    assert _decimals(sp.Rational(6283185307179586, 500000000000000)) == sp.Float("12.566370614359172", 17)
+    assert _decimals(sp.Rational(1, 20)) == sp.Rational(1, 20) and _decimals(sp.Rational(1, 3)) == sp.Rational(1, 3)

@@ -29,7 +29,7 @@ import numpy as np
 import sympy as sp
 
 from .errors import DerivationError
-from .printing import Math
+from .printing import Math, to_latex
 
 __all__ = ["Ledger", "Step", "identical"]
 
@@ -54,8 +54,15 @@ class Step:
     tolerance: float | None = None
 
     def math(self) -> list[Math]:
+        """The step's formulas as shown; ``X = X`` (a ratio that is the plant's own symbol,
+        ``(GM_0)^T = (GM_0)^T``) says nothing and is left out."""
         items = self.result if isinstance(self.result, (list, tuple)) else [self.result]
-        return [Math.of(_shown(item)) for item in items]
+        shown = [Math.of(_shown(item)) for item in items if not _says_nothing(item)]
+        return shown
+
+
+def _says_nothing(item) -> bool:
+    return isinstance(item, sp.Equality) and to_latex(item.lhs) == to_latex(item.rhs)
 
 
 _VARIABLES = {sp.Symbol("z"), sp.Symbol("s")}

@@ -28,7 +28,8 @@ from .scratch import log_path, scratch_directory
 from ..core.printing import Math, escape_latex
 
 __all__ = ["Section", "TeX", "latex_environment", "html_environment", "render", "build_report",
-           "ReportBuildError", "TEX_INSTALL_HINT", "TEX_PACKAGES", "FORMATS", "latexmk_available", "json_bytes"]
+           "ReportBuildError", "TEX_INSTALL_HINT", "TEX_PACKAGES", "FORMATS", "latexmk_available", "json_bytes",
+           "widest_fraction", "FRACTION_CHARS"]
 
 
 
@@ -116,7 +117,7 @@ def latex_environment() -> jinja2.Environment:
 
 #: A word (no blanks) longer than this may not fit what is left of a line: it may break after
 #: its dots, slashes and underscores (scipy.signal.cont2discrete, examples/io_front_end).
-_LONG_WORD = 18
+_LONG_WORD = 12
 
 
 def _break_long_words(text) -> markupsafe.Markup:
@@ -131,7 +132,7 @@ def _break_long_words(text) -> markupsafe.Markup:
 
 #: A fraction whose longer side has more characters than this (commands and braces left
 #: out) may not fit the line; breqn breaks sums at their operators, never inside a \frac.
-_FRACTION_CHARS = 90
+FRACTION_CHARS = 90
 
 
 def _groups(tex: str, start: int, count: int) -> list[str]:
@@ -148,7 +149,7 @@ def _groups(tex: str, start: int, count: int) -> list[str]:
     return out
 
 
-def _widest_fraction(tex: str) -> int:
+def widest_fraction(tex: str) -> int:
     """The printed length (roughly: characters less commands and braces) of the longest side
     of any \frac in ``tex``."""
     widest = 0
@@ -163,7 +164,7 @@ def _tex_display(math, prefix: str = "") -> markupsafe.Markup:
     or, where a single fraction is too long for the line, ``\fitline`` (report.tex.j2), which
     shrinks it to the line's width only if it is wider."""
     tex = math.tex if isinstance(math, Math) else str(math)
-    if _widest_fraction(tex) > _FRACTION_CHARS:
+    if widest_fraction(tex) > FRACTION_CHARS:
         return markupsafe.Markup(r"\[\fitline{" + prefix + tex + r"}\]")
     return markupsafe.Markup(r"\begin{dmath*}" + prefix + tex + r"\end{dmath*}")
 

@@ -18,7 +18,7 @@ from ..program.model import Configuration
 from ..core.errors import UnshowableResult
 from ..core.ledger import Ledger
 from ..core.printing import Math, escape_latex, to_latex
-from .render import Section, TeX
+from .render import FRACTION_CHARS, Section, TeX, widest_fraction
 from ..core.notation import coefficients, seed_form
 from ..core.symbols import s, z
 from ..loops.translate import Translation, translate
@@ -104,6 +104,45 @@ def _note(tr: Translation, note: dict) -> dict:
     return {"where": note["where"], "printed": note.get("printed", ""), "text": note["text"], "derived": derived}
 
 
+def _shown(label, expr) -> list:
+    """``label = expr`` as :func:`~derivations.core.algebra.presented` gives it, or, where that
+    is one fraction too wide for the line, as ``label = N(z)/D(z)`` with N and D written out
+    (breqn breaks their sums; it cannot break a fraction)."""
+    shown = presented(label, expr)
+    if len(shown) == 1 and widest_fraction(to_latex(shown[0])) > FRACTION_CHARS:
+        num, den = sp.fraction(canonical(expr))
+        if den != 1:
+            N, D = sp.Symbol("N(z)"), sp.Symbol("D(z)")
+            return [sp.Eq(label, N / D, evaluate=False), sp.Eq(N, num, evaluate=False),
+                    sp.Eq(D, den, evaluate=False)]
+    return shown
+
+
+#: a rational with a larger denominator was written as a decimal (0.0125, 12.566370614359172):
+#: it is shown as one, not as 125/10000 or a sixteen-digit fraction
+_DECIMAL_DENOMINATOR = 1000
+
+
+def _decimals(expr):
+    """``expr`` for display: rationals with a large power-of-ten-like denominator as decimals."""
+    from decimal import Decimal, localcontext
+
+    def decimal(q):
+        den = int(q.q)
+        while den % 2 == 0:
+            den //= 2
+        while den % 5 == 0:
+            den //= 5
+        if den != 1 or q.q <= _DECIMAL_DENOMINATOR:
+            return q
+        with localcontext() as ctx:
+            ctx.prec = len(str(abs(q.p))) + len(str(q.q)) + 2   # a terminating fraction: exact
+            text = str(Decimal(int(q.p)) / Decimal(int(q.q)))
+        return sp.Float(text, max(15, len(text.replace("-", "").replace(".", "").lstrip("0"))))
+    expr = sp.sympify(expr)
+    return expr.xreplace({q: decimal(q) for q in expr.atoms(sp.Rational) if not q.is_Integer})
+
+
 def _trivial(q) -> bool:
     """``X = X``: a label equal to what it names (``(GM_0)^T = (GM_0)^T``) says nothing."""
     return isinstance(q, sp.Equality) and to_latex(q.lhs) == to_latex(q.rhs)
@@ -161,7 +200,8 @@ def case_data(tr: Translation, key: str | None = None, figures: bool = False) ->
     cfg = tr.configuration
     base = key or cfg.name.rsplit(".", 1)[0]
     artifacts = []
-    params = [{"fortran": p.name, "math": Math.of(p.symbol), "value": Math.of(p.value)} for p in cfg.parameters.values()]
+    params = [{"fortran": p.name, "math": Math.of(p.symbol), "value": Math.of(_decimals(p.value))}
+              for p in cfg.parameters.values()]
     plant = []
     for k, p in enumerate(cfg.plant):
         from ..loops.interconnection import plant_symbol
@@ -169,7 +209,7 @@ def case_data(tr: Translation, key: str | None = None, figures: bool = False) ->
 
         P = plant_symbol(k, len(cfg.plant))
         plant.append({"title": p.title, "input": p.input, "output": p.output,
-                      "G": Math.of(sp.Eq(sp.Symbol("G(s)"), sp.factor(p.G), evaluate=False)),
+                      "G": Math.of(sp.Eq(sp.Symbol("G(s)"), _decimals(sp.factor(p.G)), evaluate=False)),
                       "GM0": Math.of(sp.Eq(P, sp.Add(*zoh_partial_fractions(p.G, s, z, cfg.timing.frame_time),
                                                      evaluate=False), evaluate=False)),
                       "numeric": _numeric(tr.plant_symbols[P], cfg, p.key) if P in tr.plant_symbols else None})
@@ -193,7 +233,7 @@ def case_data(tr: Translation, key: str | None = None, figures: bool = False) ->
             artifacts += arts
             figure = dict(figure, width="0.5")
         tfs.append({"name": name, "title": w.title if w.title != name else "",
-                    "math": [Math.of(q) for q in presented(label, compact) if not _trivial(q)],
+                    "math": [Math.of(q) for q in _shown(label, compact) if not _trivial(q)],
                     "explicit": explicit, "numeric": None if zero else _numeric(H, cfg, w.key),
                     "zero": zero, "causes": (causes or []) if zero else [], "figure": figure})
     corrections = [{"file": p.name, "text": t} for p in cfg.programs for t in p.corrections]
