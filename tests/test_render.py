@@ -84,3 +84,13 @@ def test_an_interrupt_kills_the_whole_process_group(tmp_path):
         time.sleep(0.05)
     else:
         pytest.fail("the child survived")
+
+
+def test_long_words_may_break_after_dots_and_slashes():
+    from derivations.report.render import latex_environment
+
+    breakwords = latex_environment().filters["breakwords"]
+    assert str(breakwords("scipy.signal.cont2discrete (zoh)")) == \
+        r"scipy.\allowbreak{}signal.\allowbreak{}cont2discrete (zoh)"
+    assert str(breakwords("examples/io_front_end")) == r"examples/\allowbreak{}io\_front\_end"
+    assert str(breakwords("Sec. II.D; (1/T) 100% $x$")) == r"Sec. II.D; (1/T) 100\% \$x\$"   # short: escaped only

@@ -116,16 +116,17 @@ def latex_environment() -> jinja2.Environment:
 
 
 #: A word (no blanks) longer than this may not fit what is left of a line: it may break after
-#: its dots, slashes and underscores (scipy.signal.cont2discrete, examples/io_front_end).
-_LONG_WORD = 12
+#: a dot or slash between letters (scipy.signal.cont2discrete, examples/io_front_end).
+_LONG_WORD = 16
 
 
 def _break_long_words(text) -> markupsafe.Markup:
-    """``text`` escaped for LaTeX, long words breakable after ``.``, ``/`` and ``_``."""
+    """``text`` escaped for LaTeX, long words breakable after a ``.`` or ``/`` between letters."""
     def word(match):
         raw = match.group()
         tex = escape_latex(raw)
-        return tex if len(raw) <= _LONG_WORD else re.sub(r"(\.|/|\\_)", lambda m: m.group() + r"\allowbreak{}", tex)
+        return tex if len(raw) <= _LONG_WORD else re.sub(r"(?<=[A-Za-z0-9])[./](?=[A-Za-z])",
+                                                        lambda m: m.group() + r"\allowbreak{}", tex)
     return markupsafe.Markup("".join(word(m) if m.group().strip() else escape_latex(m.group())
                                      for m in re.finditer(r"\S+|\s+", str(text))))
 
