@@ -1,4 +1,5 @@
 """build.py, the command line: a user's configuration, and bad input (exit 2, nothing touched)."""
+import json
 from pathlib import Path
 
 import pytest
@@ -12,7 +13,10 @@ def test_user_configuration_builds_a_report(tmp_path):
     out = tmp_path / "report"
     assert build.main(["--config", str(EXAMPLE), "--out", str(out)]) == 0
     html = (out / "report.html").read_text()
-    assert "<math" in html and (out / "checks.json").read_text().strip() == "[]"
+    assert "<math" in html
+    checks = json.loads((out / "checks.json").read_text())   # the verifications that ran
+    assert checks and all(c["measured"] <= c["tolerance"] for c in checks)
+    assert json.loads((out / "results.json").read_text())["transfer_functions"]
 
 
 @pytest.mark.parametrize("text, message", [

@@ -85,7 +85,10 @@ def test_a_quiet_build_prints_nothing_and_publishes_a_link(report):
     out, _ = report
     assert out.is_symlink() and (out / "report.html").is_file() and not (out / "report.pdf").exists()
     manifest = json.loads((out / MANIFEST).read_text())
-    assert set(manifest["files"]) == {"checks.json", "report.html"} and manifest["not_produced"] == {}
+    figures = {f for f in manifest["files"] if f.startswith("figures/")}
+    assert figures and all(f.endswith("_pole_zero.svg") for f in figures)   # one per transfer function
+    assert set(manifest["files"]) - figures == {"checks.json", "report.html", "results.json"}
+    assert manifest["not_produced"] == {}
 
 
 def test_bad_input_is_one_line_exit_2_and_the_report_unchanged(report, tmp_path):
@@ -184,7 +187,7 @@ def test_a_read_only_directory_is_one_line(report, changed):
 
 def test_an_unexpected_exception_is_one_line_and_a_log(report, tmp_path):
     out, before = report
-    prelude = ("import derivations.report.translation as t\n"
+    prelude = ("import derivations.loops.translate as t\n"
                "def boom(cfg):\n    raise RecursionError('maximum recursion depth exceeded')\n"
                "t.translate = boom\n")
     result = run("--quiet", "--config", str(EXAMPLE), "--out", str(out), tmp=tmp_path, prelude=prelude)
@@ -215,7 +218,7 @@ def test_format_html_only_section(tmp_path):
     out = tmp_path / "r"
     result = run("--quiet", "--config", str(EXAMPLE), "--only", "translation", "--format", "html", "--out", str(out))
     assert result.returncode == 0 and result.stderr == ""
-    assert {p.name for p in out.iterdir()} == {"report.html", "checks.json", MANIFEST}
+    assert {p.name for p in out.iterdir()} == {"report.html", "checks.json", "results.json", "figures", MANIFEST}
     result = run("--quiet", "--config", str(EXAMPLE), "--only", "case1", "--out", str(out))
     assert result.returncode == 2 and one_line(result) == "--only: no section 'case1' (sections: translation)"
 

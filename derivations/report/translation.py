@@ -3,7 +3,10 @@
 :func:`translation_section` turns translations into one :class:`~derivations.report.render.Section`
 (key ``translation``): for each configuration the FORTRAN beside its difference and
 z-domain equations, per computer, the plant, the transfer functions, the corrections made
-to the transcription's listings, the notes comparing the printed tables, and the ledgers.
+to the transcription's listings, the notes comparing the printed tables, the notes on how
+the compiler reads the program text (integer division, the sequence field), and the ledgers.
+A transfer function that is identically zero says so and names the statements that drop
+the signals they read; a user's report has a pole-zero figure for every other one.
 :func:`build_sections` serves a user's own configuration (``build.py --config
 system.toml``); :mod:`derivations.seed.translation` uses it for the seed's Cases 1-3.
 """
