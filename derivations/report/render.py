@@ -28,7 +28,8 @@ from .scratch import log_path, scratch_directory
 from ..core.printing import Math, escape_latex
 
 __all__ = ["Section", "TeX", "latex_environment", "html_environment", "render", "build_report",
-           "ReportBuildError", "TEX_INSTALL_HINT", "TEX_PACKAGES", "FORMATS", "latexmk_available", "json_bytes"]
+           "ReportBuildError", "TEX_INSTALL_HINT", "TEX_PACKAGES", "FORMATS", "latexmk_available", "json_bytes",
+           "widest_fraction", "FRACTION_CHARS"]
 
 
 
@@ -109,7 +110,64 @@ def latex_environment() -> jinja2.Environment:
     # long identifiers (case1.gm0.partial_fractions) may break after their dots
     env.filters["breakable"] = lambda text: markupsafe.Markup(
         escape_latex(text).replace(".", r".\allowbreak{}"))
+    env.filters["display"] = _tex_display
+    env.filters["breakwords"] = _break_long_words
     return env
+
+
+#: A word (no blanks) longer than this may not fit what is left of a line: it may break after
+#: a dot or slash between letters (scipy.signal.cont2discrete, examples/io_front_end).
+_LONG_WORD = 16
+
+
+def _break_long_words(text) -> markupsafe.Markup:
+    """``text`` escaped for LaTeX, long words breakable after a ``.`` or ``/`` between letters."""
+    def word(match):
+        raw = match.group()
+        tex = escape_latex(raw)
+        return tex if len(raw) <= _LONG_WORD else re.sub(r"(?<=[A-Za-z0-9])[./](?=[A-Za-z])",
+                                                        lambda m: m.group() + r"\allowbreak{}", tex)
+    return markupsafe.Markup("".join(word(m) if m.group().strip() else escape_latex(m.group())
+                                     for m in re.finditer(r"\S+|\s+", str(text))))
+
+
+#: A fraction whose longer side has more characters than this (commands and braces left
+#: out) may not fit the line; breqn breaks sums at their operators, never inside a \frac.
+FRACTION_CHARS = 90
+
+
+def _groups(tex: str, start: int, count: int) -> list[str]:
+    """The ``count`` brace groups of ``tex`` from ``start`` (a \frac's numerator, denominator)."""
+    out, depth, begin, k = [], 0, None, start
+    while k < len(tex) and len(out) < count:
+        if tex[k] == "{":
+            depth, begin = depth + 1, (k + 1 if depth == 0 else begin)
+        elif tex[k] == "}":
+            depth -= 1
+            if depth == 0:
+                out.append(tex[begin:k])
+        k += 1
+    return out
+
+
+def widest_fraction(tex: str) -> int:
+    """The printed length (roughly: characters less commands and braces) of the longest side
+    of any \frac in ``tex``."""
+    widest = 0
+    for match in re.finditer(r"\\frac(?=\{)", tex):
+        for side in _groups(tex, match.end(), 2):
+            widest = max(widest, len(re.sub(r"\\[a-zA-Z]+|[{}]", "", side)))
+    return widest
+
+
+def _tex_display(math, prefix: str = "") -> markupsafe.Markup:
+    """A displayed formula: breqn's ``dmath*``, which breaks long sums at their operators,
+    or, where a single fraction is too long for the line, ``\fitline`` (report.tex.j2), which
+    shrinks it to the line's width only if it is wider."""
+    tex = math.tex if isinstance(math, Math) else str(math)
+    if widest_fraction(tex) > FRACTION_CHARS:
+        return markupsafe.Markup(r"\[\fitline{" + prefix + tex + r"}\]")
+    return markupsafe.Markup(r"\begin{dmath*}" + prefix + tex + r"\end{dmath*}")
 
 
 def html_environment() -> jinja2.Environment:

@@ -30,7 +30,7 @@ from . import case3
 from . import responses
 from . import translation as seed_translation
 from .case_result import CaseResult
-from .sources import CONFIGS_DIR, PROGRAMS_DIR, REGISTRY_DIR
+from .sources import BUILTIN, CONFIGS_DIR, PROGRAMS_DIR, REGISTRY_DIR
 from ..checks.registry import CheckResult, check_all, load_registry
 from ..checks.status import Status, count_statuses
 from .formulation import control_ledger
@@ -38,6 +38,7 @@ from ..report.cache import OFF, Cache
 from ..report.output import Artifact
 from .parameters import infer_T_L, seed_parameters
 from ..report.pole_zero import pole_zero_artifacts
+from ..report.results import results_artifact
 from ..core import symbols
 from ..core.printing import Math
 from ..report.render import Section, json_bytes
@@ -194,4 +195,5 @@ def seed_sections(progress: Callable[[str], None] = lambda m: None,
     sections.append(Section("errata", "Errata", "findings", {
         "rows": [_row(c) for c in checks if c.status is not Status.AGREES and not c.formulas],
         "formula_checks": [_row(c) for c in checks if c.status is not Status.AGREES and c.formulas]}))
-    return sections, [Artifact("checks.json", json_bytes([c.to_json() for c in checks]))]
+    return sections, [Artifact("checks.json", json_bytes([c.to_json() for c in checks])),
+                      results_artifact(seed_translation.seed_translations(), BUILTIN)]
