@@ -118,3 +118,11 @@ def test_buffer_registers_of_case4():
     assert hold_sample_matrix(3, 2, p, "read-first") == sp.Matrix([[0, 0, 1 / p], [0, 1, 0]])
     with pytest.raises(ValueError, match="convention must be one of"):
         hold_sample_matrix(2, 3, p, "simultaneous")
+
+
+def test_lifting_a_single_rate_series_is_the_product_of_the_lifts():
+    # lifting is a homomorphism for a same-rate chain (used for the 8400 in Case 4)
+    G, H = (zn + 1) / (zn - c), sp.Rational(1, 2) * zn / (zn - sp.Rational(1, 3)) ** 2
+    for n in (2, 3):
+        assert _same(lifted_residues(G * H, n, zn, p),
+                     lifted_residues(G, n, zn, p) * lifted_residues(H, n, zn, p))
