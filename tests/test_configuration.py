@@ -206,7 +206,7 @@ def test_every_existing_configuration_still_loads():
 
     files = sorted(Path(CONFIGS_DIR).glob("*.toml")) + [Path(__file__).resolve().parents[1] / "examples"
                                                         / "pi_euler" / "system.toml"]
-    assert len(files) == 4
+    assert len(files) == 8  # Cases 1-3, the four Case 4 element configurations, the example
     for path in files:
         # the seed's configurations name its programs in seed/programs/, beside configs/
         cfg = load_configuration(path, allow_outside=path.parent == Path(CONFIGS_DIR))
