@@ -101,7 +101,8 @@ def test_latex_holds_the_text_escaped(built):
         assert tag in tex, f"{field} is not in report.tex"
         # every occurrence of the field: no raw command, special or template syntax survives
         for at in (m.start() for m in re.finditer(re.escape(tag), tex)):
-            piece = tex[at:at + 400]
+            # \allowbreak{} after a slash only lets a long word break (report/render.py)
+            piece = tex[at:at + 600].replace(r"\allowbreak{}", "")
             assert r"\input{" not in piece and r"\write18{" not in piece, piece
             assert r"\textbackslash{}input\{/etc/passwd\}" in piece, piece
             assert not re.search(r"(?<!\\)[$%#&~_]", piece.split("\n")[0]), piece
