@@ -32,7 +32,7 @@ from scipy import signal
 
 from ..core.ledger import Ledger
 from ..core.symbols import T, p, z
-from ..transforms.numeric import coefficients, evaluate
+from ..core.numeric import coefficients, evaluate
 from ..transforms.vector_switch import lifted_residues
 from . import case4
 from .case4 import b1, b2, z2, z3
@@ -88,7 +88,7 @@ def open_loop_denominator(values: dict) -> sp.Poly:
 def closed_loop_poles(values: dict | None = None, points: int = 32) -> np.ndarray:
     """Roots in p of chi(p) = det A^T(p) Delta(p), the closed-loop characteristic polynomial.
 
-    det A^T is evaluated (:func:`derivations.transforms.numeric.evaluate`) at ``points``
+    det A^T is evaluated (:func:`derivations.core.numeric.evaluate`) at ``points``
     points of the circle |p| = 2 and chi's coefficients taken by FFT; the coefficients above
     Delta's degree must vanish (chi is a polynomial of the loop's order), which is checked.
     """
