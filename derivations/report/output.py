@@ -10,7 +10,7 @@ from __future__ import annotations
 import io
 from dataclasses import dataclass
 
-__all__ = ["Artifact", "figure_artifacts", "csv_artifact"]
+__all__ = ["Artifact", "figure_artifacts", "figure_with_data", "csv_artifact"]
 
 
 @dataclass(frozen=True)
@@ -36,6 +36,18 @@ def figure_artifacts(fig, stem: str) -> list[Artifact]:
             fig.savefig(buf, format=fmt, metadata=metadata)
             out.append(Artifact(f"figures/{stem}.{fmt}", buf.getvalue()))
     return out
+
+
+def figure_with_data(fig, stem: str, header: list[str], columns: list) -> list[Artifact]:
+    """``figures/<stem>.pdf``, ``.svg`` and the plotted data beside them as ``figures/<stem>.csv``;
+    closes ``fig`` (every figure of the report comes with its CSV)."""
+    import matplotlib.pyplot as plt
+
+    try:
+        out = figure_artifacts(fig, stem)
+    finally:
+        plt.close(fig)
+    return out + [csv_artifact(f"figures/{stem}.csv", header, list(zip(*columns)))]
 
 
 def csv_artifact(name: str, header: list[str], rows) -> Artifact:

@@ -28,7 +28,7 @@ from ..core.errors import InputError
 from ..responses import fidelity as F
 from ..responses.hybrid import HybridModel, hybrid_model
 from ..responses.intersample import intersample_model
-from .output import Artifact, csv_artifact, figure_artifacts
+from .output import Artifact, figure_with_data
 from .render import Section
 
 __all__ = ["frequency_data", "frequency_plot", "sinusoid_data", "sinusoid_plot", "overlay_data", "overlay_plot",
@@ -193,12 +193,7 @@ def figure_with_csv(fig, stem: str, header: list[str], columns: list, caption: s
 
     Returns the template's figure dict and the artifacts.
     """
-    plt = _pyplot()
-    try:
-        out = figure_artifacts(fig, stem)
-    finally:
-        plt.close(fig)
-    out.append(csv_artifact(f"figures/{stem}.csv", header, list(zip(*columns))))
+    out = figure_with_data(fig, stem, header, columns)
     return {"pdf": f"figures/{stem}.pdf", "svg": f"figures/{stem}.svg", "csv": f"figures/{stem}.csv",
             "caption": caption}, out
 

@@ -12,14 +12,12 @@ system.toml``); :mod:`derivations.seed.translation` uses it for the seed's Cases
 """
 from __future__ import annotations
 
-import functools
 import re
 
 import sympy as sp
 
 from ..program.model import Configuration
 from ..core.errors import UnshowableResult
-from ..core.ledger import Ledger
 from ..core.printing import Math, escape_latex, to_latex
 from .render import FRACTION_CHARS, Section, TeX, widest_fraction
 from ..core.notation import seed_form

@@ -35,7 +35,7 @@ from ..core.symbols import T, p, z
 from ..core.numeric import coefficients, evaluate
 from ..transforms.vector_switch import lifted_residues
 from . import case4
-from .case4 import b1, b2, z2, z3
+from .case4 import b1, b2, z2
 from .sources import builtin_configuration
 
 __all__ = ["VALUES", "numeric_values", "lifted_loop", "open_loop_denominator", "closed_loop_poles", "period_map_poles", "verified_loop"]

@@ -12,7 +12,7 @@ import numpy as np
 
 from ..responses.integration_response import (AMPLITUDE_DB, PHASE_DEG, THETA_MAX, amplitude_db, double_ratio,
                                    phase_deg, single_ratio)
-from ..report.output import Artifact, csv_artifact, figure_artifacts
+from ..report.output import Artifact, figure_with_data
 
 __all__ = ["THETA_MIN", "FIGURE_POINTS", "fig2_data", "fig2_plot", "fig3_data", "fig3_plot",
            "band_single_data", "band_single_plot", "band_double_plot", "artifacts"]
@@ -179,11 +179,4 @@ def band_double_plot(values: np.ndarray, B: np.ndarray, seed: dict, optimum: tup
 
 def artifacts(fig, stem: str, header: list[str], columns: list) -> list[Artifact]:
     """``figures/<stem>.pdf``, ``.svg`` and the data beside them as ``figures/<stem>.csv``; closes ``fig``."""
-    import matplotlib.pyplot as plt
-
-    try:
-        out = figure_artifacts(fig, stem)
-    finally:
-        plt.close(fig)
-    rows = list(zip(*columns))
-    return out + [csv_artifact(f"figures/{stem}.csv", header, rows)]
+    return figure_with_data(fig, stem, header, columns)

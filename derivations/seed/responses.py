@@ -32,7 +32,6 @@ from pathlib import Path
 
 from ..checks.registry import CheckResult
 from ..checks.status import Status
-from ..report.output import Artifact
 from ..report.render import Section
 from ..report.response_figures import (figure_with_csv, frequency_grid, overlay_columns, overlay_data, overlay_plot,
                                        system_data)
