@@ -391,11 +391,13 @@ def test_every_subcommand_has_a_help(capsys):
 
 @pytest.mark.slow
 def test_check_passes_and_fails_on_a_moved_status(tmp_path, capsys):
-    from derivations.seed.pinned import PINNED_FILE
+    from derivations.seed.pinned import PINNED_FILE, load_pinned
 
     assert cli.main(["check", "--quiet"]) == 0
     out = capsys.readouterr().out
-    assert re.search(r"81 published-value checks \(\d+ agrees, \d+ transcription, \d+ disagrees\), 81 as pinned", out)
+    n = len(load_pinned())     # every pinned check is recomputed, and each as pinned
+    assert re.search(rf"{n} published-value checks \(\d+ agrees, \d+ transcription, \d+ disagrees\), {n} as pinned",
+                     out)
     moved = tmp_path / "pinned.toml"
     text = PINNED_FILE.read_text(encoding="utf-8")
     moved.write_text(text.replace('"case1.K" = "agrees"', '"case1.K" = "disagrees"'), encoding="utf-8")
