@@ -37,7 +37,25 @@ def _example(name):
 
 def test_the_examples_are_all_here():
     assert {"pi_euler", "pid_tustin", "io_front_end", "cascade_two_plants", "adams_host", "unstable_plant",
-            "double_integrator"} <= set(EXAMPLES)
+            "double_integrator", "lightly_damped"} <= set(EXAMPLES)
+
+
+def test_lightly_damped_mode_against_scipy():
+    # complex poles (issue 8): the exact (GM_0)^T at the parameter values is scipy's ZOH
+    import numpy as np
+    import scipy.signal
+
+    from derivations.core.numeric import evaluate
+
+    cfg = _example("lightly_damped")
+    tf = translate(cfg).transfer_functions
+    assert not tf["P"].has(sp.I)
+    w, zeta, T_ = 2.0, 0.05, 0.05
+    numz, denz, _ = scipy.signal.cont2discrete(([w * w], [1, 2 * zeta * w, w * w]), T_, method="zoh")
+    points = np.exp(1j * np.linspace(0.1, 3.0, 9))
+    ours = evaluate(tf["P"].subs(cfg.values), z, points)
+    theirs = np.polyval(np.ravel(numz), points) / np.polyval(denz, points)
+    assert np.max(np.abs(ours / theirs - 1)) < 1e-9
 
 
 @pytest.mark.parametrize("name", EXAMPLES)
