@@ -97,11 +97,29 @@ def frequency_data(model: HybridModel, omega, aliases: int = ALIASES) -> dict:
             "alias_db": {int(i): _db(r.alias(int(i))) for i in r.aliases if i != 0}}
 
 
-def frequency_plot(data: dict, title: str):
-    """Two panels on a log b axis: amplitude of the fundamental (solid) and aliases (dashed), phase."""
+def _bode_panels(title: str):
+    """A figure with amplitude over phase on a shared b axis."""
     plt = _pyplot()
     fig, (amp, ph) = plt.subplots(2, 1, figsize=(6.4, 5.2), sharex=True)
     fig.suptitle(title, fontsize=10)
+    return fig, amp, ph
+
+
+def _finish_bode(fig, amp, ph, w, phase_label: str):
+    """The phase panel's labels, log b axes with a grid, the b range; laid out."""
+    ph.set_ylabel(phase_label)
+    ph.set_xlabel("b (rad/s)")
+    for ax in (amp, ph):
+        ax.set_xscale("log")
+        ax.grid(True, which="both", lw=0.3, color="0.85")
+    ph.set_xlim(w[0], w[-1])
+    fig.tight_layout()
+    return fig
+
+
+def frequency_plot(data: dict, title: str):
+    """Two panels on a log b axis: amplitude of the fundamental (solid) and aliases (dashed), phase."""
+    fig, amp, ph = _bode_panels(title)
     w = data["omega"]
     amp.plot(w, data["fundamental_db"], color="k", lw=1.3, label="fundamental i = 0")
     styles = ("--", ":", "-.")
@@ -117,14 +135,7 @@ def frequency_plot(data: dict, title: str):
     amp.set_ylim(max(float(np.percentile(finite, 1.0)), top - 250.0) - 10.0, top + 10.0)
     amp.legend(fontsize=7, loc="lower left", ncol=2)
     ph.plot(w, data["phase_deg"], color="k", lw=1.3)
-    ph.set_ylabel("phase of i = 0 (deg)")
-    ph.set_xlabel("b (rad/s)")
-    for ax in (amp, ph):
-        ax.set_xscale("log")
-        ax.grid(True, which="both", lw=0.3, color="0.85")
-    ph.set_xlim(w[0], w[-1])
-    fig.tight_layout()
-    return fig
+    return _finish_bode(fig, amp, ph, w, "phase of i = 0 (deg)")
 
 
 # --------------------------------------------------------------------------- sinusoids
@@ -169,23 +180,14 @@ def overlay_data(models: dict, omega) -> dict:
 
 def overlay_plot(data: dict, title: str):
     """Amplitude and phase of every curve on shared axes, one colour each."""
-    plt = _pyplot()
-    fig, (amp, ph) = plt.subplots(2, 1, figsize=(6.4, 5.2), sharex=True)
-    fig.suptitle(title, fontsize=10)
+    fig, amp, ph = _bode_panels(title)
     w = data["omega"]
     for n, (label, (level, phase)) in enumerate(data["curves"].items()):
         amp.plot(w, level, color=f"C{n}", lw=1.1, label=label)
         ph.plot(w, phase, color=f"C{n}", lw=1.1)
     amp.set_ylabel("|d/d_c| (dB)")
     amp.legend(fontsize=8, loc="lower left")
-    ph.set_ylabel("phase (deg)")
-    ph.set_xlabel("b (rad/s)")
-    for ax in (amp, ph):
-        ax.set_xscale("log")
-        ax.grid(True, which="both", lw=0.3, color="0.85")
-    ph.set_xlim(w[0], w[-1])
-    fig.tight_layout()
-    return fig
+    return _finish_bode(fig, amp, ph, w, "phase (deg)")
 
 
 def figure_with_csv(fig, stem: str, header: list[str], columns: list, caption: str) -> tuple[dict, list[Artifact]]:
