@@ -45,17 +45,39 @@ def test_lightly_damped_mode_against_scipy():
     import numpy as np
     import scipy.signal
 
-    from derivations.core.numeric import evaluate
+    from derivations.core.numeric import coefficients, evaluate
 
     cfg = _example("lightly_damped")
     tf = translate(cfg).transfer_functions
-    assert not tf["P"].has(sp.I)
+    # the plant is written with omega_n and zeta: exact in them (the poles' branch kept: no
+    # power of an exponential), and real at the values however sympy writes the pair
+    assert tf["P"].free_symbols >= {cfg.parameters["WN"].symbol, cfg.parameters["ZETA"].symbol}
     w, zeta, T_ = 2.0, 0.05, 0.05
     numz, denz, _ = scipy.signal.cont2discrete(([w * w], [1, 2 * zeta * w, w * w]), T_, method="zoh")
     points = np.exp(1j * np.linspace(0.1, 3.0, 9))
-    ours = evaluate(tf["P"].subs(cfg.values), z, points)
+    at_values = tf["P"].subs(cfg.values)
+    ours = evaluate(at_values, z, points)
     theirs = np.polyval(np.ravel(numz), points) / np.polyval(denz, points)
     assert np.max(np.abs(ours / theirs - 1)) < 1e-9
+    num, den = coefficients(at_values)  # the report's display route (issue 8: it had refused)
+    np.testing.assert_allclose(num / den[0], np.ravel(numz)[1:] / denz[0], rtol=1e-9)
+    np.testing.assert_allclose(den / den[0], denz / denz[0], rtol=1e-12)
+    # the exact form holds past the T where exp(a)**(3/5)-style rewriting would break it
+    for T_far in (2.0, 5.0):
+        numz, denz, _ = scipy.signal.cont2discrete(([w * w], [1, 2 * zeta * w, w * w]), T_far, method="zoh")
+        far = evaluate(tf["P"].subs({**cfg.values, T: T_far}), z, points)
+        assert np.max(np.abs(far / (np.polyval(np.ravel(numz), points) / np.polyval(denz, points)) - 1)) < 1e-9
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", EXAMPLES)
+def test_every_example_builds_its_report(tmp_path, name):
+    import build
+
+    out = tmp_path / "report"
+    assert build.main(["--config", str(EXAMPLE.parents[1] / name / "system.toml"), "--out", str(out),
+                       "--format", "html", "--quiet", "--no-cache"]) == 0
+    assert (out / "report.html").is_file() and (out / "results.json").is_file()
 
 
 @pytest.mark.parametrize("name", EXAMPLES)

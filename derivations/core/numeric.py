@@ -23,6 +23,7 @@ one error text (:func:`require_numeric`).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Callable
 
 import mpmath
 import numpy as np
@@ -31,7 +32,7 @@ import sympy as sp
 from .algebra import generic_atoms
 from .symbols import z
 
-__all__ = ["require_numeric", "number", "FactoredRational", "factored", "coefficients", "coefficients_at", "evaluate", "tf_eval",
+__all__ = ["require_numeric", "number", "FactoredRational", "factored", "coefficients", "coefficients_at", "compiled", "evaluate", "tf_eval",
            "product_values", "impulse_coefficients"]
 
 
@@ -45,18 +46,32 @@ def require_numeric(expr, var=z, what: str = "expression") -> sp.Expr:
     return expr
 
 
+#: Relative size of the imaginary parts tolerated in complex-looking coefficients: they come
+#: from a common complex factor of N and D (conjugate pairs written with e^{pT}) and carry
+#: the rounding of the inputs (double-precision parameter values, 1e-16); a transfer
+#: function that is really complex has imaginary parts of the order of its real parts.
+_IMAG_RTOL = 1e-10
+
+
+def _looks_real(values: list) -> bool:
+    """Whether the imaginary parts of sympy numbers are negligible (below :data:`_IMAG_RTOL`
+    of the largest modulus)."""
+    re = [float(sp.re(v)) for v in values]
+    im = [float(sp.im(v)) for v in values]
+    big = max([abs(q) for q in re + im] + [0.0])
+    return all(abs(q) <= _IMAG_RTOL * big for q in im)
+
+
 def _real(values: list, what: str) -> np.ndarray:
     """Float real parts of ``dps``-digit sympy numbers, refusing a non-negligible imaginary part.
 
     Conjugate pole pairs written with e^{pT}, p complex, give complex-looking terms whose
-    sum is real: their imaginary parts are rounding (1e-30 relative at 30 digits).
+    sum is real: their imaginary parts are rounding, of the inputs' precision
+    (:data:`_IMAG_RTOL`).
     """
-    re = [float(sp.re(v)) for v in values]
-    im = [float(sp.im(v)) for v in values]
-    big = max([abs(q) for q in re + im] + [0.0])
-    if any(abs(q) > 1e-20 * big for q in im):
+    if not _looks_real(values):
         raise ValueError(f"{what} has complex coefficients")
-    return np.array(re)
+    return np.array([float(sp.re(v)) for v in values])
 
 
 def coefficients(expr, var=z, *, dps: int = 30, cancel: bool = True, monic: bool = False,
@@ -84,13 +99,13 @@ def coefficients(expr, var=z, *, dps: int = 30, cancel: bool = True, monic: bool
         except sp.PolynomialError:
             num, den = sp.fraction(sp.cancel(sp.together(expr)))
             pn, pd = sp.Poly(num, var), sp.Poly(den, var)
-    if monic:
-        lead = sp.N(pd.LC(), dps)
-        cn = [sp.N(c, dps) / lead for c in pn.all_coeffs()]
-        cd = [sp.N(c, dps) / lead for c in pd.all_coeffs()]
-    else:
-        cn = [sp.N(c, dps) for c in pn.all_coeffs()]
-        cd = [sp.N(c, dps) for c in pd.all_coeffs()]
+    cn = [sp.N(c, dps) for c in pn.all_coeffs()]
+    cd = [sp.N(c, dps) for c in pd.all_coeffs()]
+    if monic or not _looks_real(cn + cd):
+        # a conjugate pair written with e^{pT}, p complex, and symbolic parameters: after
+        # substitution, cancel leaves N and D with a common complex factor (issue 8)
+        lead = cd[0]
+        cn, cd = [c / lead for c in cn], [c / lead for c in cd]
     cn, cd = _real(cn, "the numerator"), _real(cd, "the denominator")
     if pad:
         cn = np.concatenate([np.zeros(len(cd) - len(cn)), cn])
@@ -127,24 +142,33 @@ def _compile(expr, var, dps):
     return sp.lambdify(var, expr, "mpmath")
 
 
-def evaluate(expr, var, points, *, dps: int | None = None, values: dict | None = None) -> np.ndarray:
-    """Values of ``expr`` (after ``values``) at complex ``points`` of any shape; same shape out.
-
-    Compiled once by :func:`sympy.lambdify`.  ``dps=None``: numpy, vectorized, double
-    precision.  ``dps=k``: mpmath with k digits point by point (for the exact route of a
-    cross-check, whose own rounding should not be charged to the route it checks).
-    """
+def compiled(expr, var, *, dps: int | None = None, values: dict | None = None) -> Callable[[np.ndarray], np.ndarray]:
+    """``expr`` (after ``values``) compiled once by :func:`sympy.lambdify`: a function of complex
+    points of any shape, same shape out (see :func:`evaluate`), for many evaluations."""
     expr = sp.sympify(expr)
     if values:
         expr = expr.subs(values)
     expr = require_numeric(expr, var)
-    points = np.asarray(points, dtype=complex)
     fn = _compile(expr, var, dps)
-    if dps is None:
-        return np.asarray(fn(points), dtype=complex) * np.ones(points.shape)
-    with mpmath.workdps(dps):
-        flat = [complex(fn(mpmath.mpc(p.real, p.imag))) for p in points.ravel()]
-    return np.array(flat, dtype=complex).reshape(points.shape)
+
+    def at(points) -> np.ndarray:
+        points = np.asarray(points, dtype=complex)
+        if dps is None:
+            return np.asarray(fn(points), dtype=complex) * np.ones(points.shape)
+        with mpmath.workdps(dps):
+            flat = [complex(fn(mpmath.mpc(q.real, q.imag))) for q in points.ravel()]
+        return np.array(flat, dtype=complex).reshape(points.shape)
+    return at
+
+
+def evaluate(expr, var, points, *, dps: int | None = None, values: dict | None = None) -> np.ndarray:
+    """Values of ``expr`` (after ``values``) at complex ``points`` of any shape; same shape out.
+
+    Compiled by :func:`sympy.lambdify`.  ``dps=None``: numpy, vectorized, double
+    precision.  ``dps=k``: mpmath with k digits point by point (for the exact route of a
+    cross-check, whose own rounding should not be charged to the route it checks).
+    """
+    return compiled(expr, var, dps=dps, values=values)(points)
 
 
 def tf_eval(numz, denz, points) -> np.ndarray:
@@ -190,13 +214,6 @@ def impulse_coefficients(H, frames: int, var=z, digits: int = 40) -> np.ndarray:
                 acc -= d[i] * h[k - i]
             h.append(acc / d[0])
         return np.array([float(q) for q in h])
-
-
-#: Relative size of the imaginary parts tolerated in complex-looking coefficients: they come
-#: from a common complex factor of N and D (conjugate pairs written with e^{pT}) and carry
-#: the rounding of the inputs (double-precision parameter values, 1e-16); a transfer
-#: function that is really complex has imaginary parts of the order of its real parts.
-_IMAG_RTOL = 1e-10
 
 
 def _real_ratio(c: list, d: list) -> tuple[list, list]:

@@ -438,7 +438,7 @@ def _computers(r: _Reader, data: dict, base: Path, allow_outside: bool = False) 
         if not _IDENT.match(name) or name.lower() in ("outside", "plant"):
             r.fail(key, "a computer's name is an identifier other than outside and plant")
         r.table(spec, key)
-        r.keys(spec, key, {"title", "frame_time", "programs", "calls", "reads", "writes"},
+        r.keys(spec, key, {"title", "frame_time", "programs", "calls", "reads", "writes", "bind"},
                {"frame_time", "programs", "calls"})
         programs = []
         for j, rel in enumerate(r.strings(spec, key, "programs")):
@@ -478,17 +478,40 @@ def _computers(r: _Reader, data: dict, base: Path, allow_outside: bool = False) 
             r.fail(f"{key}.frame_time", f"expected the name of a parameter, e.g. frame_time = \"DT\" with "
                                         f"DT = {{ symbol = \"T\", value = {spec['frame_time']} }} in [parameters]")
         out[name] = Computer(name, r.string(spec, key, "title", default=name), r.string(spec, key, "frame_time").upper(),
-                             tuple(programs), tuple(calls), reads, tuple(writes), key)
+                             tuple(programs), tuple(calls), reads, tuple(writes), key, _bind(r, spec, key, calls))
     return out
 
 
-def _validate(r: _Reader, cfg: Configuration, used: set):
+def _bind(r: _Reader, spec: dict, key: str, calls: list) -> dict[str, str]:
+    """``bind = { DT = "DT2" }``: names the computer's programs read, each standing for a parameter
+    (checked against [parameters] in :func:`_validate`)."""
+    table = r.table(spec.get("bind", {}), f"{key}.bind")
+    read = {n for sub in calls for q in sub.assignments for n in q.reads}
+    out = {}
+    for name, param in table.items():
+        if not isinstance(param, str) or not _IDENT.match(param):
+            r.fail(f"{key}.bind.{name}", "expected the name of a parameter, e.g. bind = { DT = \"DT2\" }")
+        if name.upper() not in read:
+            r.fail(f"{key}.bind.{name}", f"{name.upper()} is not read by the subroutines this computer calls")
+        assigned = next((q for sub in calls for q in sub.assignments if q.target == name.upper()), None)
+        if assigned is not None:
+            r.fail(f"{key}.bind.{name}", f"{name.upper()} is assigned at {assigned.where}: only a name the "
+                                         "programs never assign can stand for a parameter")
+        out[name.upper()] = param.upper()
+    return out
+
+
+def _validate(r: _Reader, cfg: Configuration, used: set, multirate: bool = False):
     """Cross-checks between computers, programs, plant and parameters (Sec. II.D, step 1)."""
     params = cfg.parameters
     if not cfg.timing.synchronous:
-        r.fail("computer", f"frame times {', '.join(sorted(cfg.timing.parameters))} differ: the translator "
-                           "handles common, synchronous frames (multirate needs Case 4's vector switch "
-                           "decomposition)")
+        if not multirate:
+            r.fail("computer", f"frame times {', '.join(sorted(cfg.timing.parameters))} differ: the translator "
+                               "handles common, synchronous frames (multirate needs Case 4's vector switch "
+                               "decomposition)")
+        if cfg.timing.period is None:
+            r.fail("computer", f"frame times {', '.join(sorted(cfg.timing.parameters))} are not commensurate "
+                               "(their ratios are not rational): there is no common period T")
     writers: dict[str, Computer] = {}
     plant_in = {p.input: p for p in cfg.plant}
     plant_out = {}
@@ -497,6 +520,12 @@ def _validate(r: _Reader, cfg: Configuration, used: set):
             r.fail(f"{p.key}.output", f"{p.output} is already the output of {plant_out[p.output].key}")
         plant_out[p.output] = p
     for c in cfg.computers.values():
+        for name, param in c.bind.items():
+            if param not in params:
+                r.fail(f"{c.key}.bind.{name}", f"unknown parameter {param} (not in [parameters])")
+            if name in params:
+                r.fail(f"{c.key}.bind.{name}", f"{name} is itself a parameter ({params[name].key}): "
+                                               "binding it would make its meaning depend on the computer")
         computed = c.computed
         for name in computed:
             if name in params:
@@ -529,6 +558,10 @@ def _validate(r: _Reader, cfg: Configuration, used: set):
                                    "frame are index n without being declared)")
             elif rd.same_frame:
                 r.fail(rd.key, 'frame = "same" applies to reads from another computer')
+            if rd.same_frame and rd.source in cfg.computers and not cfg.timing.synchronous and \
+                    cfg.computers[rd.source].frame_time != c.frame_time:
+                r.fail(rd.key, f'frame = "same" needs {rd.source} and {c.name} at one frame time '
+                               f'({cfg.computers[rd.source].frame_time} and {c.frame_time} differ)')
         used.update(n for n in reads_in_programs if n in params)
     for c in cfg.computers.values():
         for var, rd in c.reads.items():
@@ -652,7 +685,8 @@ def _optional_string(r: _Reader, data: dict, key: str, lines: str = "one") -> st
     return check_text(value, f"{r.name}: {key}", lines=lines)
 
 
-def _parse(data: dict, name: str, path: Path | None, base: Path, allow_outside: bool = False) -> Configuration:
+def _parse(data: dict, name: str, path: Path | None, base: Path, allow_outside: bool = False,
+           multirate: bool = False) -> Configuration:
     r = _Reader(name)
     r.keys(data, "", {"title", "cite", "description", "tables", "parameters", "names", "computer", "plant",
                       "transfer", "note"}, {"title", "computer", "transfer"})
@@ -694,15 +728,18 @@ def _parse(data: dict, name: str, path: Path | None, base: Path, allow_outside: 
         name=name, path=path, title=title, cite=cite, description=description, tables=dict(tables),
         parameters=params, names=names, computers=computers, plant=plant, transfer=transfer,
         timing=_timing(r, computers, params, used), notes=[dict(q) for q in notes])
-    _validate(r, cfg, used)
+    _validate(r, cfg, used, multirate)
     return cfg
 
 
-def load_configuration(path, allow_outside: bool = False) -> Configuration:
+def load_configuration(path, allow_outside: bool = False, multirate: bool = False) -> Configuration:
     """Read and validate a configuration file (TOML); program paths are relative to it.
 
     Program files must lie under the configuration's directory unless ``allow_outside``
-    (``--allow-outside``): an error quotes a line of the file it names.
+    (``--allow-outside``): an error quotes a line of the file it names.  Computers at
+    different frame times are refused (the translator is single-rate) unless ``multirate``:
+    then commensurate frame times are accepted (the event-driven simulator and Case 4's
+    lifted loop; ``timing.period`` is the common period T).
 
     Raises
     ------
@@ -725,5 +762,5 @@ def load_configuration(path, allow_outside: bool = False) -> Configuration:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise InputError(path.name, f"not valid TOML: {exc}") from None
-    return _parse(data, path.name, path, path.resolve().parent, allow_outside)
+    return _parse(data, path.name, path, path.resolve().parent, allow_outside, multirate)
 

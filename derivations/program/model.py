@@ -8,6 +8,7 @@ made, so that the stages read fields and never call back into the configuration.
 """
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -44,7 +45,10 @@ class Computer:
     """One digital processor: its frame, its programs and its I/O (rules (a)-(d)).
 
     ``assignments`` are all assignments of one frame, in execution order; ``computed``
-    the variables it assigns, each with its first assignment.
+    the variables it assigns, each with its first assignment.  ``bind`` maps a name its
+    programs read to the ``[parameters]`` entry it stands for on this computer (Case 4:
+    both computers' programs read DT, each its own frame time); the assignments read the
+    parameter's name, so that no later stage needs to know.
     """
 
     name: str
@@ -55,11 +59,17 @@ class Computer:
     reads: dict[str, Read]
     writes: tuple[str, ...]
     key: str
+    bind: dict[str, str] = field(default_factory=dict)
     assignments: tuple[Assignment, ...] = field(init=False, compare=False, repr=False)
     computed: dict[str, Assignment] = field(init=False, compare=False, repr=False)
 
     def __post_init__(self):
         assignments = tuple(q for sub in self.calls for q in sub.assignments)
+        if self.bind:
+            rename = {FortranName(k): FortranName(v) for k, v in self.bind.items()}
+            assignments = tuple(dataclasses.replace(
+                q, value=q.value.xreplace(rename), names=tuple(self.bind.get(n, n) for n in q.names))
+                for q in assignments)
         computed: dict[str, Assignment] = {}
         for q in assignments:
             computed.setdefault(q.target, q)

@@ -141,11 +141,14 @@ def frequency_plot(data: dict, title: str):
 # --------------------------------------------------------------------------- sinusoids
 
 def sinusoid_data(cfg, model: HybridModel, b: float, periods: float = 2.0, N: int = PHANTOM_N) -> dict:
-    """Eq. 18: the steady-state d(kT/N) for d_c = sin(bt) over ``periods`` periods from t = 0."""
-    m = intersample_model(cfg, N, hybrid=model)
+    """Eq. 18: the steady-state d(kT/N) for d_c = sin(bt) over ``periods`` periods from t = 0.
+
+    ``cfg`` None: ``model`` is a lifted loop (:class:`~derivations.responses.lifted.LiftedModel`),
+    whose held steady state is exact at any t (T its common period)."""
     count = int(np.ceil(periods * 2 * np.pi / b / (model.T / N))) + 1
     t = np.arange(count) * model.T / N
-    return {"t": t, "input": np.sin(b * t), "output": m.sinusoid(b, t), "b": float(b), "N": int(N),
+    output = model.sinusoid(b, t) if cfg is None else intersample_model(cfg, N, hybrid=model).sinusoid(b, t)
+    return {"t": t, "input": np.sin(b * t), "output": output, "b": float(b), "N": int(N),
             "names": (model.input, model.output)}
 
 
@@ -225,8 +228,8 @@ def _g(value, digits: int = 4) -> str:
     return f"{value:.{digits}g}"
 
 
-def _pole(p: complex) -> str:
-    return f"{p.real:.6f} {'+' if p.imag >= 0 else '−'} {abs(p.imag):.6f}j (|z| = {abs(p):.6f})"
+def _pole(p: complex, var: str = "z") -> str:
+    return f"{p.real:.6f} {'+' if p.imag >= 0 else '−'} {abs(p.imag):.6f}j (|{var}| = {abs(p):.6f})"
 
 
 def metrics_data(cfg, model: HybridModel, translation, alias_b, reference=None, reference_label: str = "",
@@ -236,11 +239,16 @@ def metrics_data(cfg, model: HybridModel, translation, alias_b, reference=None, 
     ``alias_b``: the test frequencies (rad/s) of the first-alias attenuation; ``reference``: a
     :class:`HybridModel` or (num, den) in s to measure the mismatch and the excess delay against
     (``reference_label`` names it), or None; ``band``: the mismatch band (default 1e-3 pi/T to the first -180 deg of the phase of d/d_c, or pi/T).
+    ``cfg`` None: ``model`` is a lifted loop; its poles (in p = e^{sT}) are the closed loop's and
+    no open-loop margins are computed.
     """
-    st = F.stability(cfg, translation)
-    margins = F.loop_margins(cfg, translation)
-    out = {"stable": st.stable, "largest": f"{st.largest:.6f}", "poles": [_pole(p) for p in st.poles],
-           "outside": [_pole(p) for p in st.outside],
+    if cfg is None:
+        poles = np.array(sorted(model.poles, key=lambda q: (-abs(q), q.real, q.imag)), dtype=complex)
+        st, margins, var = F.Stability(poles, float(np.max(np.abs(poles)))), [], "p"
+    else:
+        st, margins, var = F.stability(cfg, translation), F.loop_margins(cfg, translation), "z"
+    out = {"stable": st.stable, "largest": f"{st.largest:.6f}", "poles": [_pole(p, var) for p in st.poles],
+           "outside": [_pole(p, var) for p in st.outside],
            "margins": [{"loop": q.loop, "gain_margin": _g(q.gain_margin_db), "phase_crossover": _g(q.phase_crossover),
                         "phase_margin": _g(q.phase_margin_deg), "gain_crossover": _g(q.gain_crossover)}
                        for q in margins],
@@ -285,7 +293,7 @@ def metrics_data(cfg, model: HybridModel, translation, alias_b, reference=None, 
 
 def system_data(cfg, model: HybridModel, translation, label: str, stem: str | tuple[str, str], *, sinusoid_b: float | None = None,
                 alias_b=None, reference=None, reference_label: str = "", frequency_caption: str = "",
-                sinusoid_caption: str = "") -> tuple[dict, list[Artifact]]:
+                sinusoid_caption: str = "", aliases: int = ALIASES, sinusoid_n: int = PHANTOM_N) -> tuple[dict, list[Artifact]]:
     """One configuration's figures (frequency response with aliases, sinusoid) and metrics.
 
     ``stem``: the figures' file stem (``<stem>_frequency``, ``<stem>_sinusoid``) or both stems.
@@ -302,7 +310,7 @@ def system_data(cfg, model: HybridModel, translation, label: str, stem: str | tu
     data["metrics"] = metrics_data(cfg, model, translation, alias_b, reference, reference_label)
     if not model.stable or not data["metrics"]["stable"]:
         return data, artifacts
-    fd = frequency_data(model, frequency_grid(model.T))
+    fd = frequency_data(model, frequency_grid(model.T), aliases)
     header, columns = frequency_columns(fd)
     title = f"{label}\nd/d_c = {model.output}/{model.input} with aliases"
     f, arts = figure_with_csv(frequency_plot(fd, title), stems[0], header, columns,
@@ -310,7 +318,7 @@ def system_data(cfg, model: HybridModel, translation, label: str, stem: str | tu
     data["figures"].append(f)
     artifacts += arts
     if model.hold != "impulse":
-        sd = sinusoid_data(cfg, model, b_sin)
+        sd = sinusoid_data(cfg, model, b_sin, N=sinusoid_n)
         title = f"{label}\n{model.output} for {model.input} = sin({b_sin:.4g} t), steady state"
         f, arts = figure_with_csv(sinusoid_plot(sd, title), stems[1], ["t_s", "input", "output"],
                                   [sd["t"], sd["input"], sd["output"]],
