@@ -192,7 +192,7 @@ def test_case4_frame_times_are_scheduled_then_refused(tmp_path, monkeypatch):
     import derivations.program.config as config_module
 
     seen = []
-    monkeypatch.setattr(config_module, "_validate", lambda r, cfg, used: seen.append(cfg))
+    monkeypatch.setattr(config_module, "_validate", lambda r, cfg, used, multirate=False: seen.append(cfg))
     load_configuration(write(tmp_path, config))
     timing = seen[0].timing
     assert timing.period == sp.Rational(3, 20) and timing.phases == {"FCC": 2, "SIM": 3}
@@ -206,8 +206,9 @@ def test_every_existing_configuration_still_loads():
 
     files = sorted(Path(CONFIGS_DIR).glob("*.toml")) + [Path(__file__).resolve().parents[1] / "examples"
                                                         / "pi_euler" / "system.toml"]
-    assert len(files) == 8  # Cases 1-3, the four Case 4 element configurations, the example
+    assert len(files) == 9  # Cases 1-3, Case 4 and its four element configurations, the example
     for path in files:
         # the seed's configurations name its programs in seed/programs/, beside configs/
-        cfg = load_configuration(path, allow_outside=path.parent == Path(CONFIGS_DIR))
-        assert cfg.timing.synchronous and cfg.transfer
+        multirate = path.name == "case4.toml"
+        cfg = load_configuration(path, allow_outside=path.parent == Path(CONFIGS_DIR), multirate=multirate)
+        assert cfg.timing.synchronous != multirate and cfg.transfer
