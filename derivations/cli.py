@@ -156,6 +156,7 @@ def _build(args) -> int:
             _known_section(args.only, SECTION_KEYS)
             sections, extra = seed_sections(say, cache)
             meta = META
+        meta = dict(meta, full=args.full)
         if args.only:
             _known_section(args.only, [s.key for s in sections])
             sections = [s for s in sections if s.key == args.only]
@@ -429,6 +430,10 @@ def _parser() -> argparse.ArgumentParser:
     build.add_argument("--format", choices=("pdf", "html", "all"), default="all",
                        help="pdf: report.tex, report.pdf and PDF figures; html: report.html and SVG figures; "
                             "all (default): both; checks.json and the CSVs come with either")
+    build.add_argument("--full", action="store_true",
+                       help="the full PDF: every derivation ledger printed, in appendices (default: the summary "
+                            "view, results with a one-line account of each section's ledgers; the HTML always "
+                            "holds the ledgers, folded)")
     build.add_argument("--quiet", "-q", action="store_true", help="no progress lines (errors and warnings still)")
     build.add_argument("--allow-outside", action="store_true",
                        help="let the configuration name program files outside its own directory")

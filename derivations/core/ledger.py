@@ -29,7 +29,7 @@ import numpy as np
 import sympy as sp
 
 from .errors import DerivationError
-from .printing import Math, to_latex
+from .printing import Math, Prose, to_latex
 
 __all__ = ["Ledger", "Step", "identical"]
 
@@ -222,9 +222,10 @@ class Ledger:
         return self.steps[-1].result
 
     def to_data(self) -> dict:
-        """The ledger as plain data for the templates (formulas as :class:`Math`)."""
+        """The ledger as plain data for the templates (formulas as :class:`Math`; the title and
+        each action as :class:`Prose`, their ``$...$`` spans typeset)."""
         return {
-            "title": self.title, "cite": self.cite,
-            "steps": [{"index": q.index, "action": q.action, "cite": q.cite, "check": q.check,
+            "title": Prose(self.title), "cite": self.cite,
+            "steps": [{"index": q.index, "action": Prose(q.action), "cite": q.cite, "check": q.check,
                        "evidence": q.evidence, "math": q.math()} for q in self.steps],
         }

@@ -11,7 +11,7 @@ from latex2mathml.converter import convert as _latex_to_mathml
 
 from .symbols import LATEX_NAMES
 
-__all__ = ["to_latex", "to_mathml", "escape_latex", "Math"]
+__all__ = ["to_latex", "to_mathml", "escape_latex", "Math", "Prose", "Transcribed", "ILLEGIBLE"]
 
 
 def to_latex(expr, **settings) -> str:
@@ -55,3 +55,101 @@ _LATEX_RE = re.compile("|".join(re.escape(k) for k in _LATEX_SPECIALS))
 def escape_latex(text) -> str:
     """Escape text that is not ours (titles, program variable names) for LaTeX."""
     return _LATEX_RE.sub(lambda m: _LATEX_SPECIALS[m.group()], str(text))
+
+
+class Prose:
+    """Text with inline formulas written as LaTeX between ``$`` signs, for both formats.
+
+    The derivations' own step descriptions and captions carry their mathematics this way
+    (``"$z^{-n}$ to $n$"``), so a reader sees typeset formulas, never ASCII ``^``, ``_`` or
+    ``exp(...)``; text that is not ours (a user's title) stays a plain ``str`` and is escaped.
+    ``.tex`` is LaTeX (text escaped, formulas in ``$...$``), ``__html__`` is HTML with MathML,
+    ``.plain`` is the text with the formulas' LaTeX source (an ``alt`` attribute, a log line).
+
+    >>> print(Prose("the shift $z^{-1}$ of x_1").tex)
+    the shift $z^{-1}$ of x\\_1
+    >>> Prose("no formula").plain
+    'no formula'
+    """
+
+    __slots__ = ("parts",)
+
+    def __init__(self, text: str):
+        pieces = str(text).split("$")
+        if len(pieces) % 2 == 0:
+            raise ValueError(f"unbalanced $ in {text!r}")
+        self.parts = tuple(Math(q) if k % 2 else q for k, q in enumerate(pieces) if q)
+
+    @property
+    def tex(self) -> str:
+        return "".join(f"${q.tex}$" if isinstance(q, Math) else escape_latex(q) for q in self.parts)
+
+    @property
+    def plain(self) -> str:
+        return "".join(q.tex if isinstance(q, Math) else q for q in self.parts)
+
+    def __html__(self) -> str:
+        from markupsafe import escape
+        return "".join(q.mathml if isinstance(q, Math) else str(escape(q)) for q in self.parts)
+
+    def __str__(self) -> str:
+        return self.plain
+
+    def __repr__(self):
+        return f"Prose({self.plain!r})"
+
+
+#: What a reader sees where the transcription holds a glyph the PDF's fonts cannot set.
+ILLEGIBLE = "illegible in the transcription"
+#: Glyphs of damaged OCR cells that LaTeX can set, beyond :data:`~derivations.core.text.TEX_UNICODE`.
+_OCR_TEX = {"•": r"\textbullet{}", "·": r"\textperiodcentered{}"}
+
+
+class Transcribed(str):
+    """Text exactly as the OCR transcription holds it, damaged cells included (Table 2).
+
+    The PDF sets a glyph where its fonts have it (Latin-1, the declared symbols, Greek letters,
+    a bullet) and a run of the others as the placeholder :data:`ILLEGIBLE`; the HTML shows
+    the glyphs themselves, each titled with its Unicode name.  Never a code point in brackets.
+
+    >>> print(Transcribed("\u1270 \u2022 \u1270").tex)
+    \\emph{(illegible in the transcription)} \\textbullet{} \\emph{(illegible in the transcription)}
+    >>> print(Transcribed("\u03b1 1").tex)
+    $\\alpha$ 1
+    """
+
+    __slots__ = ()
+
+    @staticmethod
+    def _glyph_tex(ch: str) -> str | None:
+        import unicodedata
+        from .text import settable
+        if ch in _OCR_TEX:
+            return _OCR_TEX[ch]
+        if settable(ch):
+            return escape_latex(ch)
+        name = unicodedata.name(ch, "")
+        if name.startswith("GREEK SMALL LETTER ") and len(name.split()) == 4:
+            return "$\\" + name.split()[-1].lower() + "$"
+        return None
+
+    @property
+    def tex(self) -> str:
+        out, run = [], False
+        for ch in self:
+            glyph = self._glyph_tex(ch)
+            if glyph is None:
+                if not run:
+                    out.append(r"\emph{(" + ILLEGIBLE + ")}")
+                run = True
+            else:
+                run = False
+                out.append(glyph)
+        return "".join(out)
+
+    def __html__(self) -> str:
+        import unicodedata
+        from markupsafe import escape
+        return "".join(
+            f'<span class="ocr" title="{ILLEGIBLE}: U+{ord(ch):04X} {unicodedata.name(ch, "")}">{escape(ch)}</span>'
+            if ord(ch) > 0xFF and self._glyph_tex(ch) is None else str(escape(ch)) for ch in self)

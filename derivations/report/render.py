@@ -25,11 +25,11 @@ import markupsafe
 from .output import Artifact
 from .publish import publish
 from .scratch import log_path, scratch_directory
-from ..core.printing import Math, escape_latex
+from ..core.printing import Math, Prose, Transcribed, escape_latex
 
 __all__ = ["Section", "TeX", "latex_environment", "html_environment", "render", "build_report",
            "ReportBuildError", "TEX_INSTALL_HINT", "TEX_PACKAGES", "FORMATS", "latexmk_available", "json_bytes",
-           "widest_fraction", "FRACTION_CHARS"]
+           "widest_fraction", "FRACTION_CHARS", "anchor"]
 
 
 
@@ -69,6 +69,13 @@ class Section:
     ``key`` is the anchor; ``template`` (default: ``key``) names ``sections/<template>.tex.j2``
     and ``sections/<template>.html.j2``;
     ``data`` is whatever those templates render; ``artifacts`` are its figures and CSVs.
+
+    ``ledgers`` (:meth:`~derivations.core.ledger.Ledger.to_data` dicts) opt the section into
+    results first, derivations on demand: its template renders only its results, and the
+    report's frame (``report.*.j2``) follows them with a one-line summary of the ledgers
+    (:attr:`ledger_summary`), the ledgers themselves folded in a ``<details>`` in HTML and, in
+    the full view, in an appendix of the PDF, linked both ways.  A ledger dict may carry a
+    ``group`` (the configuration it belongs to), shown above it.
     """
 
     key: str
@@ -77,9 +84,20 @@ class Section:
     data: dict = field(default_factory=dict)
     artifacts: list[Artifact] = field(default_factory=list)
     template: str = ""
+    ledgers: list[dict] = field(default_factory=list)
 
     def __post_init__(self):
         self.template = self.template or self.key
+
+    @property
+    def ledger_summary(self) -> dict:
+        """How many ledgers and steps, and how the steps were verified, in a fixed order
+        (``exact``, ``numeric``, ``cross-check``, ``given``; absent kinds left out)."""
+        checks = [step["check"] for ledger in self.ledgers for step in ledger["steps"]]
+        order = ["exact", "numeric", "cross-check", "given"]
+        kinds = order + sorted(set(checks) - set(order))
+        return {"ledgers": len(self.ledgers), "steps": len(checks),
+                "by_check": [{"check": k, "count": checks.count(k)} for k in kinds if k in checks]}
 
 
 # The LaTeX environment runs with autoescape on so that macro output comes back as
@@ -88,7 +106,7 @@ class Section:
 def _tex_finalize(value):
     if isinstance(value, markupsafe.Markup):
         return value
-    if isinstance(value, Math):
+    if isinstance(value, (Math, Prose, Transcribed)):
         return markupsafe.Markup(value.tex)
     if isinstance(value, TeX):
         return markupsafe.Markup(str(value))
@@ -109,9 +127,10 @@ def latex_environment() -> jinja2.Environment:
         keep_trailing_newline=True)
     # long identifiers (case1.gm0.partial_fractions) may break after their dots
     env.filters["breakable"] = lambda text: markupsafe.Markup(
-        escape_latex(text).replace(".", r".\allowbreak{}"))
+        text.tex if isinstance(text, Transcribed) else escape_latex(text).replace(".", r".\allowbreak{}"))
     env.filters["display"] = _tex_display
     env.filters["breakwords"] = _break_long_words
+    env.filters["anchor"] = anchor
     return env
 
 
@@ -121,7 +140,11 @@ _LONG_WORD = 16
 
 
 def _break_long_words(text) -> markupsafe.Markup:
-    """``text`` escaped for LaTeX, long words breakable after a ``.`` or ``/`` between letters."""
+    """``text`` escaped for LaTeX, long words breakable after a ``.`` or ``/`` between letters
+    (a :class:`Prose`'s formulas are left as they are)."""
+    if isinstance(text, Prose):
+        return markupsafe.Markup("".join(f"${q.tex}$" if isinstance(q, Math) else _break_long_words(q)
+                                         for q in text.parts))
     def word(match):
         raw = match.group()
         tex = escape_latex(raw)
@@ -177,7 +200,14 @@ def html_environment() -> jinja2.Environment:
         lstrip_blocks=True, undefined=jinja2.StrictUndefined, keep_trailing_newline=True)
     env.filters["display"] = lambda m: markupsafe.Markup(
         m.mathml.replace('display="inline"', 'display="block"', 1))
+    env.filters["anchor"] = anchor
+    env.filters["plain"] = lambda text: text.plain if isinstance(text, Prose) else str(text)
     return env
+
+
+def anchor(text) -> str:
+    """An HTML id / PDF destination from a name: ``case1.gm0.gain`` -> ``case1-gm0-gain``."""
+    return re.sub(r"[^A-Za-z0-9]+", "-", str(text)).strip("-")
 
 
 def render(sections: list[Section], meta: dict) -> tuple[str, str]:

@@ -249,7 +249,7 @@ def case_data(tr: Translation, key: str | None = None, figures: bool = False) ->
         "plant": plant, "transfer": tfs,
         "listings": [_listing(p.name, p.text) for p in cfg.programs],
         "corrections": corrections, "notes": [_note(tr, q) for q in cfg.notes],
-        "ledgers": [l.to_data() for l in tr.ledgers],
+        "ledgers": [dict(l.to_data(), group=cfg.title) for l in tr.ledgers],
     }
 
 
@@ -282,10 +282,13 @@ def translation_section(translations, keys=None, extra_ledgers=None, figures: bo
         data = case_data(tr, keys[k] if keys else None, figures)
         artifacts += data.pop("artifacts")
         if extra_ledgers and extra_ledgers[k]:
-            data["ledgers"] += [l.to_data() for l in extra_ledgers[k]]
+            data["ledgers"] += [dict(l.to_data(), group=tr.configuration.title) for l in extra_ledgers[k]]
         cases.append(data)
+    # the ledgers follow the results (Section.ledgers), grouped by configuration
+    ledgers = [l for case in cases for l in case.pop("ledgers")]
     return Section("translation", "Mechanical translation of the programs (Sec. II.D)",
-                   "Sec. II.D; Tables 9-14; Fig. 12", {"intro": _INTRO, "cases": cases}, artifacts=artifacts)
+                   "Sec. II.D; Tables 9-14; Fig. 12", {"intro": _INTRO, "cases": cases}, artifacts=artifacts,
+                   ledgers=ledgers)
 
 
 def build_sections(configuration: Configuration) -> list[Section]:

@@ -30,7 +30,7 @@ from .integration_ledgers import all_ledgers
 from ..responses.integration_response import (AMPLITUDE_DB, CASES, PHASE_DEG, SENSITIVITY, THETA_MAX, band, band_grid,
                                    optimal_double, optimal_single, table2_limits)
 from .table2 import (computed_values as _computed_values, deviation_at, extra_checks as _extra_checks,
-                                 format_limit, latex_safe, load_glyphs, parse_source, table2_checks)
+                                 format_limit, latex_safe, load_glyphs, transcribed, parse_source, table2_checks)
 from ..core.printing import Math
 from ..report.render import Section
 
@@ -102,8 +102,8 @@ def _table2_rows(checks: list[CheckResult]) -> list[dict]:
         dev = deviation_at(r.id, printed_theta) if printed_theta is not None else None
         deviation = "" if dev is None else f"{dev:.2f} dB" if column == "amplitude" else f"{dev:.1f} deg"
         rows.append({
-            "id": r.id, "case": cases[key].label, "column": _COLUMN_LABELS[column], "printed": r.published,
-            "reading": latex_safe(reading), "computed": format_limit(value),
+            "id": r.id, "case": cases[key].label, "column": _COLUMN_LABELS[column], "printed": transcribed(r.published),
+            "reading": transcribed(latex_safe(reading)), "computed": format_limit(value),
             "beyond_pi": "yes" if math.isfinite(value) and value > math.pi else "",
             "kind": limit.kind if limit else "", "deviation": deviation, "status": r.status,
             "order": ([c.key for c in CASES].index(key), list(_COLUMN_LABELS).index(column))})
@@ -331,11 +331,10 @@ def section() -> Section:
                  "z-transform G(z, Δ) is derived for any proper rational G(s) by residues and checked by "
                  "simulation; Eq. 10, Table 1's FORTRAN statements, Eqs. 12-14, Figs. 2-3 and every cell of "
                  "Table 2 are regenerated from it.",
-        "ledgers": [L.to_data() for L in all_ledgers()],
         "table1": _table1(),
         "reading": _reading(checks),
         "table2": _table2_rows(checks),
-        "checks": [c.to_json() for c in checks],
+        "checks": [dict(c.to_json(), published=transcribed(c.published), note=transcribed(c.note)) for c in checks],
         "counts": counts, "total": len(checks),
         "optima": _optima_rows(),
         "figures": figures,
@@ -345,4 +344,4 @@ def section() -> Section:
         "names_note": "Common names are Table 1's conventions, looked up by Δ; Δ = 0.5 + 1/π has none.",
     }
     return Section("algorithmic_delay", "II.A.3 Algorithmic Delay", "Eqs. 8–14, Tables 1–2, Figs. 2–3",
-                   data, artifacts)
+                   data, artifacts, ledgers=[L.to_data() for L in all_ledgers()])

@@ -30,6 +30,7 @@ from . import case3
 from . import responses
 from . import translation as seed_translation
 from .case_result import CaseResult
+from .table2 import transcribed
 from .sources import BUILTIN, CONFIGS_DIR, PROGRAMS_DIR, REGISTRY_DIR
 from ..checks.registry import CheckResult, check_all, load_registry
 from ..checks.status import Status, count_statuses
@@ -54,6 +55,11 @@ META = {
                 "each transfer function as a ledger of verified steps, numpy and scipy recompute each "
                 "number by an independent route, and every number the report prints is compared at its "
                 "printed precision. Disagreements are listed as errata, never tuned away.",
+    "author": "delay-analysis, after R. K. Heffley, W. F. Jewell, R. F. Whitbeck and T. M. Schulman (1980)",
+    "subject": "NASA CR-152340 regenerated: transport and algorithmic delay, aliasing and the z-domain analysis "
+               "of simulator digital computing systems, every printed number checked",
+    "keywords": ["simulator", "digital computing", "time delay", "z-transform", "zero-order hold",
+                 "numerical integration", "NASA CR-152340", "errata"],
 }
 #: The sections' keys, in the report's order (``build.py --only KEY``).
 SECTION_KEYS = ("algorithmic_delay", "formulation", "translation", "parameters", "case1", "case2", "case3",
@@ -75,10 +81,9 @@ def _case_section(result: CaseResult, title: str, cite: str, checks: list[CheckR
     # the figure and the typeset ledgers are functions of the case's derivation and the
     # registry: the case's own inputs
     figure, artifacts, ledgers, forms = cache.memo(f"{result.key}.shown", shown, _sources())
-    return Section(result.key, title, cite, template="case", artifacts=artifacts, data={
+    return Section(result.key, title, cite, template="case", artifacts=artifacts, ledgers=ledgers, data={
         "figure": figure,
         "intro": intro,
-        "ledgers": ledgers,
         "forms": forms,
         "checks": [_row(c) for c in rows if not c.formulas],
         "formula_checks": [_row(c) for c in rows if c.formulas],
@@ -91,18 +96,26 @@ def _parameters_section(entries: list) -> Section:
     T_L = values[symbols.T_L]
     return Section("parameters", "Parameters of the central example", "Sec. III, Case 1; Fig. 6", {
         "values": [{"symbol": Math.of(sym), "value": f"{float(val):.17g}"} for sym, val in values.items()],
-        "ledger": ledger.to_data(),
         "intervals": [{"printed": p, "low": f"{lo:.6f}", "high": f"{hi:.6f}"} for p, lo, hi in rows],
         "K_printed": next(e.printed for e in entries if e.source == "case1.K"),
         "T_L": f"{float(T_L):.1f}",
         "all_intervals": "Both intervals" if len(rows) == 2 else f"All {len(rows)} intervals",
         "T_L_bracketed": all(lo < T_L < hi for _, lo, hi in rows),
-    })
+    }, ledgers=[ledger.to_data()])
 
 
-def _row(check: CheckResult) -> dict:
-    """A check row for the templates: formulas typeset, numbers as printed."""
+#: Check ids whose first part is not the key of the section that derives them.
+_HOME_OF_PREFIX = {"t2": "algorithmic_delay"}
+
+
+def _row(check: CheckResult, homes: dict | None = None) -> dict:
+    """A check row for the templates: formulas typeset, numbers as printed (damaged OCR cells
+    as the reader should see them), and with ``homes`` the section that derived it."""
     row = check.to_json()
+    row["published"], row["note"] = transcribed(row["published"]), transcribed(row["note"])
+    prefix = check.id.split(".", 1)[0]
+    if homes is not None:
+        row["home"] = homes.get(_HOME_OF_PREFIX.get(prefix, prefix), homes["checks"])
     if check.formulas:
         row["published_math"], row["computed_math"] = (Math.of(f) for f in check.formulas)
     return row
@@ -111,6 +124,19 @@ def _row(check: CheckResult) -> dict:
 def _summary(checks: list[CheckResult]) -> dict:
     counts = count_statuses(c.status for c in checks)
     return {"counts": counts, "total": len(checks)}
+
+
+def _errata_counts(checks: list[CheckResult]) -> dict:
+    """The abstract's sentence and the errata's lead, counted from the checks."""
+    counts = count_statuses(c.status for c in checks)
+    formulas = sum(1 for c in checks if c.formulas)
+    off = counts["transcription"] + counts["disagrees"]
+    return {"abstract": f"Of the {len(checks)} printed values and formulas checked ({len(checks) - formulas} numbers, "
+                        f"{formulas} formulas), {counts['agrees']} agree, {counts['transcription']} agree only under "
+                        f"a stated misreading of the transcription and {counts['disagrees']} disagree; the errata "
+                        f"table that opens the report lists those {off}.",
+            "lead": f"The {off} of {len(checks)} checks that do not agree as printed: "
+                    f"{counts['transcription']} transcription, {counts['disagrees']} disagrees."}
 
 
 def _checks(computed: dict, formula_checks: list[CheckResult], delay_checks: list[CheckResult] | None = None,
@@ -133,7 +159,7 @@ def seed_checks(results: list[CaseResult]) -> list[CheckResult]:
 
 def _formulation_section() -> Section:
     return Section("formulation", "II.D Formulation of analysis cases", "Table 6; Fig. 10; rules (a)-(d)",
-                   {"ledger": control_ledger().to_data()})
+                   ledgers=[control_ledger().to_data()])
 
 
 def _algorithmic_delay():
@@ -192,8 +218,11 @@ def seed_sections(progress: Callable[[str], None] = lambda m: None,
     sections.append(Section("checks", "Published values against regenerated values", "all printed numbers", {
         "summary": _summary(checks), "rows": [_row(c) for c in checks if not c.formulas],
         "formula_checks": [_row(c) for c in checks if c.formulas]}))
-    sections.append(Section("errata", "Errata", "findings", {
-        "rows": [_row(c) for c in checks if c.status is not Status.AGREES and not c.formulas],
-        "formula_checks": [_row(c) for c in checks if c.status is not Status.AGREES and c.formulas]}))
+    homes = {s.key: {"key": s.key, "name": s.title.split(":")[0]} for s in sections}
+    # the errata lead the report (a reader's first question); the abstract states their counts
+    sections.insert(0, Section("errata", "Errata: where the 1980 report and the regeneration differ", "findings", {
+        "rows": [_row(c, homes) for c in checks if c.status is not Status.AGREES and not c.formulas],
+        "formula_checks": [_row(c, homes) for c in checks if c.status is not Status.AGREES and c.formulas],
+        **_errata_counts(checks)}))
     return sections, [Artifact("checks.json", json_bytes([c.to_json() for c in checks])),
                       results_artifact(seed_translation.seed_translations(), BUILTIN)]

@@ -30,11 +30,12 @@ import numpy as np
 from .sources import REGISTRY_DIR
 from ..checks.registry import CheckResult, Published, check, check_all, load_registry
 from ..checks.status import Status
+from ..core.printing import Transcribed
 from ..responses.integration import DELTA_EQ13
 from ..responses.integration_response import CASES, COLUMNS, THETA_MAX, deviation_function, table2_limits
 
 __all__ = ["REGISTRY", "SUITABILITY", "Glyph", "computed_values", "load_glyphs", "load_marks",
-           "check_glyph", "check_mark", "extra_checks", "table2_checks", "latex_safe",
+           "check_glyph", "check_mark", "extra_checks", "table2_checks", "latex_safe", "transcribed",
            "format_limit", "deviation_at", "source", "parse_source", "CODES"]
 
 REGISTRY = REGISTRY_DIR / "table2.toml"
@@ -63,6 +64,18 @@ def latex_safe(text: str) -> str:
             out.append((" " if escaped else "") + f"[U+{ord(ch):04X}]")
             escaped = True
     return "".join(out)
+
+
+def transcribed(text: str) -> Transcribed:
+    """The OCR text that :func:`latex_safe` wrote (checks.json keeps the [U+XXXX] form), as
+    the reader sees it: the glyphs themselves, or a described placeholder where the PDF
+    cannot set them (:class:`~derivations.core.printing.Transcribed`).
+
+    >>> transcribed("[U+06F2]. S") == "\u06f2. S"
+    True
+    """
+    joined = re.sub(r"(?<=\]) (?=\[U\+)", "", text)  # the space latex_safe put between two escapes
+    return Transcribed(re.sub(r"\[U\+([0-9A-F]{4,6})\]", lambda m: chr(int(m.group(1), 16)), joined))
 
 
 def format_limit(value: float) -> str:
