@@ -83,6 +83,11 @@ def test_the_install_script_installs_lmodern_and_the_tex_hint_matches():
     assert set(TEX_PACKAGES.split()) <= set(packages)
 
 
+def test_the_install_script_installs_the_browser_the_browser_test_drives():
+    # tests/test_browser.py: Debian's Chromium and the WebDriver that matches it
+    assert {"chromium", "chromium-driver"} <= set(install_packages())
+
+
 @pytest.mark.skipif(shutil.which("kpsewhich") is None, reason="kpsewhich not installed (no TeX here)")
 @pytest.mark.skipif(shutil.which("dpkg") is None or shutil.which("dpkg-query") is None,
                     reason="not a Debian system (no dpkg)")

@@ -108,3 +108,45 @@ def test_foreign_strings_are_escaped_in_both_formats():
     assert r"\_" in tex and r"\%" in tex and r"\&" in tex
     html = html_environment().from_string("{{ section.title }} {{ m }}").render(section=section, m=Math("x^2"))
     assert "<script>" not in html and "&lt;script&gt;" in html and "<math" in html
+
+
+#: The widest line the PDF may set past the text width, in TeX points (1 pt = 0.35 mm): a
+#: table cell or formula this much into the margin still reads as aligned.
+OVERFULL_LIMIT_PT = 8.0
+
+
+def _latex_log(built, tmp_path) -> str:
+    """The LaTeX log of compiling the built report.tex (with its figures) as the build does."""
+    import shutil
+    import subprocess
+
+    shutil.copy(built / "report.tex", tmp_path / "report.tex")
+    shutil.copytree(built / "figures", tmp_path / "figures")
+    subprocess.run(["latexmk", "-pdf", "-no-shell-escape", "-interaction=nonstopmode", "report.tex"],
+                   cwd=tmp_path, capture_output=True, check=True)
+    return (tmp_path / "report.log").read_text(encoding="utf-8", errors="replace")
+
+
+@pytest.mark.slow  # a full report build and a LaTeX run
+def test_no_line_runs_past_the_margin(built, tmp_path):
+    import re
+
+    log = _latex_log(built, tmp_path)
+    widths = [(float(w), where) for w, where in
+              re.findall(r"Overfull \\hbox \(([0-9.]+)pt too wide\) (in .*? at lines [0-9-]+)", log)]
+    too_wide = [f"{w:.1f}pt {where}" for w, where in widths if w > OVERFULL_LIMIT_PT]
+    assert not too_wide, f"{len(too_wide)} lines wider than {OVERFULL_LIMIT_PT} pt: " + "; ".join(too_wide[:10])
+
+
+@pytest.mark.slow  # a full report build
+def test_pdf_metadata_and_bookmarks_come_from_the_report(built):
+    from pypdf import PdfReader
+
+    from derivations.seed.contents import META, SECTION_KEYS
+
+    reader = PdfReader(built / "report.pdf")
+    info = reader.metadata
+    assert (info.title, info.author, info.subject) == (META["title"], META["author"], META["subject"])
+    assert info["/Keywords"] == ", ".join(META["keywords"])
+    top = [o.title for o in reader.outline if not isinstance(o, list)]
+    assert len(top) == len(SECTION_KEYS) and "Errata" in top[0]  # the errata lead

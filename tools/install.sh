@@ -17,7 +17,9 @@ cd "$(dirname "$0")/.."
 # same TeX ones for its install hint, and tests/test_install.py checks that they provide
 # every LaTeX package the templates load.
 TEX_PACKAGES=(latexmk texlive-latex-base texlive-latex-recommended texlive-fonts-recommended lmodern)
-OTHER_PACKAGES=(poppler-utils)
+# poppler for pdfinfo/pdftoppm; Debian's Chromium and its WebDriver for the browser test
+# (tests/test_browser.py loads report.html headless, offline).
+OTHER_PACKAGES=(poppler-utils chromium chromium-driver)
 # Debian's Python, where `python` (>= 3.11) is missing.
 PYTHON_PACKAGES=(python3 python3-pip python3-venv python-is-python3)
 

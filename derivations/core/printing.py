@@ -113,7 +113,7 @@ class Transcribed(str):
     the glyphs themselves, each titled with its Unicode name.  Never a code point in brackets.
 
     >>> print(Transcribed("\u1270 \u2022 \u1270").tex)
-    \\emph{(illegible in the transcription)} \\textbullet{} \\emph{(illegible in the transcription)}
+    \\allowbreak{}\\textnormal{\\emph{(illegible in the transcription)}}\\allowbreak{} \\textbullet{} \\allowbreak{}\\textnormal{\\emph{(illegible in the transcription)}}\\allowbreak{}
     >>> print(Transcribed("\u03b1 1").tex)
     $\\alpha$ 1
     """
@@ -140,7 +140,7 @@ class Transcribed(str):
             glyph = self._glyph_tex(ch)
             if glyph is None:
                 if not run:
-                    out.append(r"\emph{(" + ILLEGIBLE + ")}")
+                    out.append(r"\allowbreak{}\textnormal{\emph{(" + ILLEGIBLE + r")}}\allowbreak{}")
                 run = True
             else:
                 run = False
