@@ -64,7 +64,9 @@ class Prose:
     (``"$z^{-n}$ to $n$"``), so a reader sees typeset formulas, never ASCII ``^``, ``_`` or
     ``exp(...)``; text that is not ours (a user's title) stays a plain ``str`` and is escaped.
     ``.tex`` is LaTeX (text escaped, formulas in ``$...$``), ``__html__`` is HTML with MathML,
-    ``.plain`` is the text with the formulas' LaTeX source (an ``alt`` attribute, a log line).
+    ``.plain`` is the text with the formulas' LaTeX source (an ``alt`` attribute, a log line);
+    ``.source`` is the text as written.  ``\\$`` is a literal dollar: :meth:`quote` text that is
+    not ours (a configuration's title) before putting it into a Prose string.
 
     >>> print(Prose("the shift $z^{-1}$ of x_1").tex)
     the shift $z^{-1}$ of x\\_1
@@ -72,13 +74,20 @@ class Prose:
     'no formula'
     """
 
-    __slots__ = ("parts",)
+    __slots__ = ("parts", "source")
 
     def __init__(self, text: str):
-        pieces = str(text).split("$")
+        self.source = str(text)
+        pieces = re.split(r"(?<!\\)\$", self.source)
         if len(pieces) % 2 == 0:
             raise ValueError(f"unbalanced $ in {text!r}")
-        self.parts = tuple(Math(q) if k % 2 else q for k, q in enumerate(pieces) if q)
+        self.parts = tuple(Math(q) if k % 2 else q.replace("\\$", "$")
+                           for k, q in enumerate(pieces) if q)
+
+    @staticmethod
+    def quote(text) -> str:
+        """``text`` with its dollars escaped: shown as written, never read as a formula."""
+        return str(text).replace("$", "\\$")
 
     @property
     def tex(self) -> str:

@@ -17,6 +17,7 @@ from collections.abc import Mapping
 from ..program.model import Computer, Cut, PlantPath, Wanted
 from ..core.errors import DerivationError, InputError
 from ..core.ledger import Ledger
+from ..core.printing import Prose
 from .algebra import frequency_values, unit_circle_points
 from ..difference.signals import SignalTable
 from ..core.symbols import s, z
@@ -65,14 +66,14 @@ def plant_discrete(ledger: Ledger, path: PlantPath, T: sp.Symbol, values: dict, 
     from ..core.numeric import tf_eval
     from ..transforms.zoh import zoh_partial_fractions, zoh_residues, zoh_scipy
 
-    ledger.given(f"continuous plant from {path.input} to {path.output}: {path.title}", cite,
+    ledger.given(f"continuous plant from {path.input} to {path.output}: {Prose.quote(path.title)}", cite,
                  sp.Eq(sp.Symbol("G(s)"), sp.factor(path.G), evaluate=False))
     try:
         H = zoh_residues(path.G, s, z, T)
     except ValueError as exc:   # the residue engine's contract: G(s) validated, so only its poles can fail
         raise DerivationError(where, f"(GM_0)^T by residues: {exc}") from None
-    ledger.step("zero-order hold and sampler: (GM_0)^T = (1 - z^{-1}) Z{G(s)/s}, residues at the poles "
-                "of G(s)/s, in partial fractions", "Eq. 15; Fig. 12",
+    ledger.step("zero-order hold and sampler: $(GM_0)^T = (1 - z^{-1})\\,\\mathcal{Z}\\{G(s)/s\\}$, residues at the poles "
+                "of $G(s)/s$, in partial fractions", "Eq. 15; Fig. 12",
                 sp.Eq(symbol, sp.Add(*zoh_partial_fractions(path.G, s, z, T), evaluate=False), evaluate=False),
                 sp.Eq(symbol, H, evaluate=False))
     points = unit_circle_points()
@@ -156,5 +157,5 @@ def ratio(ledger: Ledger, wanted: Wanted, solution: dict, signals: SignalTable, 
                              "signal") from None
     H = sp.cancel(sp.together(H))
     # an untitled ratio's title is its name: say it once
-    ledger.step(wanted.name if wanted.title == wanted.name else f"{wanted.name}: {wanted.title}", cite, presented(name, sp.factor(H)), presented(name, H))
+    ledger.step(wanted.name if wanted.title == wanted.name else f"{wanted.name}: {Prose.quote(wanted.title)}", cite, presented(name, sp.factor(H)), presented(name, H))
     return sp.factor(H)

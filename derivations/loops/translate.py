@@ -30,6 +30,7 @@ from ..core.errors import InputError, NoUniqueSolution
 from ..difference.execution import execute, execute_computer, parameter_floats
 from .interconnection import connect, processor_relations, ratio
 from ..core.ledger import Ledger
+from ..core.printing import Prose
 from ..difference.signals import SignalTable
 from ..core.algebra import canonical, presented
 from ..core.symbols import z
@@ -159,7 +160,7 @@ def _computer(cfg: Configuration, signals: SignalTable, computer: Computer, floa
                 pairs.append((np.concatenate([[0.0], h]), response[q.signal] - baseline[q.signal]))
     largest = max([1.0] + [float(np.max(np.abs(r))) for _, r in pairs])
     value, reference = _peak_relative(pairs, largest)
-    ledger.cross_check("z-domain equations by the index labels: n+1 -> z, n -> z^0 (zero initial values)",
+    ledger.cross_check("z-domain equations by the index labels: $n+1 \\to z$, $n \\to z^0$ (zero initial values)",
                        _cite("Sec. II.D step 2", _table(cfg, "z_domain")), [q.equation for q in zs], value, reference,
                        _RTOL, "the difference equations iterated from rest; the z-domain equations solved at the "
                        "parameter values and expanded in powers of 1/z (relative to the largest response, "
@@ -255,7 +256,7 @@ def _closing_check(cfg, loops: dict, signals, cite):
                 V = z * V   # what the reader sees: the writer's value of this frame
             Yu, Yc, Vu, Vc = sp.diff(Y, u), sp.diff(Y, c), sp.diff(V, u), sp.diff(V, c)
             closed["ledger"].step(f"{w.name}: the same ratio from {_loop_title(cut)}, closed by hand: "
-                                  "y/u = Y_u + Y_c V_u/(1 - V_c)", "Eq. 15; Fig. 16 ([1 + G]^{-1} G)",
+                                  "$y/u = Y_u + Y_c V_u/(1 - V_c)$", "Eq. 15; Fig. 16 ([1 + G]^{-1} G)",
                                   presented(sp.Symbol("{%s}" % w.latex), closed["H"][w.name]),
                                   presented(sp.Symbol("{%s}" % w.latex), canonical(Yu + Yc * Vu / (1 - Vc))))
             break
@@ -294,7 +295,7 @@ def translate(cfg: Configuration) -> "Translation":
     loops, tfs, compact, data, all_plants = [], {}, {}, {}, {}
     for cut in cuts:
         cite = cfg.cite or "Sec. II.D"
-        ledger = Ledger(f"{cfg.title}: {_loop_title(cut)}", _cite("Sec. II.D steps 2-4", cfg.cite))
+        ledger = Ledger(f"{Prose.quote(cfg.title)}: {_loop_title(cut)}", _cite("Sec. II.D steps 2-4", cfg.cite))
         wanted = [w for w in cfg.transfer.values() if w.cut == cut]
         ces = {}
         for name, base in by_name.items():

@@ -133,7 +133,7 @@ def latex_environment() -> jinja2.Environment:
     env.filters["anchor"] = anchor
     # a transcribed formula shown as code may break after its braces and operators
     env.filters["breakcode"] = lambda text: markupsafe.Markup(
-        re.sub(r"(\\\}|[=+,(])", r"\1\\allowbreak{}", escape_latex(text)))
+        re.sub(r"(\\\}|[=+,(*])", r"\1\\allowbreak{}", escape_latex(text)))
     return env
 
 

@@ -25,6 +25,7 @@ import math
 import numpy as np
 
 from ..core.errors import InputError
+from ..core.printing import Prose
 from ..responses import fidelity as F
 from ..responses.hybrid import HybridModel, hybrid_model
 from ..responses.intersample import intersample_model
@@ -45,12 +46,12 @@ _POINTS = 400
 
 #: What the continuous output is, per hold (:mod:`derivations.responses.hybrid`), for the report.
 HOLD_NOTES = {
-    "plant": "a plant output: continuous, driven through the DAC (zero-order hold) by the value its "
-             "writer computed in the previous frame (Eq. 17, G(s) M_0(s))",
-    "zoh": "a computer's output: the sequence the computer writes at each frame start (the value computed "
-           "in its previous frame) held by the DAC, a zero-order hold M_0(s) (Eq. 17 with G = 1), as a display "
-           "or motion base receives it",
-    "impulse": "a computer's output sequence taken impulse-sampled, not held",
+    "plant": Prose("a plant output: continuous, driven through the DAC (zero-order hold) by the value its "
+                   "writer computed in the previous frame (Eq. 17, $G(s) M_0(s)$)"),
+    "zoh": Prose("a computer's output: the sequence the computer writes at each frame start (the value computed "
+                 "in its previous frame) held by the DAC, a zero-order hold $M_0(s)$ (Eq. 17 with $G = 1$), as a "
+                 "display or motion base receives it"),
+    "impulse": Prose("a computer's output sequence taken impulse-sampled, not held"),
 }
 
 

@@ -31,7 +31,7 @@ from ..responses.integration_response import (AMPLITUDE_DB, CASES, PHASE_DEG, SE
                                    optimal_double, optimal_single, table2_limits)
 from .table2 import (computed_values as _computed_values, deviation_at, extra_checks as _extra_checks,
                                  format_limit, latex_safe, load_glyphs, transcribed, parse_source, table2_checks)
-from ..core.printing import Math
+from ..core.printing import Math, Prose
 from ..report.render import Section
 
 __all__ = ["section", "computed_values", "extra_checks", "optima", "FIGURE_STEMS"]
@@ -163,8 +163,8 @@ def _figures() -> tuple[dict[str, list[dict]], list]:
             fig = figs.fig2_plot(data, f"Fig. {letters[case.key]} regenerated: {case.label}")
             header, cols = (["omegaT", "amplitude_dB", "phase_no_delay_deg", "phase_T_delay_deg"],
                             [data["omegaT"], data["amplitude_db"], data["phase_no_delay"], data["phase_delay"]])
-            caption = (f"Fig. {letters[case.key]} regenerated, {case.label}: amplitude ratio and phase "
-                       "difference of (1/T) G(z, Δ) at z = exp(jωT) relative to the ideal integrator 1/(jωT); "
+            caption = Prose(f"Fig. {letters[case.key]} regenerated, {case.label}: amplitude ratio and phase "
+                       r"difference of $(1/T)\,G(z, \Delta)$ at $z = e^{j\omega T}$ relative to the ideal integrator $1/(j\omega T)$; "
                        "phase without (solid) and with (dashed) the one-frame delay. "
                        f"Dotted: ±{AMPLITUDE_DB:g} dB and ±{PHASE_DEG:g} deg; "
                        "dash-dot: the folding frequency ωT = π; dots: the computed Table 2 limits.")
@@ -173,8 +173,8 @@ def _figures() -> tuple[dict[str, list[dict]], list]:
             fig = figs.fig3_plot(data, f"Fig. {letters[case.key]} regenerated: {case.label}")
             header, cols = (["omegaT", "amplitude_dB", "phase_T_delay_deg"],
                             [data["omegaT"], data["amplitude_db"], data["phase_delay"]])
-            caption = (f"Fig. {letters[case.key]} regenerated, {case.label}: (1/T)G1 (1/T)G2 exp(-jωT) "
-                       "(Eq. 14) relative to the ideal double integrator 1/(jωT)^2. "
+            caption = Prose(f"Fig. {letters[case.key]} regenerated, {case.label}: "
+                       r"$(1/T)G_1\,(1/T)G_2\,e^{-j\omega T}$ (Eq. 14) relative to the ideal double integrator $1/(j\omega T)^2$. "
                        f"Dotted: ±{AMPLITUDE_DB:g} dB and ±{PHASE_DEG:g} deg; "
                        "dash-dot: ωT = π; dots: the computed Table 2 limits.")
         arts += figs.artifacts(fig, stem, header, cols)
@@ -216,16 +216,16 @@ def _printed(checks: list[CheckResult]) -> dict[str, str]:
             for c in checks}
 
 
-def _reading(checks: list[CheckResult]) -> list[str]:
+def _reading(checks: list[CheckResult]) -> list[Prose]:
     P = _printed(checks)
-    return [
-        f"Amplitude: |20 log10 |ratio|| against {AMPLITUDE_DB:g} dB exactly "
-        f"(not 20 log10 2 = {20 * math.log10(2):.2f} dB), where ratio = "
-        "(1/T)G(exp(jωT), Δ) divided by the ideal integrator scaled alike, 1/(jωT); the delay does not change it.",
+    return [Prose(q) for q in [
+        f"Amplitude: $|20 \\log_{{10}} |\\mathrm{{ratio}}||$ against {AMPLITUDE_DB:g} dB exactly "
+        f"(not $20 \\log_{{10}} 2 = {20 * math.log10(2):.2f}$ dB), where ratio = "
+        r"$(1/T)\,G(e^{j\omega T}, \Delta)$ divided by the ideal integrator scaled alike, $1/(j\omega T)$; the delay does not change it.",
         f"Phase: |arg ratio| (principal value) against {PHASE_DEG:g} deg. With the T delay the delay's own phase, -ωT, is "
         f"included and the reference is the undelayed ideal integrator: the printed trapezoidal {P['t2.trap.phT']} "
         f"(= π/4) and rectangular {P['t2.rect.phT']} (= π/2) both require this.",
-        "Since G(z, 1) z^-1 = G(z, 0), 'rectangular with T delay' is Euler without delay ("
+        r"Since $G(z, 1)\, z^{-1} = G(z, 0)$, 'rectangular with T delay' is Euler without delay ("
         + (f"both {P['t2.rect.phT']}" if P['t2.rect.phT'] == P['t2.euler.ph']
            else f"printed {P['t2.rect.phT']} and {P['t2.euler.ph']}")
         + f"), while Euler with T delay lags by 3ωT/2 and reaches {PHASE_DEG:g} deg at ωT = π/6.",
@@ -236,12 +236,12 @@ def _reading(checks: list[CheckResult]) -> list[str]:
         "frequency ωT = π the sampled response aliases, and the formula is evaluated there as the seed evidently "
         f"did (its {P['t2.euler.amp']}, {P['t2.eq13.amp']}, {P['t2.rect_eq13.amp']}). Limits beyond π are flagged.",
         "Double integration follows Eq. 14 with the delay; its amplitude is the same without it. Eq. 14 prints "
-        "1/T; comparing with 1/(jωT)^2 needs (1/T)^2 (one 1/T per integrator), and either normalization gives the "
+        r"$1/T$; comparing with $1/(j\omega T)^2$ needs $(1/T)^2$ (one $1/T$ per integrator), and either normalization gives the "
         "same ratio (ledger below).",
         "Suitability band: the smaller of the amplitude limit and the phase limit(s) of the row's printed timing "
         "('no delay', 'delay', or both for 'delay or not'). The '#' marks are checked as 'largest band in its "
         "group' among the seed's cases.",
-    ]
+    ]]
 
 
 def _at_printed_precision(value: float, printed: str) -> str:
@@ -334,7 +334,7 @@ def section() -> Section:
         "table1": _table1(),
         "reading": _reading(checks),
         "table2": _table2_rows(checks),
-        "checks": [dict(c.to_json(), published=transcribed(c.published), note=transcribed(c.note)) for c in checks],
+        "checks": [dict(c.to_json(), published=transcribed(c.published)) for c in checks],
         "counts": counts, "total": len(checks),
         "optima": _optima_rows(),
         "figures": figures,

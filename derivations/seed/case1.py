@@ -31,14 +31,14 @@ def plant_G() -> sp.Expr:
 
 
 def _plant_ledger(result: CaseResult) -> sp.Expr:
-    ledger = Ledger("Engine and airframe: G(s) = d/delta_Tc", "Fig. 13 item 3; Case 1 text")
+    ledger = Ledger("Engine and airframe: $G(s) = d/\\delta_{T_c}$", "Fig. 13 item 3; Case 1 text")
     dT, dTc, d = (sp.Function(n)(_t) for n in (r"\delta_T", r"\delta_{T_c}", "d"))
     ledger.given("equations of motion", "Fig. 6, Fig. 13", [
         sp.Eq(dT.diff(_t), -a * dT + a * dTc), sp.Eq(d.diff(_t, 2), Z_w * d.diff(_t) - Z_dT * dT)])
     laplace = [sp.Eq(s * _dT, -a * _dT + a * _dTc), sp.Eq(s**2 * _d, Z_w * s * _d - Z_dT * _dT)]
     ledger.given("Laplace transform, zero initial conditions", "Case 1 text", laplace)
     sol = sp.solve(laplace, [_dT, _d], dict=True)[0]
-    ledger.step("eliminate delta_T: G(s) = d/delta_Tc", "Case 1 text",
+    ledger.step("eliminate $\\delta_T$: $G(s) = d/\\delta_{T_c}$", "Case 1 text",
                 sp.Eq(sp.Function("G")(s), plant_G()), sp.Eq(sp.Function("G")(s), sol[_d] / _dTc))
     result.ledgers.append(ledger)
     where = "Sec. III, Case 1: s-domain equations of the plant"
@@ -61,11 +61,11 @@ def _printed_gm0(sign_of_constant: int) -> sp.Expr:
 
 
 def _gm0_ledger(result: CaseResult, G: sp.Expr) -> sp.Expr:
-    ledger = Ledger("(GM_0)^T by residues, then numerically by three routes", "Case 1 text; Appendix")
+    ledger = Ledger("$(GM_0)^T$ by residues, then numerically by three routes", "Case 1 text; Appendix")
     exact = zoh.zoh_residues(G, s, z, T)
     terms = zoh.zoh_partial_fractions(G, s, z, T)
     gm0 = sp.Function(r"(GM_0)^T")(z)
-    ledger.step("residues of G(s)/s * z/(z - e^{sT}), times (1 - z^{-1}): partial fractions",
+    ledger.step("residues of $G(s)/s \\cdot z/(z - e^{sT})$, times $(1 - z^{-1})$: partial fractions",
                 "Case 1 text; Refs. 1, 2", sp.Eq(gm0, sp.Add(*terms, evaluate=False)), sp.Eq(gm0, exact))
     result.formula_checks.append(check_formula(
         "case1.gm0.partial_fractions", "Sec. III, Case 1: (GM_0)^T partial fractions",
@@ -82,7 +82,7 @@ def _gm0_ledger(result: CaseResult, G: sp.Expr) -> sp.Expr:
     for route, fn in (("Appendix algorithm A-4, A-11 to A-14", zoh.zoh_appendix),
                       ("scipy.signal.cont2discrete", zoh.zoh_scipy)):
         coeffs = fn(*tf_s, Tf)
-        ledger.cross_check(f"(GM_0)^T coefficients by the {route}", "Appendix; Eq. A-10", gm0_num,
+        ledger.cross_check(f"$(GM_0)^T$ coefficients by the {route}", "Appendix; Eq. A-10", gm0_num,
                            [*coeffs[0], *coeffs[1]], [*reference[0], *reference[1]], 1e-10, route)
     result.ledgers.append(ledger)
     result.add_form("gm0", "(GM_0)^T", *coefficients(gm0_num))
@@ -96,17 +96,17 @@ def derive() -> CaseResult:
     result.computed["case1.K"] = float(values[sp.Symbol("K", positive=True)])
     G = _plant_ledger(result)
     gm0 = _gm0_ledger(result, G)
-    ledger = Ledger("[1 + G_1 (GM_0)^T]^{-1} (Eq. 15)", "Eq. 15; Case 1 text")
+    ledger = Ledger("$\\left[1 + G_1 (GM_0)^T\\right]^{-1}$ (Eq. 15)", "Eq. 15; Case 1 text")
     G1 = numeric(controller_G1(), values)
     S = sensitivity(G1, gm0)
     sens = sp.Symbol(r"[1 + G_1^T (GM_0)^T]^{-1}")
-    ledger.step("combine with G_1 (stated values)", "Eq. 15", sp.Eq(sens, S),
+    ledger.step("combine with $G_1$ (stated values)", "Eq. 15", sp.Eq(sens, S),
                 sp.Eq(sens, 1 / (1 + G1 * gm0)))
     # independent of sympy: G_1's coefficients and scipy's (GM_0)^T, combined pointwise
     Tf = float(values[T])
     num_s, den_s = (sp.Poly(q, s).all_coeffs() for q in sp.fraction(sp.cancel(numeric(G, values))))
     loop = factor_values([coefficients(G1), zoh.zoh_scipy([float(c) for c in num_s], [float(c) for c in den_s], Tf)])
-    ledger.cross_check("frequency response: G_1 and scipy's (GM_0)^T combined pointwise", "Eq. 15", S,
+    ledger.cross_check("frequency response: $G_1$ and scipy's $(GM_0)^T$ combined pointwise", "Eq. 15", S,
                        1 / (1 + loop), frequency_values(S), 1e-10, "numpy + scipy.signal.cont2discrete")
     result.ledgers.append(ledger)
     result.add_form("sens", "[1 + G_1^T (GM_0)^T]^{-1}", *coefficients(S), closed_loop=True)

@@ -30,6 +30,7 @@ from . import case3
 from . import responses
 from . import translation as seed_translation
 from .case_result import CaseResult
+from .display import displayed
 from .table2 import transcribed
 from .sources import BUILTIN, CONFIGS_DIR, PROGRAMS_DIR, REGISTRY_DIR
 from ..checks.registry import CheckResult, check_all, load_registry
@@ -112,7 +113,9 @@ def _row(check: CheckResult, homes: dict | None = None) -> dict:
     """A check row for the templates: formulas typeset, numbers as printed (damaged OCR cells
     as the reader should see them), and with ``homes`` the section that derived it."""
     row = check.to_json()
-    row["published"], row["note"] = transcribed(row["published"]), transcribed(row["note"])
+    for key in ("published", "note"):  # damaged OCR cells as a reader should see them
+        shown = transcribed(row[key])
+        row[key] = shown if shown != row[key] else row[key]
     prefix = check.id.split(".", 1)[0]
     if homes is not None:
         row["home"] = homes.get(_HOME_OF_PREFIX.get(prefix, prefix), homes["checks"])
@@ -225,5 +228,7 @@ def seed_sections(progress: Callable[[str], None] = lambda m: None,
         "rows": [_row(c, homes) for c in checks if c.status is not Status.AGREES and not c.formulas],
         "formula_checks": [_row(c, homes) for c in checks if c.status is not Status.AGREES and c.formulas],
         **_errata_counts(checks)}))
+    for section in sections:  # the seed's ASCII notation typeset wherever a reader reads it
+        section.data, section.ledgers = displayed(section.data), displayed(section.ledgers)
     return sections, [Artifact("checks.json", json_bytes([c.to_json() for c in checks])),
                       results_artifact(seed_translation.seed_translations(), BUILTIN)]

@@ -37,14 +37,14 @@ def control_ledger() -> Ledger:
         sp.Eq(z * S["ehat"], (z * S["e"] - S["ep"]) / T),
         sp.Eq(z * S["ep"], z * S["e"]),
         sp.Eq(z * S["dTc"], K * (T_L * z * S["ehat"] + z * S["e"]))]
-    ledger.given("z-transform by the labels: n+1 -> z, n -> z^0", "Sec. II.D step 2", equations)
+    ledger.given("z-transform by the labels: $n+1 \\to z$, $n \\to z^0$", "Sec. II.D step 2", equations)
     unknowns = [S["e"], S["ehat"], S["ep"], S["dTc"]]
     G1 = sp.Function("G_1")(z)
     # Two eliminations (sympy's solve and Gauss-Jordan linsolve) must give the same ratio.
     by_solve = sp.solve(equations, unknowns, dict=True)[0][S["dTc"]]
     by_linsolve = next(iter(sp.linsolve(equations, unknowns)))[3]
     ratio = sp.cancel(by_solve.subs(S["d"], 0) / S["dc"])
-    ledger.step("solve the linear z-domain equations for delta_Tc/(d_c - d)", "Sec. II.D step 2",
+    ledger.step("solve the linear z-domain equations for $\\delta_{T_c}/(d_c - d)$", "Sec. II.D step 2",
                 sp.Eq(G1, ratio), sp.Eq(G1, by_linsolve.subs(S["d"], 0) / S["dc"]))
     ledger.step("factor as the report prints it", "Case 1, G_1",
                 sp.Eq(G1, controller_G1()), sp.Eq(G1, ratio))

@@ -48,14 +48,14 @@ def eq9_ledger() -> Ledger:
     L = Ledger("Eq. 9: the advanced z-transform of a held integrator", "Eqs. 8-9")
     L.given("the hold and integrator advanced by ΔT", "Eq. 8, text",
             (1 - sp.exp(-s * T)) * sp.exp(Delta * T * s) / s**2)
-    L.step("step response of G(s) = 1/s: f(t) = sum of the residues of exp(st)/s^2", "residue theorem",
+    L.step("step response of $G(s) = 1/s$: $f(t)$ = sum of the residues of $e^{st}/s^2$", "residue theorem",
            sp.Eq(f(t), inverse_laplace(1 / s**2)), sp.Eq(f(t), sp.inverse_laplace_transform(1 / s**2, s, t)))
     kernel = sp.exp(Delta * T * s) / s**2 * z / (z - sp.exp(s * T))
-    L.step("S(z, Δ) = sum over n ≥ 0 of f((n + Δ)T) z^-n: the residue of exp(ΔTs) z/(s^2 (z - exp(sT))) at the "
-           "double pole s = 0 (derivative formula; checked against sympy's series residue)", "Refs. 2, 3, 5",
+    L.step("$S(z, \\Delta) = \\sum_{n \\ge 0} f((n + \\Delta)T) z^{-n}$: the residue of $e^{\\Delta T s} z/(s^2 (z - e^{sT}))$ at the "
+           "double pole $s = 0$ (derivative formula; checked against sympy's series residue)", "Refs. 2, 3, 5",
            sp.Eq(S(z, Delta), step_transform(1 / s, Delta, 0)), sp.Eq(S(z, Delta), sp.residue(kernel, s, 0)))
     derived = advanced_z(1 / s, Delta, 0)
-    L.step("G(z, Δ) = (1 - z^-1) S(z, Δ): the response to a held unit step, differenced", "Eq. 8",
+    L.step("$G(z, \\Delta) = (1 - z^{-1}) S(z, \\Delta)$: the response to a held unit step, differenced", "Eq. 8",
            sp.Eq(G(z, Delta), derived), sp.Eq(G(z, Delta), (1 - 1 / z) * step_transform(1 / s, Delta, 0)))
     L.step("this is Eq. 9 as printed", "Eq. 9", sp.Eq(G(z, Delta), eq9_printed()), sp.Eq(G(z, Delta), derived))
     L.step("1 ≤ Δ < 2: one whole frame by the one-sided shift S(z, Δ) = z[S(z, Δ - 1) - f((Δ - 1)T)]; "
@@ -73,7 +73,7 @@ def eq9_ledger() -> Ledger:
                   1e-9, "direct summation")
     literal = literal_advanced_z(1 / s, Delta, 1)
     L.step("by contrast, the literal two-sided transform of the advanced held-pulse samples for 1 ≤ Δ < 2 is "
-           "z G(z, Δ - 1) (the shift exp(ΔTs) = z exp((Δ - 1)Ts))", "Eq. 9",
+           "$z G(z, \\Delta - 1)$ (the shift $e^{\\Delta T s} = z e^{(\\Delta - 1)T s}$)", "Eq. 9",
            sp.Eq(G(z, Delta), literal), sp.Eq(G(z, Delta), z * eq9_printed(Delta - 1)))
     L.step("it exceeds Eq. 9 by (Δ - 1)T(z - 1): the part of the last frame that needs the next input x(n+1); "
            "Eq. 9 extrapolates it with the present input instead", "Eq. 9",
@@ -94,7 +94,7 @@ def eq10_ledger() -> Ledger:
     L.step("Y(z) = G(z, Δ) X(z) cross-multiplied", "Eq. 10 text",
            sp.Eq(sp.expand(den * Y), sp.expand(num * X)), sp.Eq(den * Y, num * X))
     rec = recursion(Gz)
-    L.step("coefficients read as index shifts (z^k to n + k, zero initial conditions): this is Eq. 10",
+    L.step("coefficients read as index shifts ($z^k$ to $n + k$, zero initial conditions): this is Eq. 10",
            "Eq. 10", rec.equation(), eq10_printed())
     L.step("z-transform of the recursion returns G(z, Δ)", "shift theorem", from_recursion(rec), Gz)
     return L
@@ -105,10 +105,10 @@ def eq12_ledger() -> Ledger:
     L = Ledger("Eq. 12: frequency response of the integration family", "Eqs. 9, 11, 12")
     Gz = L.given("Eq. 9", "Eq. 9", eq9_printed())
     split = L.step("divide by T and split off the constant", "Eq. 9", Delta + 1 / (z - 1), Gz / T)
-    on_circle = L.step("z = exp(jωT)", "Eq. 11", Delta + 1 / (sp.exp(_jwT) - 1), split.subs(z, sp.exp(_jwT)))
-    half = L.step("multiply numerator and denominator by exp(-jωT/2)", "algebra",
+    on_circle = L.step("$z = e^{j\\omega T}$", "Eq. 11", Delta + 1 / (sp.exp(_jwT) - 1), split.subs(z, sp.exp(_jwT)))
+    half = L.step("multiply numerator and denominator by $e^{-j\\omega T/2}$", "algebra",
                   Delta + sp.exp(-_jwT / 2) / (2 * sp.I * sp.sin(omega * T / 2)), on_circle)
-    L.step("Euler's formula exp(-jωT/2) = cos(ωT/2) - j sin(ωT/2): Eq. 12 (the transcription's 1/π is 1/T)",
+    L.step("Euler\'s formula $e^{-j\\omega T/2} = \\cos(\\omega T/2) - j \\sin(\\omega T/2)$: Eq. 12 (the transcription's 1/π is 1/T)",
            "Eq. 12", eq12_printed(), half)
     ratio = sp.I * omega * T * eq12_printed()
     L.step("ratio to the ideal integrator normalized alike, (1/T)(1/(jω)) = 1/(jωT)", "Fig. 2",
@@ -137,17 +137,17 @@ def eq14_ledger() -> Ledger:
     """Eq. 14's normalization: the ratio to the ideal double integrator."""
     L = Ledger("Eq. 14: double integration against the ideal double integrator", "Eq. 14; Fig. 3")
     G1, G2 = sp.symbols("G_1 G_2")
-    printed = L.given("Eq. 14 as printed, on the unit circle: G_i = G(exp(jωT), Δ_i), z^-1 = exp(-jωT)", "Eq. 14",
+    printed = L.given("Eq. 14 as printed, on the unit circle: $G_i = G(e^{j\\omega T}, \\Delta_i)$, $z^{-1} = e^{-j\\omega T}$", "Eq. 14",
                       (1 / T) * G1 * G2 * sp.exp(-_jwT))
     H1, H2 = (eq12_printed().subs(Delta, d) for d in (Delta_1, Delta_2))
-    on_circle = L.step("G(exp(jωT), Δ_i) = T times Eq. 12's right side (verified above for any Δ): the printed 1/T "
+    on_circle = L.step("$G(e^{j\\omega T}, \\Delta_i)$ = $T$ times Eq. 12's right side (verified above for any Δ): the printed 1/T "
                        "leaves one factor T", "Eqs. 12, 14",
                        T * H1 * H2 * sp.exp(-_jwT), printed.subs({G1: T * H1, G2: T * H2}))
-    per_unit = L.step("normalized per integrator, (1/T)G_1 (1/T)G_2 exp(-jωT), against the ideal 1/(jωT)^2 "
+    per_unit = L.step("normalized per integrator, $(1/T)G_1 (1/T)G_2 e^{-j\\omega T}$, against the ideal $1/(j\\omega T)^2$ "
                       "(each integrator scaled like Eq. 12)", "Fig. 3",
                       (sp.I * omega * T) ** 2 * H1 * H2 * sp.exp(-_jwT),
                       (on_circle / T) / (1 / (sp.I * omega * T) ** 2))
-    L.step("the same ratio as the printed (1/T) G_1 G_2 z^-1 against the ideal scaled alike, (1/T)/(jω)^2: "
+    L.step("the same ratio as the printed $(1/T) G_1 G_2 z^{-1}$ against the ideal scaled alike, $(1/T)/(j\\omega)^2$: "
            "the normalization does not change the comparison", "Eq. 14",
            per_unit, on_circle / ((1 / T) / (sp.I * omega) ** 2))
     return L

@@ -32,6 +32,7 @@ from pathlib import Path
 
 from ..checks.registry import CheckResult
 from ..checks.status import Status
+from ..core.printing import Prose
 from ..report.render import Section
 from ..report.response_figures import (figure_with_csv, frequency_grid, overlay_columns, overlay_data, overlay_plot,
                                        system_data)
@@ -136,15 +137,15 @@ def section(checks: list[CheckResult]) -> Section:
                    data={"intro": "The continuous frequency response of d/d_c with its aliases (Eqs. 16-17) and the "
                                   "steady-state response to sinusoids between samples by the phantom sampler "
                                   "(Eqs. 18-19), for each case; then the fidelity metrics of Sec. IV.A.",
-                         "notes": ["In Case 1 d is the airframe's continuous flight path. In Cases 2 and 3 d is a "
-                                   "computer's variable: the continuous d here is the simulator computer's output "
-                                   "d^T, the value computed in the previous frame and written at frame start, held "
-                                   "by the DAC, a zero-order hold M_0(s) (Eq. 17) -- what a display or motion base "
-                                   "receives.",
-                                   f"The printed claim on the first alias gives no frequency; it is checked at "
+                         "notes": [Prose("In Case 1 $d$ is the airframe's continuous flight path. In Cases 2 and 3 $d$ is a "
+                                   "computer's variable: the continuous $d$ here is the simulator computer's output "
+                                   "$d^T$, the value computed in the previous frame and written at frame start, held "
+                                   "by the DAC, a zero-order hold $M_0(s)$ (Eq. 17) -- what a display or motion base "
+                                   "receives."),
+                                   Prose(f"The printed claim on the first alias gives no frequency; it is checked at "
                                    f"b = {ALIAS_B} rad/s, stated before computing: the frequency the design is built "
-                                   "around (K = 0.3^2 sqrt 2, Z_w = -0.3; dominant closed-loop poles near 0.32 "
-                                   "rad/s, gain crossovers at 0.300 rad/s). The attenuation tables give other b too.",
+                                   "around ($K = 0.3^2\\sqrt{2}$, $Z_w = -0.3$; dominant closed-loop poles near 0.32 "
+                                   "rad/s, gain crossovers at 0.300 rad/s). The attenuation tables give other b too."),
                                    "Mismatch and excess delay of Cases 2 and 3 are measured against Case 1, the "
                                    "system the simulations imitate."],
                          "systems": systems, "overlay": overlay,
