@@ -202,7 +202,7 @@ def test_section_data_and_artifacts(section):
     names = {a.name for a in section.artifacts}
     for f in [*section.data["figures"]["regenerated"], *section.data["figures"]["beyond"]]:
         assert {f["pdf"], f["svg"], f["csv"]} <= names
-    assert [len(g) for g in section.data["figures"].values()] == [len(ad.FIGURE_STEMS), 2] and len(section.data["ledgers"]) == 5
+    assert [len(g) for g in section.data["figures"].values()] == [len(ad.FIGURE_STEMS), 2] and len(section.ledgers) == 5
     assert {r["id"] for r in section.data["checks"]} == set(PINNED)
     assert len(section.data["table2"]) == sum(k.startswith("t2.") and k.split(".")[1] != "best"
                                                and not k.endswith("delta2") for k in PINNED)

@@ -150,3 +150,140 @@ def test_pdf_metadata_and_bookmarks_come_from_the_report(built):
     assert info["/Keywords"] == ", ".join(META["keywords"])
     top = [o.title for o in reader.outline if not isinstance(o, list)]
     assert len(top) == len(SECTION_KEYS) and "Errata" in top[0]  # the errata lead
+
+
+@pytest.fixture(scope="module")
+def built_full(tmp_path_factory):
+    """The full view's LaTeX and PDF (every ledger in an appendix)."""
+    out = tmp_path_factory.mktemp("full") / "report"
+    assert build.main(["--out", str(out), "--full", "--format", "pdf", "--quiet"]) == 0
+    return out
+
+
+#: ASCII mathematics as it would reach a reader: a caret, a subscript underscore (x_1, Z_w,
+#: delta_Tc, e_{n+1}; not the underscore inside an identifier such as adams_trap), exp( and
+#: sqrt, and a code point in brackets where a damaged OCR cell should be.
+ASCII_MATH = {"caret": r"\^", "subscript": r"(?<=[A-Za-z0-9)])_(?:\{|[A-Za-z0-9]{1,2}\b)",
+              "exp(": r"\bexp\(", "sqrt": r"\bsqrt\b", "[U+xxxx]": r"\[U\+[0-9A-F]{4}"}
+
+
+def _braced(tex: str, start: int) -> int:
+    """The index just past the brace group that opens at ``tex[start]``."""
+    depth, k = 0, start
+    while k < len(tex):
+        if tex[k] == "\\":
+            k += 2
+            continue
+        depth += {"{": 1, "}": -1}.get(tex[k], 0)
+        k += 1
+        if depth == 0:
+            return k
+    return k
+
+
+def _tex_prose(tex: str) -> str:
+    """The .tex body a reader reads as text: formulas and \\texttt{...} (code, ids, file names)
+    taken out, LaTeX's own escapes (\\_ and \\^{}) turned back into the characters they print."""
+    import re
+
+    body = tex[tex.index(r"\begin{document}"):]
+    body = re.sub(r"\\begin\{dmath\*\}.*?\\end\{dmath\*\}|\\\[.*?\\\]|(?<!\\)\$.*?(?<!\\)\$", " ", body, flags=re.S)
+    out, k = [], 0
+    for m in re.finditer(r"\\(?:texttt|label|ref|hyperlink|hypertarget|includegraphics(?:\[[^]]*\])?)\{", body):
+        if m.start() < k:
+            continue
+        out.append(body[k:m.start()])
+        k = _braced(body, m.end() - 1)
+    out.append(body[k:])
+    return "".join(out).replace(r"\_", "_").replace(r"\^{}", "^")
+
+
+def _html_prose(html: str) -> str:
+    """The page's text outside formulas (math), code (code, pre) and the stylesheet."""
+    from html.parser import HTMLParser
+
+    class Text(HTMLParser):
+        def __init__(self):
+            super().__init__()
+            self.skip, self.parts = 0, []
+
+        def handle_starttag(self, tag, attrs):
+            self.skip += tag in ("math", "code", "pre", "style", "script")
+
+        def handle_endtag(self, tag):
+            self.skip -= tag in ("math", "code", "pre", "style", "script")
+
+        def handle_data(self, data):
+            if not self.skip:
+                self.parts.append(data)
+
+    parser = Text()
+    parser.feed(html)
+    return " ".join(parser.parts)
+
+
+def _ascii_math(text: str) -> dict:
+    import re
+
+    found = {}
+    for name, pattern in ASCII_MATH.items():
+        hits = [text[max(0, m.start() - 50):m.end() + 20] for m in re.finditer(pattern, text)]
+        if hits:
+            found[name] = hits[:5]
+    return found
+
+
+def test_the_scan_finds_ascii_math_where_there_is_some():
+    # the scan itself can fail: each pattern is seen in text, none in formulas or code
+    text = _tex_prose(r"\begin{document} gain of (GM\_0)\^{}T, exp(st), sqrt 2, Z\_w, [U+1270] "
+                      r"$z^{-1}$ \texttt{t2.adams\_trap.x_1} adams\_trap")
+    assert set(_ascii_math(text)) == set(ASCII_MATH)
+    assert _ascii_math(_html_prose("<p><math><msup><mi>z</mi></msup></math> <code>x_1^2</code> adams_trap</p>")) == {}
+
+
+@pytest.mark.slow  # full report builds
+def test_no_ascii_math_reaches_the_reader(built, built_full):
+    found = {"report.html": _ascii_math(_html_prose((built / "report.html").read_text())),
+             "report.tex": _ascii_math(_tex_prose((built / "report.tex").read_text())),
+             "report.tex (--full)": _ascii_math(_tex_prose((built_full / "report.tex").read_text()))}
+    assert found == {name: {} for name in found}
+
+
+@pytest.mark.slow  # full report builds
+def test_the_full_view_prints_every_ledger_in_an_appendix(built, built_full):
+    from pypdf import PdfReader
+
+    summary, full = (PdfReader(d / "report.pdf") for d in (built, built_full))
+    full_text = "\n".join(page.extract_text() for page in full.pages)
+    summary_text = "\n".join(page.extract_text() for page in summary.pages)
+    assert "Derivations: Case 1" in full_text and "Derivations: Case 1" not in summary_text
+    assert "This is the summary view" in summary_text and "This is the full view" in full_text
+    assert len(summary.pages) < len(full.pages)
+
+
+@pytest.mark.slow  # a full report build
+def test_damaged_ocr_cells_are_glyphs_or_described(built):
+    tex, html = (built / "report.tex").read_text(), (built / "report.html").read_text()
+    rows = {r["id"]: r for r in json.loads((built / "checks.json").read_text())}
+    assert "[U+" in rows["t2.eq13.amp"]["published"]   # checks.json keeps the escaped form
+    assert "illegible in the transcription" in tex and r"$\alpha$" in tex
+    # the HTML shows the Ethiopic glyph itself, titled with its name
+    assert "\u1270" in html and 'title="illegible in the transcription: U+1270 ETHIOPIC' in html
+
+
+@pytest.mark.slow  # a report build with its PDF
+def test_a_users_report_reads_like_the_seeds(tmp_path):
+    import tomllib
+
+    from pypdf import PdfReader
+
+    out = tmp_path / "report"
+    assert build.main(["--config", str(EXAMPLE), "--out", str(out), "--quiet"]) == 0
+    html, tex = (out / "report.html").read_text(), (out / "report.tex").read_text()
+    assert _ascii_math(_html_prose(html)) == {} and _ascii_math(_tex_prose(tex)) == {}
+    title = tomllib.loads(EXAMPLE.read_text())["title"]
+    info = PdfReader(out / "report.pdf").metadata
+    assert info.title == title and info.author and info.subject and info["/Keywords"]
+    # results first: the ledgers follow the section, folded, with their one-line account
+    assert html.index("Transfer functions") < html.index('<details class="ledgers" id="ledgers-translation">')
+    assert "steps in" in tex and "Derivation:" not in tex   # the summary view

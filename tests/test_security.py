@@ -78,7 +78,8 @@ def built(tmp_path_factory):
     config, texts = _hostile_example(tmp / "case", trap)
     out = tmp / "report"
     formats = "all" if latexmk_available() else "html"
-    assert cli.main(["--config", str(config), "--out", str(out), "--quiet", "--format", formats]) == 0
+    # the full view: every text of the configuration reaches the LaTeX, listings included
+    assert cli.main(["--config", str(config), "--out", str(out), "--quiet", "--full", "--format", formats]) == 0
     return out, texts, trap
 
 

@@ -31,7 +31,9 @@ def test_section_data(section):
     assert [c["name"] for c in cases[2]["computers"]] == ["FCC", "SIM"]
     assert any("DELIC" in q["text"] for q in cases[2]["corrections"])
     assert cases[0]["plant"] and cases[0]["transfer"][0]["numeric"] is not None
-    assert all(q["check"] == "exact" for q in cases[1]["ledgers"][-1]["steps"])   # the seed's G(z)
+    # the ledgers follow the results, in Section.ledgers, each under its configuration's title
+    case2 = [l for l in section.ledgers if l["group"] == cases[1]["title"]]
+    assert case2 and all(q["check"] == "exact" for q in case2[-1]["steps"])   # the seed's G(z)
 
 
 def test_both_renderings(section):

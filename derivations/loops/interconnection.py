@@ -79,7 +79,7 @@ def plant_discrete(ledger: Ledger, path: PlantPath, T: sp.Symbol, values: dict, 
     points = unit_circle_points()
     numz, denz = zoh_scipy(path.numerator, path.denominator, float(sp.N(sp.sympify(T).subs(values))))
     at_values = sp.cancel(H.subs(values))
-    ledger.cross_check("(GM_0)^T at the parameter values on the unit circle", "Eq. 15",
+    ledger.cross_check("$(GM_0)^T$ at the parameter values on the unit circle", "Eq. 15",
                        sp.Eq(symbol, at_values, evaluate=False), frequency_values(at_values, points),
                        tf_eval(numz, denz, points), 1e-9, "scipy.signal.cont2discrete (zoh)")
     return H

@@ -256,7 +256,7 @@ def _closing_check(cfg, loops: dict, signals, cite):
                 V = z * V   # what the reader sees: the writer's value of this frame
             Yu, Yc, Vu, Vc = sp.diff(Y, u), sp.diff(Y, c), sp.diff(V, u), sp.diff(V, c)
             closed["ledger"].step(f"{w.name}: the same ratio from {_loop_title(cut)}, closed by hand: "
-                                  "$y/u = Y_u + Y_c V_u/(1 - V_c)$", "Eq. 15; Fig. 16 ([1 + G]^{-1} G)",
+                                  "$y/u = Y_u + Y_c V_u/(1 - V_c)$", "Eq. 15; Fig. 16 (the closed loop)",
                                   presented(sp.Symbol("{%s}" % w.latex), closed["H"][w.name]),
                                   presented(sp.Symbol("{%s}" % w.latex), canonical(Yu + Yc * Vu / (1 - Vc))))
             break

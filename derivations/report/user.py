@@ -38,5 +38,11 @@ def user_sections(path: Path, progress: Callable[[str], None],
     sections.append(response_section(configuration, translation))  # Eqs. 16-19, Sec. IV.A
     meta = {"title": configuration.title,
             "subtitle": f"Configuration {Path(path).name}, analysed by the procedure of NASA CR-152340, Sec. II.D",
-            "abstract": configuration.description or ""}
+            "abstract": configuration.description or "",
+            # the PDF's metadata (hyperref) and the page's <meta>: what the document is, not who wrote the simulator
+            "author": f"delay-analysis, from the configuration {Path(path).name}",
+            "subject": f"{configuration.title}: transfer functions derived from the programs by the procedure "
+                       "of NASA CR-152340 (Sec. II.D), verified against a frame-by-frame run, and their "
+                       "hybrid frequency responses",
+            "keywords": ["simulator", "time delay", "z-transform", "zero-order hold", Path(path).stem]}
     return sections, [checks_artifact(translation), results_artifact(translation)], meta

@@ -222,7 +222,8 @@ def seed_sections(progress: Callable[[str], None] = lambda m: None,
         "summary": _summary(checks), "rows": [_row(c) for c in checks if not c.formulas],
         "formula_checks": [_row(c) for c in checks if c.formulas]}))
     # every section is numbered in the PDF, the errata first: a section's number is its place
-    homes = {s.key: {"key": s.key, "name": s.title.split(":")[0], "number": k + 2} for k, s in enumerate(sections)}
+    homes = {s.key: {"key": s.key, "name": s.title.split(":")[0], "number": k + 2, "ledgers": bool(s.ledgers)}
+             for k, s in enumerate(sections)}
     # the errata lead the report (a reader's first question); the abstract states their counts
     sections.insert(0, Section("errata", "Errata: where the 1980 report and the regeneration differ", "findings", {
         "rows": [_row(c, homes) for c in checks if c.status is not Status.AGREES and not c.formulas],
