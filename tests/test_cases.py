@@ -124,7 +124,8 @@ def test_a_wrong_step_in_a_real_derivation_is_refused(monkeypatch, kind):
         if kind == "numeric":  # exact simplification "out of reach": only the seeded random points decide
             monkeypatch.setattr(ledger_module, "_exactly_zero", lambda diff: False)
         monkeypatch.setattr(case1, "plant_G", _wrong_plant)
-        match = r"Engine and airframe: G\(s\) = d/delta_Tc: step 3 \(eliminate delta_T.*does not verify"
+        # the ledger's title and action carry their formulas as LaTeX ($...$, shown typeset in the report)
+        match = r"Engine and airframe: \$G\(s\) = d/\\delta_\{T_c\}\$: step 3 \(eliminate \$\\delta_T\$.*does not verify"
     else:
         scipy_route = zoh.zoh_scipy
         monkeypatch.setattr(zoh, "zoh_scipy", lambda *a: tuple(np.asarray(c) * (1 + 1e-6) for c in scipy_route(*a)))

@@ -127,11 +127,12 @@ def _latex_log(built, tmp_path) -> str:
     return (tmp_path / "report.log").read_text(encoding="utf-8", errors="replace")
 
 
-@pytest.mark.slow  # a full report build and a LaTeX run
-def test_no_line_runs_past_the_margin(built, tmp_path):
+@pytest.mark.slow  # full report builds and LaTeX runs
+@pytest.mark.parametrize("view", ["summary", "full"])
+def test_no_line_runs_past_the_margin(view, request, tmp_path):
     import re
 
-    log = _latex_log(built, tmp_path)
+    log = _latex_log(request.getfixturevalue("built" if view == "summary" else "built_full"), tmp_path)
     widths = [(float(w), where) for w, where in
               re.findall(r"Overfull \\hbox \(([0-9.]+)pt too wide\) (in .*? at lines [0-9-]+)", log)]
     too_wide = [f"{w:.1f}pt {where}" for w, where in widths if w > OVERFULL_LIMIT_PT]
@@ -187,7 +188,8 @@ def _tex_prose(tex: str) -> str:
     import re
 
     body = tex[tex.index(r"\begin{document}"):]
-    body = re.sub(r"\\begin\{dmath\*\}.*?\\end\{dmath\*\}|\\\[.*?\\\]|(?<!\\)\$.*?(?<!\\)\$", " ", body, flags=re.S)
+    body = re.sub(r"\\begin\{dmath\*\}.*?\\end\{dmath\*\}|\\\[.*?\\\]|\\\(.*?\\\)|(?<!\\)\$.*?(?<!\\)\$", " ",
+                  body, flags=re.S)
     out, k = [], 0
     for m in re.finditer(r"\\(?:texttt|label|ref|hyperlink|hypertarget|includegraphics(?:\[[^]]*\])?)\{", body):
         if m.start() < k:
@@ -236,7 +238,7 @@ def _ascii_math(text: str) -> dict:
 def test_the_scan_finds_ascii_math_where_there_is_some():
     # the scan itself can fail: each pattern is seen in text, none in formulas or code
     text = _tex_prose(r"\begin{document} gain of (GM\_0)\^{}T, exp(st), sqrt 2, Z\_w, [U+1270] "
-                      r"$z^{-1}$ \texttt{t2.adams\_trap.x_1} adams\_trap")
+                      r"$z^{-1}$ \(z_1\) \texttt{t2.adams\_trap.x_1} adams\_trap")
     assert set(_ascii_math(text)) == set(ASCII_MATH)
     assert _ascii_math(_html_prose("<p><math><msup><mi>z</mi></msup></math> <code>x_1^2</code> adams_trap</p>")) == {}
 
@@ -266,7 +268,7 @@ def test_damaged_ocr_cells_are_glyphs_or_described(built):
     tex, html = (built / "report.tex").read_text(), (built / "report.html").read_text()
     rows = {r["id"]: r for r in json.loads((built / "checks.json").read_text())}
     assert "[U+" in rows["t2.eq13.amp"]["published"]   # checks.json keeps the escaped form
-    assert "illegible in the transcription" in tex and r"$\alpha$" in tex
+    assert "illegible in the transcription" in tex and r"\(\alpha\)" in tex
     # the HTML shows the Ethiopic glyph itself, titled with its name
     assert "\u1270" in html and 'title="illegible in the transcription: U+1270 ETHIOPIC' in html
 

@@ -45,7 +45,7 @@ def test_section_has_the_seed_figures_with_csvs_and_the_zoh_statement():
         for stem in (f"fig{f1}_{key}_frequency", f"fig{f2}_{key}_sinusoid"):
             assert {f"figures/{stem}.{e}" for e in ("pdf", "svg", "csv")} <= names
     assert {"figures/responses_overlay.csv", "figures/responses_overlay.pdf"} <= names
-    assert any("zero-order hold" in n and "Cases 2 and 3" in n for n in sec.data["notes"])
+    assert any("zero-order hold" in str(n) and "Cases 2 and 3" in str(n) for n in sec.data["notes"])   # Prose
     systems = sec.data["systems"]
     assert [s["hold"] for s in systems] == ["plant", "zoh", "zoh"]
     assert [s["metrics"]["has_reference"] for s in systems] == [False, True, True]

@@ -43,7 +43,7 @@ def _hostile_example(where: Path, trap: Path) -> tuple[Path, dict]:
     texts = {field: hostile(field, trap) for field in FIELDS}
     for old, field in ((r'^title = "Example.*"$', "title"), (r'^cite = ".*"$', "cite"),
                        (r'^title = "Controller"$', "computer"), (r'^title = "servo motor.*"$', "plant"),
-                       (r'^title = "controller C\(z\).*"$', "transfer")):
+                       (r'^title = "controller, .*"$', "transfer")):
         key = old[1:].split(" ")[0]
         text, n = re.subn(old, lambda m: f"{key} = '{texts[field]}'", text, count=1, flags=re.M)
         assert n == 1, old

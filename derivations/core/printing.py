@@ -69,7 +69,7 @@ class Prose:
     not ours (a configuration's title) before putting it into a Prose string.
 
     >>> print(Prose("the shift $z^{-1}$ of x_1").tex)
-    the shift $z^{-1}$ of x\\_1
+    the shift \\(z^{-1}\\) of x\\_1
     >>> Prose("no formula").plain
     'no formula'
     """
@@ -91,7 +91,8 @@ class Prose:
 
     @property
     def tex(self) -> str:
-        return "".join(f"${q.tex}$" if isinstance(q, Math) else escape_latex(q) for q in self.parts)
+        # \( \) rather than $: robust in moving arguments, and no $ next to text that is not ours
+        return "".join(f"\\({q.tex}\\)" if isinstance(q, Math) else escape_latex(q) for q in self.parts)
 
     @property
     def plain(self) -> str:
@@ -124,7 +125,7 @@ class Transcribed(str):
     >>> print(Transcribed("\u1270 \u2022 \u1270").tex)
     \\allowbreak{}\\textnormal{\\emph{(illegible in the transcription)}}\\allowbreak{} \\textbullet{} \\allowbreak{}\\textnormal{\\emph{(illegible in the transcription)}}\\allowbreak{}
     >>> print(Transcribed("\u03b1 1").tex)
-    $\\alpha$ 1
+    \\(\\alpha\\) 1
     """
 
     __slots__ = ()
@@ -139,7 +140,7 @@ class Transcribed(str):
             return escape_latex(ch)
         name = unicodedata.name(ch, "")
         if name.startswith("GREEK SMALL LETTER ") and len(name.split()) == 4:
-            return "$\\" + name.split()[-1].lower() + "$"
+            return "\\(\\" + name.split()[-1].lower() + "\\)"
         return None
 
     @property

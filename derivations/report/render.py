@@ -146,7 +146,7 @@ def _break_long_words(text) -> markupsafe.Markup:
     """``text`` escaped for LaTeX, long words breakable after a ``.`` or ``/`` between letters
     (a :class:`Prose`'s formulas are left as they are)."""
     if isinstance(text, Prose):
-        return markupsafe.Markup("".join(f"${q.tex}$" if isinstance(q, Math) else _break_long_words(q)
+        return markupsafe.Markup("".join(f"\\({q.tex}\\)" if isinstance(q, Math) else _break_long_words(q)
                                          for q in text.parts))
     def word(match):
         raw = match.group()

@@ -161,8 +161,10 @@ def seed_checks(results: list[CaseResult]) -> list[CheckResult]:
 
 
 def _formulation_section() -> Section:
+    ledger = control_ledger()
+    # the result first: the controller as the report prints it (the ledger's last step)
     return Section("formulation", "II.D Formulation of analysis cases", "Table 6; Fig. 10; rules (a)-(d)",
-                   ledgers=[control_ledger().to_data()])
+                   {"result": ledger.steps[-1].math()}, ledgers=[ledger.to_data()])
 
 
 def _algorithmic_delay():

@@ -81,7 +81,7 @@ def display(text) -> Prose:
     ASCII notation typeset.
 
     >>> display("gain of (GM_0)^T, cost $5").tex
-    'gain of $(GM_0)^T$, cost \\\\$5'
+    'gain of \\\\((GM_0)^T\\\\), cost \\\\$5'
     >>> display("the factor a before delta_Tc lost").plain
     'the factor a before \\\\delta_{T_c} lost'
     """
