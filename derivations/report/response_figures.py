@@ -315,8 +315,8 @@ def system_data(cfg, model: HybridModel, translation, label: str, stem: str | tu
     header, columns = frequency_columns(fd)
     title = f"{label}\nd/d_c = {model.output}/{model.input} with aliases"
     f, arts = figure_with_csv(frequency_plot(fd, title), stems[0], header, columns,
-                              frequency_caption or Prose(f"{Prose.quote(label)}: $d/d_c$ = {model.output}/{model.input} "
-                                                         "with aliases (Eqs. 16-17)"))
+                              frequency_caption or Prose(f"Frequency response $d/d_c$ = {model.output}/{model.input} "
+                                                         f"with aliases (Eqs. 16-17): {Prose.quote(label)}"))
     data["figures"].append(f)
     artifacts += arts
     if model.hold != "impulse":
