@@ -62,9 +62,9 @@ META = {
     "keywords": ["simulator", "digital computing", "time delay", "z-transform", "zero-order hold",
                  "numerical integration", "NASA CR-152340", "errata"],
 }
-#: The sections' keys, in the report's order (``build.py --only KEY``).
-SECTION_KEYS = ("algorithmic_delay", "formulation", "translation", "parameters", "case1", "case2", "case3",
-                "responses", "checks", "errata")
+#: The sections' keys, in the report's order (``build.py --only KEY``): the errata lead.
+SECTION_KEYS = ("errata", "algorithmic_delay", "formulation", "translation", "parameters", "case1", "case2", "case3",
+                "responses", "checks")
 
 
 def _case_section(result: CaseResult, title: str, cite: str, checks: list[CheckResult], intro: str,
