@@ -370,9 +370,13 @@ def _response(args) -> int:
         from .responses.hybrid import UnstableLoopError, hybrid_model
         from .seed.sources import builtin_configuration
 
-        cfg = (builtin_configuration(f"case{args.case}") if args.case is not None
-               else load_configuration(args.config, allow_outside=args.allow_outside))
-        model = hybrid_model(cfg)
+        if args.case == 4:  # two rates: the lifted loop, not a single-rate translation
+            from .seed.case4_response import model as case4_model
+            model = case4_model()
+        else:
+            cfg = (builtin_configuration(f"case{args.case}") if args.case is not None
+                   else load_configuration(args.config, allow_outside=args.allow_outside))
+            model = hybrid_model(cfg)
         try:
             rows = _response_rows(model, args.omega, args.aliases)
         except UnstableLoopError as exc:
@@ -477,9 +481,11 @@ def _parser() -> argparse.ArgumentParser:
                     "(-180, 180]; with --aliases K also the aliases i = -K..K (omega_alias = b + 2 pi i/T).\n"
                     "Exit 3 (one line on stderr naming the poles outside the unit circle) for an unstable loop.",
         epilog="examples:\n  python build.py response --case 2 --omega 0.3 1 3\n"
+               "  python build.py response --case 4 --omega 1 --aliases 3\n"
                "  python build.py response --config examples/pi_euler/system.toml --omega 1 --aliases 2 --format csv")
     which = response.add_mutually_exclusive_group(required=True)
-    which.add_argument("--case", type=int, choices=(1, 2, 3), help="one of the seed's Cases 1-3")
+    which.add_argument("--case", type=int, choices=(1, 2, 3, 4),
+                       help="one of the seed's Cases 1-4 (Case 4: the lifted loop at 75/50 ms, T = 150 ms)")
     which.add_argument("--config", type=Path, metavar="FILE", help="a configuration (TOML) with a closed loop")
     response.add_argument("--omega", type=_omega, nargs="+", required=True, metavar="W",
                           help="test frequencies b in rad/s (> 0)")

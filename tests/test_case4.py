@@ -1,5 +1,4 @@
 """derivations.seed.case4: the seven Case 4 elements, their ledgers, and the printed forms."""
-import tomllib
 from functools import lru_cache
 
 import pytest
@@ -90,9 +89,12 @@ def test_buffer_registers_and_the_convention_the_print_implies():
 
 
 def test_statuses_are_pinned():
-    pinned = tomllib.loads(case4.PINNED_CASE4.read_text(encoding="utf-8"))["case4"]
+    # in checks.json with the section: the seed's one pinned table holds them
+    from derivations.seed.pinned import load_pinned
+
+    pinned = {k: v for k, v in load_pinned().items() if k.startswith("case4.")}
     now = {k: str(r.status) for k, r in _checks().items()}
-    assert now == pinned
+    assert now == pinned and len(now) == 50
 
 
 def test_control_sign_is_a_transcription_and_engine_a_disagreement():

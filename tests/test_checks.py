@@ -17,7 +17,8 @@ from derivations.core.errors import InputError
 from derivations.seed.pinned import load_pinned
 
 # the pinned statuses (their reasons are comments in the file): a status that moves fails here
-PINNED = {key: status for key, status in load_pinned().items() if key.startswith("case")}
+PINNED = {key: status for key, status in load_pinned().items()
+          if key.startswith("case") and not key.startswith("case4.")}  # Case 4: tests/test_case4.py
 
 
 @pytest.fixture(scope="module")

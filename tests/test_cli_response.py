@@ -28,6 +28,23 @@ def test_json_rows_are_the_fundamental_of_d_over_dc(capsys):
     assert all(-180 < r["phase_deg"] <= 180 for r in rows)
 
 
+def test_case4_is_the_two_rate_loop_the_simulator_runs(capsys):
+    # issue 11 item 6: the same contract as Cases 1-3, checked against the event-driven simulator
+    from derivations.seed import case4_response as C
+    from derivations.simulation.events import steady_state_gain
+
+    b = 2 * np.pi / (40 * C.PERIOD)
+    code, out, err = _run(capsys, "--case", "4", "--omega", repr(b), "--aliases", "2")
+    assert code == 0 and err == ""
+    rows = json.loads(out)
+    assert [r["alias"] for r in rows] == [-2, -1, 0, 1, 2]
+    assert np.allclose([r["omega_alias"] for r in rows], b + 2 * np.pi * np.arange(-2, 3) / C.PERIOD)
+    simulated = steady_state_gain(C.simulation_configuration(), [b], "D", "DC", settle=C.SETTLE)[0]
+    fundamental = rows[2]
+    assert abs(fundamental["magnitude_db"] - 20 * np.log10(abs(simulated))) < 1e-8
+    assert abs(fundamental["phase_deg"] - np.angle(simulated, deg=True)) < 1e-7
+
+
 def test_csv_with_aliases_for_a_configuration(capsys):
     code, out, err = _run(capsys, "--config", str(EXAMPLE), "--omega", "1.5", "--aliases", "2", "--format", "csv")
     assert code == 0 and err == ""
@@ -45,7 +62,7 @@ def test_csv_with_aliases_for_a_configuration(capsys):
     (["--case", "1", "--omega", "-2"], "--omega"),
     (["--case", "1", "--omega", "abc"], "--omega"),
     (["--case", "1", "--omega", "nan"], "--omega"),
-    (["--case", "4", "--omega", "1"], "--case"),
+    (["--case", "5", "--omega", "1"], "--case"),
     (["--case", "1", "--omega", "1", "--aliases", "-1"], "--aliases"),
     (["--omega", "1"], "--case"),
 ])

@@ -212,3 +212,32 @@ def test_every_existing_configuration_still_loads():
         multirate = path.name == "case4.toml"
         cfg = load_configuration(path, allow_outside=path.parent == Path(CONFIGS_DIR), multirate=multirate)
         assert cfg.timing.synchronous != multirate and cfg.transfer
+
+
+def _two_rates(fcc: str, sim: str) -> str:
+    config = BASE.replace('DT = { symbol = "T", value = 0.1 }',
+                          f'DT1 = {{ symbol = "T_1", value = {fcc} }}\nDT2 = {{ symbol = "T_2", value = {sim} }}')
+    config = config.replace('frame_time = "DT"\nprograms = ["control.f"]', 'frame_time = "DT1"\nprograms = ["control.f"]')
+    return config.replace('frame_time = "DT"\nprograms = ["plant.f"]',
+                          'frame_time = "DT2"\nbind = { DT = "DT2" }\nprograms = ["plant.f"]')
+
+
+def test_multirate_loads_when_asked_and_binds_each_computers_names(tmp_path):
+    cfg = load_configuration(write(tmp_path, _two_rates("0.05", "0.075")), multirate=True)
+    assert cfg.timing.period == sp.Rational(3, 20) and cfg.timing.phases == {"FCC": 3, "SIM": 2}
+    # PLANT's DT is the simulation computer's own frame time
+    assert [q.reads for q in cfg.computers["SIM"].assignments] == [["D", "DELTC", "DT2"]]
+    with pytest.raises(InputError, match=r"^system\.toml: computer: frame times DT1, DT2 differ: the translator"):
+        load_configuration(write(tmp_path, _two_rates("0.05", "0.075")))
+
+
+def test_incommensurate_frame_times_are_refused(tmp_path):
+    with pytest.raises(InputError, match=r"^system\.toml: computer: frame times DT1, DT2 are not commensurate"):
+        load_configuration(write(tmp_path, _two_rates("0.05", '"0.05*SQRT(2.)"')), multirate=True)
+
+
+def test_same_frame_reads_need_one_rate(tmp_path):
+    config = _two_rates("0.05", "0.075").replace('reads = { DC = "outside", D = "SIM" }',
+                                                 'reads = { DC = "outside", D = { from = "SIM", frame = "same" } }')
+    with pytest.raises(InputError, match=r'computer\.FCC\.reads\.D: frame = "same" needs SIM and FCC at one frame time'):
+        load_configuration(write(tmp_path, config), multirate=True)

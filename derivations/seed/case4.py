@@ -40,10 +40,10 @@ from ..program.config import load_configuration
 from ..transforms.vector_switch import (
     CONVENTIONS, advance_vector, delay_vector, hold_sample_matrix, hold_sample_shifted,
     lifted_polyphase, lifted_residues)
-from .sources import CONFIGS_DIR, REGISTRY_DIR, SEED_DIR
+from .sources import CONFIGS_DIR, REGISTRY_DIR
 
 __all__ = ["Element", "z2", "z3", "a0", "a1", "b1", "b2", "ELEMENTS", "element", "buffer_register",
-           "chain_ledger", "derived_forms", "load_printed", "formula_misreadings", "checks", "PINNED_CASE4", "REGISTRY_FILE"]
+           "chain_ledger", "derived_forms", "load_printed", "formula_misreadings", "checks", "REGISTRY_FILE"]
 
 z2, z3 = sp.Symbol("z_2"), sp.Symbol("z_3")
 #: the transcription's shorthands (Case 4 (3), (5)): a_0, a_1 of CONTROL, b_1, b_2 the poles of G_3
@@ -52,7 +52,6 @@ A0, A1 = K * (3 * T_L / T + 1), K * 3 * T_L / T
 ZN = {2: z2, 3: z3}
 
 REGISTRY_FILE = REGISTRY_DIR / "case4.toml"
-PINNED_CASE4 = SEED_DIR / "data" / "pinned_statuses.toml"
 
 #: element -> (configuration, transfer function(s), phases n, whether the seed's form is z_n x the translator's)
 ELEMENTS = {

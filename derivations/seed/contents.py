@@ -15,6 +15,11 @@ Case 2 (Tables 9-11)                   :mod:`derivations.seed.case2`
 Case 3 (Tables 12-14)                  :mod:`derivations.seed.case3`
 Pole-zero figures of the closed loops  :mod:`derivations.report.pole_zero`
 Figs. 14-22, Sec. IV.A metrics         :mod:`derivations.seed.responses`
+Case 4 (Table 15, the seven elements,  :mod:`derivations.seed.case4` (elements, printed
+A^T, B^T, the solved response)         forms), :mod:`derivations.seed.case4_loop` (A^T,
+                                       B^T, poles), :mod:`derivations.seed.case4_response`
+                                       (response, simulator), shown by
+                                       :mod:`derivations.seed.case4_section`
 Published vs regenerated, errata       :mod:`derivations.checks.registry`,
                                        :mod:`derivations.checks.status`
 =====================================  ==================================================
@@ -27,6 +32,8 @@ from . import algorithmic_delay
 from . import case1
 from . import case2
 from . import case3
+from . import case4
+from . import case4_section
 from . import responses
 from . import translation as seed_translation
 from .case_result import CaseResult
@@ -57,7 +64,7 @@ META = {
 }
 #: The sections' keys, in the report's order (``build.py --only KEY``).
 SECTION_KEYS = ("algorithmic_delay", "formulation", "translation", "parameters", "case1", "case2", "case3",
-                "responses", "checks", "errata")
+                "responses", "case4", "checks", "errata")
 
 
 def _case_section(result: CaseResult, title: str, cite: str, checks: list[CheckResult], intro: str,
@@ -114,13 +121,15 @@ def _summary(checks: list[CheckResult]) -> dict:
 
 
 def _checks(computed: dict, formula_checks: list[CheckResult], delay_checks: list[CheckResult] | None = None,
-            claim_checks: list[CheckResult] | None = None):
+            claim_checks: list[CheckResult] | None = None, case4_checks: list[CheckResult] | None = None):
     entries = [e for name in ("cases_1_3.toml", "table2.toml") for e in load_registry(REGISTRY_DIR / name)]
     if delay_checks is None:
         delay_checks = algorithmic_delay.extra_checks()
     if claim_checks is None:
         claim_checks = responses.claim_checks()
-    return check_all(entries, computed) + formula_checks + delay_checks + claim_checks, entries
+    if case4_checks is None:
+        case4_checks = case4.checks()
+    return check_all(entries, computed) + formula_checks + delay_checks + claim_checks + case4_checks, entries
 
 
 def seed_checks(results: list[CaseResult]) -> list[CheckResult]:
@@ -186,9 +195,13 @@ def seed_sections(progress: Callable[[str], None] = lambda m: None,
         extra_checks += result.formula_checks
     progress("computing the hybrid responses (Eqs. 16-19, Sec. IV.A)")
     claims = cache.memo("response_claims", responses.claim_checks, _sources())
-    checks = _checks(computed, extra_checks, delay_checks, claims)[0]
+    progress("deriving Case 4's seven elements and their printed forms (Table 15)")
+    four = cache.memo("case4_checks", case4.checks, _sources())
+    checks = _checks(computed, extra_checks, delay_checks, claims, four)[0]
     sections += [_case_section(r, t, c, checks, i, entries, cache) for r, t, c, i in results]
     sections.append(cache.memo("responses", lambda: responses.section(checks), _sources()))
+    progress("solving Case 4: the lifted loop, its response, and the simulator at 75/50 ms")
+    sections.append(cache.memo("case4", lambda: case4_section.section(checks, _row), _sources()))
     sections.append(Section("checks", "Published values against regenerated values", "all printed numbers", {
         "summary": _summary(checks), "rows": [_row(c) for c in checks if not c.formulas],
         "formula_checks": [_row(c) for c in checks if c.formulas]}))
