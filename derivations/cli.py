@@ -191,7 +191,7 @@ def _user_unit(args) -> tuple[str, list[Path], bytes]:
     report names it) and ``--allow-outside``."""
     from .program.config import load_configuration
 
-    configuration = load_configuration(args.config, allow_outside=args.allow_outside)
+    configuration = load_configuration(args.config, allow_outside=args.allow_outside, multirate=True)
     programs = "\0".join(f"{p.name}\0{p.text}" for p in configuration.programs)
     where = f"{Path(args.config).resolve()}\0{args.allow_outside}\0{programs}"
     return "configuration", [Path(args.config)], where.encode("utf-8")
@@ -373,10 +373,15 @@ def _response(args) -> int:
         if args.case == 4:  # two rates: the lifted loop, not a single-rate translation
             from .seed.case4_response import model as case4_model
             model = case4_model()
+        elif args.case is not None:
+            model = hybrid_model(builtin_configuration(f"case{args.case}"))
         else:
-            cfg = (builtin_configuration(f"case{args.case}") if args.case is not None
-                   else load_configuration(args.config, allow_outside=args.allow_outside))
-            model = hybrid_model(cfg)
+            cfg = load_configuration(args.config, allow_outside=args.allow_outside, multirate=True)
+            if cfg.timing.synchronous:
+                model = hybrid_model(cfg)
+            else:  # several frame times: the transition matrix over the common period
+                from .responses.transition import transition_model
+                model = transition_model(cfg)
         try:
             rows = _response_rows(model, args.omega, args.aliases)
         except UnstableLoopError as exc:
@@ -479,6 +484,8 @@ def _parser() -> argparse.ArgumentParser:
         description="Print the continuous response of a closed loop to d_c = sin(bt): the fundamental of\n"
                     "d/d_c (Eq. 17, i = 0) at each --omega, magnitude in dB and phase in degrees wrapped to\n"
                     "(-180, 180]; with --aliases K also the aliases i = -K..K (omega_alias = b + 2 pi i/T).\n"
+                    "A configuration whose computers run at different (commensurate) frame times is solved by\n"
+                    "the transition matrix over their common period T, Case 4 by its lifted loop.\n"
                     "Exit 3 (one line on stderr naming the poles outside the unit circle) for an unstable loop.",
         epilog="examples:\n  python build.py response --case 2 --omega 0.3 1 3\n"
                "  python build.py response --case 4 --omega 1 --aliases 3\n"

@@ -29,6 +29,9 @@ def test_pi_euler_translates():
 
 
 EXAMPLES = sorted(p.parent.name for p in (EXAMPLE.parents[1]).glob("*/system.toml"))
+#: The examples at one frame time (the translator's); the others are multirate (tests/test_transition.py).
+SINGLE_RATE = [q for q in EXAMPLES
+               if load_configuration(EXAMPLE.parents[1] / q / "system.toml", multirate=True).timing.synchronous]
 
 
 def _example(name):
@@ -37,7 +40,8 @@ def _example(name):
 
 def test_the_examples_are_all_here():
     assert {"pi_euler", "pid_tustin", "io_front_end", "cascade_two_plants", "adams_host", "unstable_plant",
-            "double_integrator", "lightly_damped"} <= set(EXAMPLES)
+            "double_integrator", "lightly_damped", "case3_50_70"} <= set(EXAMPLES)
+    assert "case3_50_70" not in SINGLE_RATE
 
 
 def test_lightly_damped_mode_against_scipy():
@@ -80,7 +84,7 @@ def test_every_example_builds_its_report(tmp_path, name):
     assert (out / "report.html").is_file() and (out / "results.json").is_file()
 
 
-@pytest.mark.parametrize("name", EXAMPLES)
+@pytest.mark.parametrize("name", SINGLE_RATE)
 def test_every_example_agrees_with_the_frame_by_frame_executor(name):
     # translate() cross-checks each wanted transfer function's impulse response against the
     # programs executed frame by frame (and raises if they differ); here: that it ran for each

@@ -301,7 +301,9 @@ def system_data(cfg, model: HybridModel, translation, label: str, stem: str | tu
     """
     stems = (f"{stem}_frequency", f"{stem}_sinusoid") if isinstance(stem, str) else tuple(stem)
     data = {"label": label, "output": model.output, "input": model.input, "hold": model.hold,
-            "hold_note": HOLD_NOTES[model.hold], "T": f"{model.T:g}", "figures": []}
+            "hold_note": HOLD_NOTES[model.hold], "T": f"{model.T:g}", "figures": [],
+            # a multirate loop's T is its common period, the period of its aliases
+            "T_name": "frame time" if cfg is not None else "common period"}
     artifacts: list[Artifact] = []
     b_sin = sinusoid_b
     if model.stable:

@@ -2,7 +2,8 @@
 
 The same pipeline as the seed's report: the configuration is read and validated
 (:mod:`derivations.program.config`), its programs translated (:mod:`derivations.loops.translate`)
-and the translation rendered.  A user's configuration has no published values, so its
+and the translation rendered.  Computers at different frame times are solved by the transition
+matrix instead (:mod:`derivations.report.multirate`).  A user's configuration has no published values, so its
 ``checks.json`` lists the verifications the translation ran, with their measured
 differences and tolerances; ``results.json`` holds its transfer functions
 (:mod:`derivations.report.results`).
@@ -31,12 +32,17 @@ def user_sections(path: Path, progress: Callable[[str], None],
     from .translation import translation_section
 
     progress(f"reading {path}")
-    configuration = load_configuration(path, allow_outside=allow_outside)
+    configuration = load_configuration(path, allow_outside=allow_outside, multirate=True)
+    meta = {"title": configuration.title,
+            "subtitle": f"Configuration {Path(path).name}, analysed by the procedure of NASA CR-152340, Sec. II.D",
+            "abstract": configuration.description or ""}
+    if not configuration.timing.synchronous:  # several frame times: the transition matrix (Sec. IV.B)
+        from .multirate import multirate_sections
+
+        sections, artifacts = multirate_sections(configuration, progress)
+        return sections, artifacts, meta
     progress(f"translating {configuration.title}")
     translation = translate(configuration)
     sections = [translation_section(translation, figures=True)]
     sections.append(response_section(configuration, translation))  # Eqs. 16-19, Sec. IV.A
-    meta = {"title": configuration.title,
-            "subtitle": f"Configuration {Path(path).name}, analysed by the procedure of NASA CR-152340, Sec. II.D",
-            "abstract": configuration.description or ""}
     return sections, [checks_artifact(translation), results_artifact(translation)], meta

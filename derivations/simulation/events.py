@@ -54,7 +54,7 @@ from ..program.config import Computer, Configuration
 from ..program.fortran import FortranName
 
 __all__ = ["Projection", "SimulationResult", "NotSteadyError", "simulate", "steady_state_gain",
-           "commensurate", "test_frequency", "frame_times"]
+           "commensurate", "test_frequency", "frame_times", "frame_order", "resolve_variable"]
 
 
 class NotSteadyError(RuntimeError):
@@ -168,7 +168,7 @@ class _Plant:
         self.x = Ad @ self.x + Bd * u
 
 
-def _order(cfg: Configuration, names) -> list[str]:
+def frame_order(cfg: Configuration, names) -> list[str]:
     """Computers starting a frame together, same-frame writers before their readers."""
     names, done = list(names), []
 
@@ -185,7 +185,7 @@ def _order(cfg: Configuration, names) -> list[str]:
     return done
 
 
-def _resolve(cfg: Configuration, variable: str) -> tuple[str, str]:
+def resolve_variable(cfg: Configuration, variable: str) -> tuple[str, str]:
     """``("plant", NAME)`` or ``(computer, NAME)`` for a recorded variable (``COMPUTER.NAME`` allowed)."""
     if "." in variable:
         comp, name = variable.split(".", 1)
@@ -230,7 +230,7 @@ def simulate(cfg: Configuration, until: float, inputs: dict[str, Callable[[float
     queue = [(Fraction(0) if isinstance(T, Fraction) else 0.0, 0, name) for name, T in periods.items()]
     heapq.heapify(queue)
     counts = {name: 0 for name in machines}
-    where = {v: _resolve(cfg, v) for v in list(record) + [p.variable for p in projections]}
+    where = {v: resolve_variable(cfg, v) for v in list(record) + [p.variable for p in projections]}
     instants = np.sort(np.asarray(instants, dtype=float))
     samples = {v: np.zeros(len(instants)) for v in record}
     integrals = [0j] * len(projections)
@@ -282,7 +282,7 @@ def simulate(cfg: Configuration, until: float, inputs: dict[str, Callable[[float
                 heapq.heappush(queue, (start + periods[name], k + 1, name))
             for name in starting:              # writes first: last frame's values
                 machines[name].write()
-            for name in _order(cfg, starting):
+            for name in frame_order(cfg, starting):
                 latched = {}
                 for var, rd in cfg.computers[name].reads.items():
                     if rd.source == "outside":

@@ -1,0 +1,290 @@
+"""The transition-matrix route (Sec. IV.B; the seed's Volume Two): a configuration's sampled
+system over one common period, built from its programs and timing, and its response.
+
+The state S is every computer's memory (the variables it computes), every computer's
+registers (the values it wrote at its latest frame start) and every plant's state x.  One
+common period T (the least common multiple of the frame times, :mod:`derivations.program.timing`)
+is walked event by event with the timing of the event-driven simulator
+(:mod:`derivations.simulation.events`, issue 11 item 3): at a frame start the starting
+computers write (registers <- memory), then read (an outside input's sample, a plant's
+C x, another computer's register, or its memory for ``frame = "same"``) and execute their
+statements, each a linear map of S; between events a plant moves exactly,
+x <- e^{Ah} x + (int_0^h e^{At} dt) B u, its input u a register held by the DAC.  Hence
+
+    S_{k+1} = Phi S_k + sum_j Gamma_j d_c(kT + tau_j),
+
+tau_j the instants in [0, T) where d_c is read.  The closed-loop poles are the eigenvalues of
+Phi (in p = e^{sT}); for d_c = e^{jbt} the steady state is S_k = p^k (pI - Phi)^{-1}
+sum_j Gamma_j e^{jb tau_j}, p = e^{jbT}, and walking one period from it gives the output
+d(kT + tau) = p^k g(tau), whose Fourier coefficients are the A_i + jB_i of Eq. 16 at
+omega_i = b + 2 pi i/T:  (1/T) int_0^T g(tau) e^{-j omega_i tau} d tau, in closed form piece
+by piece (a held register: constant; a plant output C x: Van Loan's block exponential).
+
+It shares nothing with the residue route (translator, z-domain, vector switch) but the
+FORTRAN parser and the configuration model, and works for any commensurate frame times.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from fractions import Fraction
+
+import numpy as np
+import scipy.linalg
+import scipy.signal
+import sympy as sp
+
+from ..core.errors import InputError
+from ..program.config import Configuration
+from ..program.fortran import FortranName
+from ..simulation.events import frame_order, frame_times, resolve_variable
+from .hybrid import HybridResponse, UnstableLoopError, closed_loop_wanted
+
+__all__ = ["TransitionModel", "transition_model"]
+
+
+def _index(cfg: Configuration) -> dict:
+    """State component -> position: ("mem"|"held", computer, variable), ("plant", output, k)."""
+    keys = []
+    for name, c in cfg.computers.items():
+        keys += [(kind, name, v) for kind in ("mem", "held") for v in c.computed]
+    for p in cfg.plant:
+        order = len(p.denominator) - 1
+        keys += [("plant", p.output, k) for k in range(order)]
+    return {k: i for i, k in enumerate(keys)}
+
+
+def _coefficients(asg, floats: dict[str, float]) -> dict[str, float]:
+    """d target / d read for a statement affine in the variables it reads (parameters as values)."""
+    expr = asg.value.xreplace({FortranName(k): sp.Float(v, 30) for k, v in floats.items()})
+    names = [q for q in asg.reads if q not in floats]
+    syms = [FortranName(q) for q in names]
+    out = {}
+    for q, sym in zip(names, syms):
+        d = sp.diff(expr, sym)
+        if d.free_symbols:
+            raise InputError(asg.where, f"{asg.target} = {asg.text.strip()} is not linear in {q}: the "
+                                        "transition matrix needs linear statements")
+        out[q] = float(d)
+    # a constant term (SMART's clock TIME = TIME + DT) drives the loop independently of d_c:
+    # by superposition it adds nothing at the frequencies of d_c's response, so it is left out
+    return out
+
+
+@dataclass(frozen=True)
+class TransitionModel:
+    """A configuration's one-period map S -> Phi S + Gamma d_c and its readout (module docstring)."""
+
+    T: float
+    Phi: np.ndarray
+    Gamma: np.ndarray                  # one column per input instant tau_j
+    taus: np.ndarray
+    steps: tuple                       # the period's walk: ("event", M, g) and ("advance", h, P) in order
+    readout: tuple                     # ("held", index) or ("plant", output, x indices, u index, A, B, C)
+    poles: np.ndarray
+    output: str
+    input: str
+    hold: str
+    where: str
+
+    @property
+    def stable(self) -> bool:
+        return bool(np.all(np.abs(self.poles) < 1.0))
+
+    def _steady(self, b: float) -> np.ndarray:
+        p = np.exp(1j * b * self.T)
+        return np.linalg.solve(p * np.eye(len(self.Phi)) - self.Phi, self.Gamma @ np.exp(1j * b * self.taus))
+
+    def _walk(self, b: float):
+        """(start, h, state after the event) for each segment of the period, for d_c = e^{jbt}."""
+        S, t, j, out = self._steady(b), 0.0, 0, []
+        for step in self.steps:
+            if step[0] == "event":
+                _, M, G = step
+                S = M @ S + G[:, 0] * np.exp(1j * b * self.taus[j])
+                j += 1
+            else:
+                out.append((t, step[1], S))
+                S = step[2] @ S
+                t += step[1]
+        return out
+
+    def response(self, omega, aliases: int = 0) -> HybridResponse:
+        """A_i + jB_i for i = -N..N at the test frequencies ``omega`` (rad/s).
+
+        Raises
+        ------
+        UnstableLoopError
+            an eigenvalue of Phi with |p| >= 1.
+        """
+        if not self.stable:
+            raise UnstableLoopError(self.where, self.poles)
+        if aliases < 0:
+            raise ValueError(f"aliases must be >= 0, got {aliases}")
+        omega = np.atleast_1d(np.asarray(omega, dtype=float))
+        idx = np.arange(-aliases, aliases + 1)
+        out = np.zeros((len(omega), len(idx)), dtype=complex)
+        for f, b in enumerate(omega):
+            segments = self._walk(b)
+            for n, i in enumerate(idx):
+                w = b + 2 * np.pi * i / self.T
+                out[f, n] = sum(self._integral(start, h, S, w) for start, h, S in segments) / self.T
+        return HybridResponse(omega, idx, out, self.T, self.output, self.input, self.hold)
+
+    def _integral(self, start: float, h: float, S: np.ndarray, w: float) -> complex:
+        """int_start^{start+h} g(tau) e^{-j w tau} d tau on one segment."""
+        if self.readout[0] == "held":
+            v = S[self.readout[1]]
+            return v * (h if w == 0 else (np.exp(-1j * w * start) - np.exp(-1j * w * (start + h))) / (1j * w))
+        _, xs, u, A, B, C = self.readout
+        m = len(xs)
+        block = np.zeros((m + 2, m + 2), dtype=complex)
+        block[:m, :m], block[:m, m], block[m, m], block[m + 1, :m] = A - 1j * w * np.eye(m), B, -1j * w, C
+        row = scipy.linalg.expm(block * h)[m + 1, :m + 1]
+        return complex(np.exp(-1j * w * start) * (row[:m] @ S[list(xs)] + row[m] * S[u]))
+
+    def sinusoid(self, omega: float, t) -> np.ndarray:
+        """The steady state d(t) for d_c = sin(bt), exact at every t."""
+        t = np.asarray(t, dtype=float)
+        segments = self._walk(omega)
+        starts = np.array([q[0] for q in segments])
+        k, tau = np.divmod(t, self.T)
+        # a sample at a segment's start belongs to it (after the event), rounded so that t = kT lands there
+        k = np.round(k + np.round(tau / self.T, 12) // 1).astype(int)
+        tau = np.round(t - k * self.T, 12)
+        which = np.searchsorted(np.round(starts, 12), tau, side="right") - 1
+        out = np.empty(t.shape)
+        for n, (seg, kk, s) in enumerate(zip(which, k, tau)):
+            start, h, S = segments[seg]
+            if self.readout[0] == "held":
+                g = S[self.readout[1]]
+            else:
+                _, xs, u, A, B, C = self.readout
+                m = len(xs)
+                block = np.zeros((m + 1, m + 1))
+                block[:m, :m], block[:m, m] = A, B
+                E = scipy.linalg.expm(block * (s - start))
+                g = C @ (E[:m, :m] @ S[list(xs)] + E[:m, m] * S[u])
+            out[n] = np.imag(g * np.exp(1j * omega * kk * self.T))
+        return out
+
+
+def _event_map(cfg, index, starting, floats, plants, input_name):
+    """(M, g): the state after the frame starts of ``starting`` is M S + g d_c (writes, reads, statements)."""
+    n = len(index)
+    M, g = np.eye(n), np.zeros(n)
+
+    def assign(target, row, coeff):
+        nonlocal M, g
+        new_M, new_g = M.copy(), g.copy()
+        new_M[target], new_g[target] = row @ M, row @ g + coeff
+        M, g = new_M, new_g
+
+    for name in starting:                       # writes first: last frame's values
+        for v in cfg.computers[name].computed:
+            row = np.zeros(n)
+            row[index[("mem", name, v)]] = 1.0
+            assign(index[("held", name, v)], row, 0.0)
+    for name in frame_order(cfg, starting):
+        c = cfg.computers[name]
+        latched = {}
+        for var, rd in c.reads.items():
+            row, coeff = np.zeros(n), 0.0
+            if rd.source == "outside":
+                coeff = 1.0 if var == input_name else 0.0
+            elif rd.source == "plant":
+                xs, C = plants[var]
+                row[list(xs)] = C
+            else:
+                row[index[("mem" if rd.same_frame else "held", rd.source, var)]] = 1.0
+            latched[var] = (row, coeff)
+        for asg in c.assignments:
+            row, coeff = np.zeros(n), 0.0
+            for q, a in _coefficients(asg, floats).items():
+                if q in latched:
+                    row, coeff = row + a * latched[q][0], coeff + a * latched[q][1]
+                else:
+                    row[index[("mem", name, q)]] += a
+            assign(index[("mem", name, asg.target)], row, coeff)
+    return M, g
+
+
+def transition_model(cfg: Configuration, output: str | None = None, input: str | None = None) -> TransitionModel:
+    """The one-period map of ``cfg`` from its programs and timing, for ``output``/``input``
+    (defaults: the closed loop, :func:`~derivations.responses.hybrid.closed_loop_wanted`)."""
+    wanted = closed_loop_wanted(cfg) if output is None or input is None else None
+    output = (output or wanted.output).upper()
+    input = (input or wanted.input).upper()
+    if cfg.timing.period is None:
+        raise InputError(cfg.where("computer"), "frame times are not commensurate: there is no common period")
+    index = _index(cfg)
+    n = len(index)
+    floats = {name: float(sp.N(q.value, 30)) for name, q in cfg.parameters.items()}
+    plants, blocks = {}, {}
+    for p in cfg.plant:
+        A, B, C, _ = scipy.signal.tf2ss(p.numerator, p.denominator)
+        xs = tuple(index[("plant", p.output, k)] for k in range(A.shape[0]))
+        u = index[("held", cfg.writer(p.input).name, p.input)]
+        plants[p.output] = (xs, C[0])
+        blocks[p.output] = (xs, u, A, B[:, 0], C[0])
+    periods = frame_times(cfg)
+    period = Fraction(str(cfg.timing.period)) if isinstance(next(iter(periods.values())), Fraction) else None
+    if period is None:
+        raise InputError(cfg.where("computer"), "the frame times must be rational numbers for the transition matrix")
+    instants = sorted({k * Tc for Tc in periods.values() for k in range(int(period / Tc))})
+    steps, taus, seen = [], [], []          # seen: the map from S_k to the state on each segment
+    Phi, Gamma = np.eye(n), np.zeros((n, 0))
+    for e, t0 in enumerate(instants):
+        starting = [name for name, Tc in periods.items() if (t0 / Tc).denominator == 1]
+        M, g = _event_map(cfg, index, starting, floats, plants, input)
+        steps.append(("event", M, g[:, None]))
+        Phi, Gamma = M @ Phi, np.column_stack([M @ Gamma, g])
+        taus.append(float(t0))
+        seen.append(Phi)
+        h = float((instants[e + 1] if e + 1 < len(instants) else period) - t0)
+        P = np.eye(n)
+        for xs, u, A, B, C in blocks.values():
+            m = len(xs)
+            block = np.zeros((m + 1, m + 1))
+            block[:m, :m], block[:m, m] = A, B
+            E = scipy.linalg.expm(block * h)
+            P[np.ix_(xs, xs)] = E[:m, :m]
+            P[list(xs), u] = E[:m, m]
+        steps.append(("advance", h, P))
+        Phi, Gamma = P @ Phi, P @ Gamma
+    owner, name = resolve_variable(cfg, output)
+    if owner == "plant":
+        xs, u, A, B, C = blocks[name]
+        readout, hold, read = ("plant", xs, u, A, B, C), "plant", [*xs, u]
+    else:
+        readout, hold = ("held", index[("held", owner, name)]), "zoh"
+        read = [readout[1]]
+    keep = _relevant(Phi, Gamma, [Q[read] for Q in seen])
+    poles = np.linalg.eigvals(Phi[np.ix_(keep, keep)]) if keep else np.zeros(0, dtype=complex)
+    return TransitionModel(float(period), Phi, Gamma, np.array(taus), tuple(steps), readout,
+                           poles, output, input, hold, cfg.where(f"transfer ({output}/{input})"))
+
+
+def _relevant(Phi: np.ndarray, Gamma: np.ndarray, readouts: list[np.ndarray]) -> list[int]:
+    """The state components both driven by d_c and seen in the output, by the structure of the maps.
+
+    Others (SMART's clock TIME, a computer's unused memory) cannot move the response to d_c;
+    their eigenvalues (TIME's is 1) are not the closed loop's poles.
+    """
+    nz = Phi != 0
+    reach = set(np.flatnonzero(np.any(Gamma != 0, axis=1)))
+    frontier = list(reach)
+    while frontier:
+        j = frontier.pop()
+        for i in np.flatnonzero(nz[:, j]):
+            if i not in reach:
+                reach.add(i)
+                frontier.append(i)
+    seen = set(np.flatnonzero(np.any(np.vstack(readouts) != 0, axis=0)))
+    frontier = list(seen)
+    while frontier:
+        i = frontier.pop()
+        for j in np.flatnonzero(nz[i]):
+            if j not in seen:
+                seen.add(j)
+                frontier.append(j)
+    return sorted(int(q) for q in reach & seen)

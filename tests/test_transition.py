@@ -1,0 +1,99 @@
+"""The transition-matrix route (derivations.responses.transition) against the residue route and the simulator."""
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from derivations.core.errors import InputError
+from derivations.program.config import load_configuration
+from derivations.responses.hybrid import UnstableLoopError, hybrid_model
+from derivations.responses.transition import transition_model
+from derivations.seed.sources import BUILTIN, builtin_configuration
+from derivations.simulation.events import simulate, steady_state_gain, test_frequency
+
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+B = np.array([0.05, 0.3, 1.0, 5.0, 20.0])
+
+
+def _big(poles, floor):
+    q = np.asarray(poles)
+    return np.sort_complex(q[np.abs(q) > floor])
+
+
+def _agree(ours, theirs, aliases):
+    a, b = ours.response(B, aliases).coefficients, theirs.response(B, aliases).coefficients
+    fundamental = np.abs(b[:, aliases:aliases + 1])
+    return float(np.max(np.abs(a - b) / fundamental))
+
+
+@pytest.mark.parametrize("name", [*BUILTIN, "pi_euler", "lightly_damped", "double_integrator", "io_front_end"])
+def test_single_rate_loops_agree_with_eq17(name):
+    # one rate: the period is the frame, and Eq. 17 (translator + residues) is the other route
+    cfg = builtin_configuration(name) if name in BUILTIN else load_configuration(EXAMPLES / name / "system.toml")
+    ours, theirs = transition_model(cfg), hybrid_model(cfg)
+    assert ours.hold == theirs.hold
+    assert _agree(ours, theirs, 2) < 1e-9
+    mine, eq17 = _big(ours.poles, 1e-6), _big(theirs.poles, 1e-6)
+    assert len(mine) == len(eq17) and np.max(np.abs(mine - eq17)) < 1e-9
+
+
+def test_case4_agrees_with_the_residue_route():
+    # issue 14 item 2: poles to 1e-9, responses to 1e-9 relative
+    from derivations.seed import case4_response as C
+
+    ours, theirs = transition_model(C.simulation_configuration()), C.model()
+    assert ours.T == pytest.approx(0.15, abs=1e-15)
+    mine, lifted = _big(ours.poles, 1e-3), _big(theirs.poles, 1e-3)
+    assert len(mine) == len(lifted) == 3 and np.max(np.abs(mine - lifted)) < 1e-9
+    assert _agree(ours, theirs, 3) < 1e-9
+
+
+@pytest.fixture(scope="module")
+def fifty_seventy():
+    return load_configuration(EXAMPLES / "case3_50_70" / "system.toml", multirate=True)
+
+
+def test_50_70_ms_has_the_switch_dimensions_7_and_5(fifty_seventy):
+    assert fifty_seventy.timing.phases == {"FCC": 7, "SIM": 5}
+    m = transition_model(fifty_seventy)
+    assert m.T == pytest.approx(0.35, abs=1e-15) and m.stable
+
+
+def test_50_70_ms_agrees_with_the_simulator(fifty_seventy):
+    m = transition_model(fifty_seventy)
+    b = [test_frequency(1, q, m.T) for q in (60, 17, 5)]
+    simulated = steady_state_gain(fifty_seventy, b, "D", "DC", settle=200.0)
+    assert np.max(np.abs(m.response(b).fundamental / simulated - 1)) < 1e-6
+    # and the held steady state between samples
+    w = b[1]
+    t = 200.0 + np.arange(0, 17 * m.T, m.T / 14) + m.T / 28
+    run = simulate(fifty_seventy, float(t[-1]) + 0.1, {"DC": lambda q: math.sin(w * q)}, record=["D"], instants=t)
+    ours = m.sinusoid(w, t)
+    assert np.max(np.abs(run.samples["D"] - ours)) < 1e-6 * np.max(np.abs(ours)) and np.max(np.abs(ours)) > 0.1
+
+
+def test_plant_output_between_samples_agrees_with_the_simulator():
+    cfg = builtin_configuration("case1")  # d is the continuous airframe output
+    m = transition_model(cfg)
+    w = test_frequency(1, 40, m.T)
+    t = 120.0 + np.linspace(0, 2 * 40 * m.T, 97)
+    run = simulate(cfg, float(t[-1]) + 0.1, {"DC": lambda q: math.sin(w * q)}, record=["D"], instants=t)
+    assert np.max(np.abs(run.samples["D"] - m.sinusoid(w, t))) < 1e-7
+
+
+def test_refusals(tmp_path):
+    from hybrid_cache import scaled_gain
+
+    cfg = load_configuration(scaled_gain(tmp_path, "case3", 100), allow_outside=True)
+    m = transition_model(cfg)
+    assert not m.stable and np.max(np.abs(m.poles)) > 1  # as Eq. 17's route finds (tests/test_cli_response.py)
+    with pytest.raises(UnstableLoopError, match="unstable"):
+        m.response([1.0])
+    with pytest.raises(ValueError, match="aliases must be >= 0"):
+        transition_model(builtin_configuration("case1")).response([1.0], -1)
+    program = (EXAMPLES / "pi_euler" / "pi.f").read_text().replace("U=GP*ERR+GI*XI", "U=GP*ERR*ERR+GI*XI")
+    (tmp_path / "pi.f").write_text(program)
+    (tmp_path / "system.toml").write_text((EXAMPLES / "pi_euler" / "system.toml").read_text())
+    with pytest.raises(InputError, match=r"^pi\.f:8: U = .* is not linear in ERR"):
+        transition_model(load_configuration(tmp_path / "system.toml"))
