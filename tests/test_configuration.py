@@ -192,7 +192,7 @@ def test_case4_frame_times_are_scheduled_then_refused(tmp_path, monkeypatch):
     import derivations.program.config as config_module
 
     seen = []
-    monkeypatch.setattr(config_module, "_validate", lambda r, cfg, used, multirate=False: seen.append(cfg))
+    monkeypatch.setattr(config_module, "_validate", lambda r, cfg, used, *rest: seen.append(cfg))
     load_configuration(write(tmp_path, config))
     timing = seen[0].timing
     assert timing.period == sp.Rational(3, 20) and timing.phases == {"FCC": 2, "SIM": 3}
@@ -241,3 +241,14 @@ def test_same_frame_reads_need_one_rate(tmp_path):
                                                  'reads = { DC = "outside", D = { from = "SIM", frame = "same" } }')
     with pytest.raises(InputError, match=r'computer\.FCC\.reads\.D: frame = "same" needs SIM and FCC at one frame time'):
         load_configuration(write(tmp_path, config), multirate=True)
+
+
+def test_a_common_period_of_too_many_frames_is_refused(tmp_path):
+    # 50 ms against 50.1 ms: 501 frames in a 25.05 s period
+    with pytest.raises(InputError, match=r"^system\.toml: computer: frame times DT1, DT2 have a common period of "
+                                         r"25\.05 s, 501 frames of FCC: more than max_phases = 400; round"):
+        load_configuration(write(tmp_path, _two_rates("0.05", "0.0501")), multirate=True)
+    cfg = load_configuration(write(tmp_path, "max_phases = 600\n" + _two_rates("0.05", "0.0501")), multirate=True)
+    assert cfg.timing.phases == {"FCC": 501, "SIM": 500}
+    with pytest.raises(InputError, match=r"^system\.toml: max_phases: expected a positive integer"):
+        load_configuration(write(tmp_path, "max_phases = 0\n" + _two_rates("0.05", "0.075")), multirate=True)

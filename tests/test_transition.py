@@ -97,3 +97,13 @@ def test_refusals(tmp_path):
     (tmp_path / "system.toml").write_text((EXAMPLES / "pi_euler" / "system.toml").read_text())
     with pytest.raises(InputError, match=r"^pi\.f:8: U = .* is not linear in ERR"):
         transition_model(load_configuration(tmp_path / "system.toml"))
+
+
+def test_three_computers_at_three_rates_agree_with_the_simulator():
+    cfg = load_configuration(EXAMPLES / "three_computers" / "system.toml", multirate=True)
+    assert cfg.timing.phases == {"IO": 6, "FCC": 3, "SIM": 2}
+    m = transition_model(cfg)
+    assert m.T == pytest.approx(0.15, abs=1e-15) and m.stable
+    b = [test_frequency(1, q, m.T) for q in (97, 13)]
+    simulated = steady_state_gain(cfg, b, "D", "DCIN", settle=200.0)
+    assert np.max(np.abs(m.response(b).fundamental / simulated - 1)) < 1e-6

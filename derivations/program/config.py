@@ -501,17 +501,23 @@ def _bind(r: _Reader, spec: dict, key: str, calls: list) -> dict[str, str]:
     return out
 
 
-def _validate(r: _Reader, cfg: Configuration, used: set, multirate: bool = False):
+def _validate(r: _Reader, cfg: Configuration, used: set, multirate: bool = False, max_phases: int = 0):
     """Cross-checks between computers, programs, plant and parameters (Sec. II.D, step 1)."""
     params = cfg.parameters
     if not cfg.timing.synchronous:
+        names = ', '.join(sorted(cfg.timing.parameters))
         if not multirate:
-            r.fail("computer", f"frame times {', '.join(sorted(cfg.timing.parameters))} differ: the translator "
+            r.fail("computer", f"frame times {names} differ: the translator "
                                "handles common, synchronous frames (multirate needs Case 4's vector switch "
                                "decomposition)")
         if cfg.timing.period is None:
-            r.fail("computer", f"frame times {', '.join(sorted(cfg.timing.parameters))} are not commensurate "
-                               "(their ratios are not rational): there is no common period T")
+            r.fail("computer", f"frame times {names} are not commensurate (their ratios are not rational): there "
+                               "is no common period T; round them to a rational ratio")
+        most = max(cfg.timing.phases.items(), key=lambda q: q[1])
+        if max_phases and most[1] > max_phases:
+            r.fail("computer", f"frame times {names} have a common period of {float(cfg.timing.period):g} s, "
+                               f"{most[1]} frames of {most[0]}: more than max_phases = {max_phases}; round the "
+                               "frame times to a simpler ratio, or raise max_phases to analyse the whole slip cycle")
     writers: dict[str, Computer] = {}
     plant_in = {p.input: p for p in cfg.plant}
     plant_out = {}
@@ -688,7 +694,7 @@ def _optional_string(r: _Reader, data: dict, key: str, lines: str = "one") -> st
 def _parse(data: dict, name: str, path: Path | None, base: Path, allow_outside: bool = False,
            multirate: bool = False) -> Configuration:
     r = _Reader(name)
-    r.keys(data, "", {"title", "cite", "description", "tables", "parameters", "names", "computer", "plant",
+    r.keys(data, "", {"title", "cite", "description", "tables", "parameters", "names", "computer", "plant", "max_phases",
                       "transfer", "note"}, {"title", "computer", "transfer"})
     params = _parameters(r, data)
     used: set = set()
@@ -728,8 +734,16 @@ def _parse(data: dict, name: str, path: Path | None, base: Path, allow_outside: 
         name=name, path=path, title=title, cite=cite, description=description, tables=dict(tables),
         parameters=params, names=names, computers=computers, plant=plant, transfer=transfer,
         timing=_timing(r, computers, params, used), notes=[dict(q) for q in notes])
-    _validate(r, cfg, used, multirate)
+    max_phases = data.get("max_phases", MAX_PHASES)
+    if not isinstance(max_phases, int) or isinstance(max_phases, bool) or max_phases < 1:
+        r.fail("max_phases", "expected a positive integer (frames of one computer in the common period)")
+    _validate(r, cfg, used, multirate, max_phases)
     return cfg
+
+
+#: Frames of one computer in the common period beyond which a multirate configuration is refused
+#: (the top-level key ``max_phases`` changes it): 40 ms against 39 ms (Sec. II.A.5) needs 40.
+MAX_PHASES = 400
 
 
 def load_configuration(path, allow_outside: bool = False, multirate: bool = False) -> Configuration:
