@@ -206,10 +206,11 @@ def test_every_existing_configuration_still_loads():
 
     files = sorted(Path(CONFIGS_DIR).glob("*.toml")) + [Path(__file__).resolve().parents[1] / "examples"
                                                         / "pi_euler" / "system.toml"]
-    assert len(files) == 9  # Cases 1-3, Case 4 and its four element configurations, the example
+    # Cases 1-3, Case 4 and its four element configurations, 50/70 ms, frame slip, the example
+    assert len(files) == 11
     for path in files:
         # the seed's configurations name its programs in seed/programs/, beside configs/
-        multirate = path.name == "case4.toml"
+        multirate = path.name in ("case4.toml", "case3_50_70.toml", "frame_slip.toml")
         cfg = load_configuration(path, allow_outside=path.parent == Path(CONFIGS_DIR), multirate=multirate)
         assert cfg.timing.synchronous != multirate and cfg.transfer
 

@@ -31,7 +31,7 @@ from ..responses.intersample import intersample_model
 from .output import Artifact, figure_with_data
 from .render import Section
 
-__all__ = ["frequency_data", "frequency_plot", "sinusoid_data", "sinusoid_plot", "overlay_data", "overlay_plot",
+__all__ = ["pyplot", "frequency_data", "frequency_plot", "sinusoid_data", "sinusoid_plot", "overlay_data", "overlay_plot",
            "figure_with_csv", "frequency_grid", "bandwidth", "metrics_data", "system_data", "response_section",
            "HOLD_NOTES", "ALIASES", "PHANTOM_N", "MISMATCH_POINTS"]
 
@@ -54,7 +54,7 @@ HOLD_NOTES = {
 }
 
 
-def _pyplot():
+def pyplot():
     import matplotlib
 
     matplotlib.use("Agg")
@@ -99,7 +99,7 @@ def frequency_data(model: HybridModel, omega, aliases: int = ALIASES) -> dict:
 
 def _bode_panels(title: str):
     """A figure with amplitude over phase on a shared b axis."""
-    plt = _pyplot()
+    plt = pyplot()
     fig, (amp, ph) = plt.subplots(2, 1, figsize=(6.4, 5.2), sharex=True)
     fig.suptitle(title, fontsize=10)
     return fig, amp, ph
@@ -154,7 +154,7 @@ def sinusoid_data(cfg, model: HybridModel, b: float, periods: float = 2.0, N: in
 
 def sinusoid_plot(data: dict, title: str):
     """Two panels against t: the command sin(bt) and the continuous d at the phantom instants."""
-    plt = _pyplot()
+    plt = pyplot()
     fig, (top, bottom) = plt.subplots(2, 1, figsize=(6.4, 4.6), sharex=True)
     fig.suptitle(title, fontsize=10)
     top.plot(data["t"], data["input"], color="0.4", lw=1.0)

@@ -20,6 +20,9 @@ A^T, B^T, the solved response)         forms), :mod:`derivations.seed.case4_loop
                                        B^T, poles), :mod:`derivations.seed.case4_response`
                                        (response, simulator), shown by
                                        :mod:`derivations.seed.case4_section`
+Beyond the seed: 50/70 ms, the         :mod:`derivations.seed.beyond` (on
+transition matrix, frame slip          :mod:`derivations.responses.transition`),
+                                       :mod:`derivations.seed.frame_slip`
 Published vs regenerated, errata       :mod:`derivations.checks.registry`,
                                        :mod:`derivations.checks.status`
 =====================================  ==================================================
@@ -29,11 +32,13 @@ from __future__ import annotations
 from typing import Callable
 
 from . import algorithmic_delay
+from . import beyond
 from . import case1
 from . import case2
 from . import case3
 from . import case4
 from . import case4_section
+from . import frame_slip
 from . import responses
 from . import translation as seed_translation
 from .case_result import CaseResult
@@ -64,7 +69,7 @@ META = {
 }
 #: The sections' keys, in the report's order (``build.py --only KEY``).
 SECTION_KEYS = ("algorithmic_delay", "formulation", "translation", "parameters", "case1", "case2", "case3",
-                "responses", "case4", "checks", "errata")
+                "responses", "case4", "beyond", "checks", "errata")
 
 
 def _case_section(result: CaseResult, title: str, cite: str, checks: list[CheckResult], intro: str,
@@ -122,7 +127,9 @@ def _summary(checks: list[CheckResult]) -> dict:
 
 def _checks(computed: dict, formula_checks: list[CheckResult], delay_checks: list[CheckResult] | None = None,
             claim_checks: list[CheckResult] | None = None, case4_checks: list[CheckResult] | None = None):
-    entries = [e for name in ("cases_1_3.toml", "table2.toml") for e in load_registry(REGISTRY_DIR / name)]
+    entries = [e for name in ("cases_1_3.toml", "table2.toml", "frame_slip.toml")
+               for e in load_registry(REGISTRY_DIR / name)]
+    computed = {**computed, **frame_slip.computed_values()}
     if delay_checks is None:
         delay_checks = algorithmic_delay.extra_checks()
     if claim_checks is None:
@@ -202,6 +209,8 @@ def seed_sections(progress: Callable[[str], None] = lambda m: None,
     sections.append(cache.memo("responses", lambda: responses.section(checks), _sources()))
     progress("solving Case 4: the lifted loop, its response, and the simulator at 75/50 ms")
     sections.append(cache.memo("case4", lambda: case4_section.section(checks, _row), _sources()))
+    progress("beyond the seed: 50/70 ms and frame slip by the transition matrix and the simulator")
+    sections.append(cache.memo("beyond", beyond.section, _sources()))
     sections.append(Section("checks", "Published values against regenerated values", "all printed numbers", {
         "summary": _summary(checks), "rows": [_row(c) for c in checks if not c.formulas],
         "formula_checks": [_row(c) for c in checks if c.formulas]}))

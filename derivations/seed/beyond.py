@@ -1,0 +1,110 @@
+"""Beyond the seed: any commensurate rates, the transition-matrix route, frame slip (issue 14).
+
+* 50 ms against 70 ms (Sec. II.A.4's "large difference in frame times"): Case 3's programs,
+  common period 350 ms, switch dimensions 7 and 5 (``configs/case3_50_70.toml``), solved by the
+  transition matrix (:mod:`derivations.responses.transition`), compared with Case 3 (both at
+  50 ms) and checked against the event-driven simulator.
+* The transition-matrix route against the residue route on Case 4 (poles and responses).
+* Frame slip, 40 ms against 39 ms (Sec. II.A.5, :mod:`derivations.seed.frame_slip`): the
+  transport delay over the 1.56 s slip cycle by the lifted buffer register and by the
+  simulator, with its figure and CSV.
+
+Data skew (Sec. II.C) is not treated here yet.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ..program.config import load_configuration
+from ..report.output import Artifact
+from ..report.render import Section
+from ..report.response_figures import figure_with_csv, pyplot, system_data
+from ..responses.transition import transition_model
+from ..simulation.events import steady_state_gain, test_frequency
+from . import case4_response, frame_slip
+from .responses import SINUSOID_B, models
+from .sources import CONFIGS_DIR
+
+__all__ = ["FIFTY_SEVENTY", "AGREEMENT_RTOL", "section"]
+
+FIFTY_SEVENTY = CONFIGS_DIR / "case3_50_70.toml"
+#: The fundamental by the transition matrix against the simulator, relative (as Case 4's).
+AGREEMENT_RTOL = 1e-6
+
+
+def _rows(omega, ours, theirs) -> list[dict]:
+    return [{"omega": f"{w:.4f}", "ours": f"{x:.10g}", "theirs": f"{y:.10g}", "relative": f"{abs(x / y - 1):.1e}"}
+            for w, x, y in zip(omega, ours, theirs)]
+
+
+def _fifty_seventy() -> tuple[dict, list[Artifact]]:
+    cfg = load_configuration(FIFTY_SEVENTY, allow_outside=True, multirate=True)
+    model = transition_model(cfg)
+    omega = [test_frequency(1, q, model.T) for q in (60, 17, 5)]
+    simulated = steady_state_gain(cfg, omega, "D", "DC", settle=200.0)
+    ours = model.response(omega).fundamental
+    worst = float(np.max(np.abs(ours / simulated - 1)))
+    if not worst < AGREEMENT_RTOL:
+        raise ValueError(f"50/70 ms: the transition matrix and the simulator differ by {worst:.2e}")
+    system, artifacts = system_data(
+        None, model, None, "Case 3's programs at 50 ms and 70 ms", ("beyond_50_70_frequency", "beyond_50_70_sinusoid"),
+        sinusoid_b=SINUSOID_B, reference=models()["case3"][2], reference_label="Case 3 (both computers at 50 ms)",
+        frequency_caption="50 ms against 70 ms: d/d_c with aliases (T = 350 ms, the common period)",
+        sinusoid_caption=f"50 ms against 70 ms: d for d_c = sin({SINUSOID_B:g} t), steady state, exact at every t",
+        sinusoid_n=70)
+    return {"phases": ", ".join(f"{k} {v}" for k, v in cfg.timing.phases.items()),
+            "period_ms": f"{float(cfg.timing.period) * 1000:g}", "system": system,
+            "agreement": _rows(omega, ours, simulated), "worst": f"{worst:.1e}"}, artifacts
+
+
+def _routes() -> dict:
+    """Case 4 by the transition matrix and by the residue route (lifted loop)."""
+    ours, theirs = transition_model(case4_response.simulation_configuration()), case4_response.model()
+    big = lambda q: np.sort_complex(np.asarray(q)[np.abs(q) > 1e-3])
+    poles = float(np.max(np.abs(big(ours.poles) - big(theirs.poles))))
+    omega = np.geomspace(0.01, np.pi / theirs.T, 25)
+    a, b = ours.response(omega, 3).coefficients, theirs.response(omega, 3).coefficients
+    response = float(np.max(np.abs(a - b) / np.abs(b[:, 3:4])))
+    return {"poles": f"{poles:.1e}", "response": f"{response:.1e}", "points": len(omega),
+            "state": len(ours.Phi)}
+
+
+def _frame_slip() -> tuple[dict, list[Artifact]]:
+    t, lifted = frame_slip.lifted_ages()
+    ts, simulated = frame_slip.simulated_ages(periods=2)
+    n = len(t)
+    steady = simulated[n:]  # the second slip cycle: the registers' start from zero has passed
+    worst = float(np.max(np.abs(steady - lifted)))
+    if not worst < 1e-12:
+        raise ValueError(f"frame slip: the lifted register and the simulator differ by {worst:.2e} s")
+    plt = pyplot()
+    fig, ax = plt.subplots(figsize=(6.4, 3.2))
+    ax.step(t * 1000, lifted * 1000, where="post", color="k", lw=1.0, label="lifted buffer register")
+    ax.plot(t * 1000, steady * 1000, "o", ms=3, mfc="none", color="C3", label="event-driven simulator")
+    ax.set_xlabel("time in the slip cycle (ms)")
+    ax.set_ylabel("transport delay (ms)")
+    ax.set_title("Frame slip, 40 ms against 39 ms: age of the data the reader reads", fontsize=10)
+    ax.grid(True, lw=0.3, color="0.85")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    figure, artifacts = figure_with_csv(fig, "beyond_frame_slip", ["t_s", "lifted_delay_s", "simulated_delay_s"],
+                                        [t, lifted, steady], "Frame slip (Sec. II.A.5): the transport delay from "
+                                        "the writer's read to the reader's read over one 1.56 s slip cycle")
+    jump = float(np.max(np.diff(lifted)))
+    model = frame_slip.path_model()
+    omega = [test_frequency(1, 4, model.T), test_frequency(3, 4, model.T)]
+    simulated_gain = steady_state_gain(frame_slip.configuration(), omega, "Z", "X", settle=5.0)
+    return {"low": f"{lifted.min() * 1000:.0f}", "high": f"{lifted.max() * 1000:.0f}", "jump": f"{jump * 1000:.0f}",
+            "mean": f"{lifted.mean() * 1000:.1f}", "worst": f"{worst:.1e}", "figure": figure,
+            "path": _rows(omega, model.response(omega).fundamental, simulated_gain)}, artifacts
+
+
+def section() -> Section:
+    """The "Beyond the seed" section."""
+    fifty, artifacts = _fifty_seventy()
+    slip, arts = _frame_slip()
+    return Section("beyond", "Beyond the seed: any commensurate rates, the transition matrix, frame slip",
+                   "Sec. II.A.4-5; Sec. IV.B", artifacts=artifacts + arts, template="beyond",
+                   data={"fifty": fifty, "routes": _routes(), "slip": slip,
+                         "rtol": f"{AGREEMENT_RTOL:g}",
+                         "not_done": "Data skew (Sec. II.C, serially sampled inputs) is not modelled yet."})
