@@ -25,7 +25,8 @@ from derivations.core.symbols import Delta, T, omega, z
 from derivations.seed.pinned import load_pinned
 
 # the pinned statuses (their reasons are comments in the file): a status that moves fails here
-PINNED = {key: status for key, status in load_pinned().items() if not key.startswith(("case", "responses."))}
+PINNED = {key: status for key, status in load_pinned().items()
+          if not key.startswith(("case", "responses.", "sec2a5."))}  # Sec. II.A.5: tests/test_frame_slip.py
 
 
 @pytest.fixture(scope="module")

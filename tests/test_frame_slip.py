@@ -25,3 +25,12 @@ def test_the_data_path_over_the_slip_cycle_agrees_with_the_simulator():
     b = [test_frequency(1, 4, m.T), test_frequency(3, 4, m.T)]
     simulated = steady_state_gain(F.configuration(), b, "Z", "X", settle=5.0)
     assert np.max(np.abs(m.response(b).fundamental / simulated - 1)) < 1e-9
+
+
+def test_the_printed_slip_period_is_pinned():
+    from derivations.checks.registry import check_all, load_registry
+    from derivations.seed.pinned import load_pinned
+    from derivations.seed.sources import REGISTRY_DIR
+
+    rows = check_all(load_registry(REGISTRY_DIR / "frame_slip.toml"), F.computed_values())
+    assert {r.id: str(r.status) for r in rows} == {k: v for k, v in load_pinned().items() if k.startswith("sec2a5.")}
