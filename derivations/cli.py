@@ -377,9 +377,9 @@ def _response(args) -> int:
             model = hybrid_model(builtin_configuration(f"case{args.case}"))
         else:
             cfg = load_configuration(args.config, allow_outside=args.allow_outside, multirate=True)
-            if cfg.timing.synchronous:
+            if cfg.timing.synchronous and not cfg.skewed:
                 model = hybrid_model(cfg)
-            else:  # several frame times: the transition matrix over the common period
+            else:  # several frame times or data skew: the transition matrix over the common period
                 from .responses.transition import transition_model
                 model = transition_model(cfg)
         try:

@@ -28,3 +28,12 @@ def test_frame_slip_figure_and_numbers(section):
     assert (slip["low"], slip["high"], slip["jump"]) == ("40", "79", "39")
     names = {a.name for a in section.artifacts}
     assert {"figures/beyond_frame_slip.csv", "figures/beyond_50_70_frequency.csv"} <= names
+
+
+def test_data_skew_shrinks_the_loops_delay(section):
+    rows = section.data["skew"]["rows"]
+    assert [r["place"] for r in rows] == [2, 32, 64] and rows[-1]["skew"] == "14.112"
+    # a later read of d: fresher data, less delay, growing with the place in the queue
+    excess = [float(r["excess"]) for r in rows]
+    assert excess[0] > excess[1] > excess[2] and excess[2] < 0
+    assert all(float(r["relative"]) < beyond.AGREEMENT_RTOL for r in section.data["skew"]["agreement"])

@@ -27,10 +27,13 @@ def test_the_data_path_over_the_slip_cycle_agrees_with_the_simulator():
     assert np.max(np.abs(m.response(b).fundamental / simulated - 1)) < 1e-9
 
 
-def test_the_printed_slip_period_is_pinned():
+def test_the_printed_periods_are_pinned():
+    # Sec. II.A.4's 350 msec (50/70 ms) and Sec. II.A.5's 1.56 sec (40/39 ms)
     from derivations.checks.registry import check_all, load_registry
+    from derivations.seed import beyond
     from derivations.seed.pinned import load_pinned
     from derivations.seed.sources import REGISTRY_DIR
 
-    rows = check_all(load_registry(REGISTRY_DIR / "frame_slip.toml"), F.computed_values())
-    assert {r.id: str(r.status) for r in rows} == {k: v for k, v in load_pinned().items() if k.startswith("sec2a5.")}
+    rows = check_all(load_registry(REGISTRY_DIR / "multirate.toml"), {**F.computed_values(), **beyond.computed_values()})
+    assert {r.id: str(r.status) for r in rows} == {k: v for k, v in load_pinned().items() if k.startswith("sec2a")}
+    assert len(rows) == 2

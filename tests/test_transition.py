@@ -107,3 +107,43 @@ def test_three_computers_at_three_rates_agree_with_the_simulator():
     b = [test_frequency(1, q, m.T) for q in (97, 13)]
     simulated = steady_state_gain(cfg, b, "D", "DCIN", settle=200.0)
     assert np.max(np.abs(m.response(b).fundamental / simulated - 1)) < 1e-6
+
+
+def _case1_with(tmp_path, reads: str):
+    from derivations.seed.sources import CONFIGS_DIR
+
+    text = (CONFIGS_DIR / "case1.toml").read_text()
+    text = text.replace('"../programs/', f'"{(CONFIGS_DIR.parent / "programs").as_posix()}/')
+    text = text.replace('reads = { DC = "outside", D = "plant" }', reads)
+    (tmp_path / "case1.toml").write_text(text)
+    return load_configuration(tmp_path / "case1.toml", allow_outside=True)
+
+
+def test_a_skewed_command_only_turns_the_response_by_e_jb_skew(tmp_path):
+    # d_c read 3 ms late: the sampled command is e^{jb(nT + 3 ms)}, every alias turns by e^{jb 3 ms}
+    skew = 0.003
+    cfg = _case1_with(tmp_path, f'reads = {{ DC = {{ from = "outside", skew = {skew} }}, D = "plant" }}')
+    plain = transition_model(builtin_configuration("case1")).response(B, 2).coefficients
+    skewed = transition_model(cfg).response(B, 2).coefficients
+    expected = plain * np.exp(1j * B * skew)[:, None]
+    assert np.max(np.abs(skewed - expected) / np.abs(plain[:, 2:3])) < 1e-12  # relative to the fundamental
+
+
+def test_a_skewed_plant_read_agrees_with_the_simulator(tmp_path):
+    # CONTROL's d sits 40 places down the input multiplexer, 224 us each (Sec. II.C)
+    cfg = _case1_with(tmp_path, 'reads = { DC = "outside", D = { from = "plant", skew = 0.00896 } }')
+    m = transition_model(cfg)
+    b = [test_frequency(1, q, m.T) for q in (400, 40, 7)]
+    simulated = steady_state_gain(cfg, b, "D", "DC", settle=150.0)
+    assert np.max(np.abs(m.response(b).fundamental / simulated - 1)) < 1e-8
+    # and it is not the unskewed loop
+    plain = transition_model(builtin_configuration("case1")).response(b).fundamental
+    assert np.min(np.abs(m.response(b).fundamental / plain - 1)) > 1e-5
+
+
+def test_the_translator_refuses_skew(tmp_path):
+    from derivations.loops.translate import translate
+
+    cfg = _case1_with(tmp_path, 'reads = { DC = "outside", D = { from = "plant", skew = 0.001 } }')
+    with pytest.raises(InputError, match=r"^case1\.toml: computer\.FCC\.reads\.D\.skew: the translation .* has no data skew"):
+        translate(cfg)

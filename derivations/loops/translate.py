@@ -280,6 +280,11 @@ def translate(cfg: Configuration) -> "Translation":
     DerivationError
         A step that does not verify, or a plant whose (GM_0)^T cannot be derived.
     """
+    if cfg.skewed:
+        rd = cfg.skewed[0]
+        raise InputError(cfg.where(f"{rd.key}.skew"), "the translation (difference equations, z-domain) has no "
+                                                      "data skew: the report and `response` solve a skewed "
+                                                      "configuration by the transition matrix")
     signals = SignalTable(cfg.computers, cfg.outside_inputs, [p.output for p in cfg.plant], cfg.names, cfg.name)
     # synchronous frames, one T: the configuration refused others by the same timing object
     T, frame_value = cfg.timing.frame_time, cfg.timing.frame_value

@@ -462,17 +462,22 @@ def _computers(r: _Reader, data: dict, base: Path, allow_outside: bool = False) 
         raw_reads = r.table(spec.get("reads", {}), f"{key}.reads")
         for var, src in raw_reads.items():
             rkey = f"{key}.reads.{var}"
-            same = False
+            same, skew = False, None
             if isinstance(src, dict):
-                r.keys(src, rkey, {"from", "frame"}, {"from"})
+                r.keys(src, rkey, {"from", "frame", "skew"}, {"from"})
                 frame = src.get("frame", "previous")
                 if frame not in ("previous", "same"):
                     r.fail(f"{rkey}.frame", 'expected "previous" (the default) or "same"')
                 same = frame == "same"
+                skew = src.get("skew")
                 src = src["from"]
             if not isinstance(src, str) or not src:
                 r.fail(rkey, 'expected "outside", "plant", a computer\'s name or { from = ..., frame = ... }')
-            reads[var.upper()] = Read(var.upper(), _source(r, rkey, src, table), same, rkey)
+            source = _source(r, rkey, src, table)
+            read = Read(var.upper(), source, same, rkey)
+            if skew is not None:
+                read = replace(read, skew=_skew(r, f"{rkey}.skew", skew, source))
+            reads[var.upper()] = read
         writes = [w.upper() for w in r.strings(spec, key, "writes", default=[])]
         if isinstance(spec.get("frame_time"), (int, float)) and not isinstance(spec["frame_time"], bool):
             r.fail(f"{key}.frame_time", f"expected the name of a parameter, e.g. frame_time = \"DT\" with "
@@ -480,6 +485,19 @@ def _computers(r: _Reader, data: dict, base: Path, allow_outside: bool = False) 
         out[name] = Computer(name, r.string(spec, key, "title", default=name), r.string(spec, key, "frame_time").upper(),
                              tuple(programs), tuple(calls), reads, tuple(writes), key, _bind(r, spec, key, calls))
     return out
+
+
+def _skew(r: _Reader, key: str, raw, source: str) -> sp.Expr:
+    """A read's data skew (Sec. II.C): seconds after frame start, exact as written (checked
+    against the frame time in :func:`_validate`)."""
+    if source not in ("outside", "plant"):
+        r.fail(key, "skew applies to reads from outside or from the plant (the input multiplexer's delay)")
+    if isinstance(raw, bool) or not isinstance(raw, (int, float)):
+        r.fail(key, "expected a number of seconds after frame start, e.g. skew = 0.000224")
+    value = sp.nsimplify(repr(raw), rational=True)
+    if value < 0:
+        r.fail(key, "the skew must be >= 0 (the read is made that long after the frame starts)")
+    return value
 
 
 def _bind(r: _Reader, spec: dict, key: str, calls: list) -> dict[str, str]:
@@ -526,6 +544,10 @@ def _validate(r: _Reader, cfg: Configuration, used: set, multirate: bool = False
             r.fail(f"{p.key}.output", f"{p.output} is already the output of {plant_out[p.output].key}")
         plant_out[p.output] = p
     for c in cfg.computers.values():
+        frame = params[c.frame_time].value
+        for rd in c.reads.values():
+            if not rd.skew < frame:
+                r.fail(f"{rd.key}.skew", f"the skew must be shorter than the frame time ({c.frame_time})")
         for name, param in c.bind.items():
             if param not in params:
                 r.fail(f"{c.key}.bind.{name}", f"unknown parameter {param} (not in [parameters])")

@@ -38,6 +38,7 @@ class Read:
     source: str          # "outside", "plant" or a computer's name
     same_frame: bool
     key: str
+    skew: sp.Expr = sp.Integer(0)   # seconds after frame start (data skew, Sec. II.C): outside and plant reads
 
 
 @dataclass(frozen=True)
@@ -162,6 +163,11 @@ class Configuration:
 
     def where(self, key: str) -> str:
         return f"{self.name}: {key}"
+
+    @property
+    def skewed(self) -> list[Read]:
+        """The reads made after their frame start (data skew, Sec. II.C)."""
+        return [rd for c in self.computers.values() for rd in c.reads.values() if rd.skew != 0]
 
     def writer(self, variable: str) -> Computer | None:
         """The computer that writes ``variable`` (``writes``), if any."""

@@ -1,4 +1,4 @@
-"""A user's report for computers at different frame times (``build.py --config``, several rates).
+"""A user's report for computers at different frame times or with data skew (``build.py --config``).
 
 The single-rate translator (Sec. II.D's difference equations and z-domain) does not apply;
 the loop is solved by the transition matrix over the common period
@@ -70,10 +70,11 @@ def multirate_sections(cfg: Configuration, progress) -> tuple[list[Section], lis
     model = transition_model(cfg)
     timing = "; ".join(f"{name} every {float(q.value) * 1000:g} ms ({cfg.timing.phases[name]} frames)"
                        for name, q in cfg.timing.schedules.items())
-    notes = [f"The computers run at different frame times: {timing} in the common period T = "
-             f"{float(cfg.timing.period) * 1000:g} ms. The single-rate translation (difference equations and "
-             "z-domain, Sec. II.D) does not apply; the loop is the transition matrix of its programs over T "
-             "(Sec. IV.B), and the aliases are at multiples of 2 pi/T."]
+    skews = "; ".join(f"{rd.key} {float(rd.skew) * 1e6:g} µs after its frame start" for rd in cfg.skewed)
+    notes = [f"Frame timing: {timing} in the common period T = {float(cfg.timing.period) * 1000:g} ms"
+             + (f"; data skew (Sec. II.C): {skews}" if skews else "") + ". The single-rate translation "
+             "(difference equations and z-domain, Sec. II.D) does not model this timing; the loop is the "
+             "transition matrix of its programs over T (Sec. IV.B), and the aliases are at multiples of 2 pi/T."]
     data = {"intro": "The continuous response of the closed loop with its aliases (Eqs. 16-17), its steady-state "
                      "response to a sinusoid, and the fidelity metrics of Sec. IV.A.",
             "systems": [], "overlay": None, "claims": [], "notes": notes}

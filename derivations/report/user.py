@@ -36,7 +36,7 @@ def user_sections(path: Path, progress: Callable[[str], None],
     meta = {"title": configuration.title,
             "subtitle": f"Configuration {Path(path).name}, analysed by the procedure of NASA CR-152340, Sec. II.D",
             "abstract": configuration.description or ""}
-    if not configuration.timing.synchronous:  # several frame times: the transition matrix (Sec. IV.B)
+    if not configuration.timing.synchronous or configuration.skewed:  # the transition matrix (Sec. IV.B)
         from .multirate import multirate_sections
 
         sections, artifacts = multirate_sections(configuration, progress)

@@ -78,7 +78,7 @@ class TransitionModel:
     Phi: np.ndarray
     Gamma: np.ndarray                  # one column per input instant tau_j
     taus: np.ndarray
-    steps: tuple                       # the period's walk: ("event", M, g) and ("advance", h, P) in order
+    steps: tuple                       # the period's walk: ("event", M, G, instants) and ("advance", h, P)
     readout: tuple                     # ("held", index) or ("plant", output, x indices, u index, A, B, C)
     poles: np.ndarray
     output: str
@@ -96,12 +96,11 @@ class TransitionModel:
 
     def _walk(self, b: float):
         """(start, h, state after the event) for each segment of the period, for d_c = e^{jbt}."""
-        S, t, j, out = self._steady(b), 0.0, 0, []
+        S, t, out = self._steady(b), 0.0, []
         for step in self.steps:
             if step[0] == "event":
-                _, M, G = step
-                S = M @ S + G[:, 0] * np.exp(1j * b * self.taus[j])
-                j += 1
+                _, M, G, at = step
+                S = M @ S + G @ np.exp(1j * b * at)
             else:
                 out.append((t, step[1], S))
                 S = step[2] @ S
@@ -159,11 +158,8 @@ class TransitionModel:
                 g = S[self.readout[1]]
             else:
                 _, xs, u, A, B, C = self.readout
-                m = len(xs)
-                block = np.zeros((m + 1, m + 1))
-                block[:m, :m], block[:m, m] = A, B
-                E = scipy.linalg.expm(block * (s - start))
-                g = C @ (E[:m, :m] @ S[list(xs)] + E[:m, m] * S[u])
+                Ad, Bd = _held_step(A, B, s - start)
+                g = C @ (Ad @ S[list(xs)] + Bd * S[u])
             out[n] = np.imag(g * np.exp(1j * omega * kk * self.T))
         return out
 
@@ -171,7 +167,9 @@ class TransitionModel:
 def _event_map(cfg, index, starting, floats, plants, input_name):
     """(M, g): the state after the frame starts of ``starting`` is M S + g d_c (writes, reads, statements)."""
     n = len(index)
-    M, g = np.eye(n), np.zeros(n)
+    skews = sorted({float(rd.skew) for name in starting for var, rd in cfg.computers[name].reads.items()
+                    if rd.source == "outside" and var == input_name} | {0.0})
+    M, g = np.eye(n), np.zeros((n, len(skews)))   # g: one column per instant d_c is read at
 
     def assign(target, row, coeff):
         nonlocal M, g
@@ -188,24 +186,39 @@ def _event_map(cfg, index, starting, floats, plants, input_name):
         c = cfg.computers[name]
         latched = {}
         for var, rd in c.reads.items():
-            row, coeff = np.zeros(n), 0.0
+            row, coeff = np.zeros(n), np.zeros(len(skews))
             if rd.source == "outside":
-                coeff = 1.0 if var == input_name else 0.0
+                if var == input_name:
+                    coeff[skews.index(float(rd.skew))] = 1.0
             elif rd.source == "plant":
-                xs, C = plants[var]
-                row[list(xs)] = C
+                xs, u, A, B, C = plants[var]
+                if rd.skew == 0:
+                    row[list(xs)] = C
+                else:  # the output rd.skew after the frame start, its DAC input as written at it
+                    Ad, Bd = _held_step(A, B, float(rd.skew))
+                    row[list(xs)] = C @ Ad
+                    row[u] += C @ Bd
             else:
                 row[index[("mem" if rd.same_frame else "held", rd.source, var)]] = 1.0
             latched[var] = (row, coeff)
         for asg in c.assignments:
-            row, coeff = np.zeros(n), 0.0
+            row, coeff = np.zeros(n), np.zeros(len(skews))
             for q, a in _coefficients(asg, floats).items():
                 if q in latched:
                     row, coeff = row + a * latched[q][0], coeff + a * latched[q][1]
                 else:
                     row[index[("mem", name, q)]] += a
             assign(index[("mem", name, asg.target)], row, coeff)
-    return M, g
+    return M, g, skews
+
+
+def _held_step(A: np.ndarray, B: np.ndarray, h: float) -> tuple[np.ndarray, np.ndarray]:
+    """e^{Ah} and int_0^h e^{At} dt B: a plant over h with its input held (Van Loan's block exponential)."""
+    m = A.shape[0]
+    block = np.zeros((m + 1, m + 1))
+    block[:m, :m], block[:m, m] = A, B
+    E = scipy.linalg.expm(block * h)
+    return E[:m, :m], E[:m, m]
 
 
 def transition_model(cfg: Configuration, output: str | None = None, input: str | None = None) -> TransitionModel:
@@ -224,8 +237,7 @@ def transition_model(cfg: Configuration, output: str | None = None, input: str |
         A, B, C, _ = scipy.signal.tf2ss(p.numerator, p.denominator)
         xs = tuple(index[("plant", p.output, k)] for k in range(A.shape[0]))
         u = index[("held", cfg.writer(p.input).name, p.input)]
-        plants[p.output] = (xs, C[0])
-        blocks[p.output] = (xs, u, A, B[:, 0], C[0])
+        blocks[p.output] = plants[p.output] = (xs, u, A, B[:, 0], C[0])
     periods = frame_times(cfg)
     period = Fraction(str(cfg.timing.period)) if isinstance(next(iter(periods.values())), Fraction) else None
     if period is None:
@@ -235,20 +247,18 @@ def transition_model(cfg: Configuration, output: str | None = None, input: str |
     Phi, Gamma = np.eye(n), np.zeros((n, 0))
     for e, t0 in enumerate(instants):
         starting = [name for name, Tc in periods.items() if (t0 / Tc).denominator == 1]
-        M, g = _event_map(cfg, index, starting, floats, plants, input)
-        steps.append(("event", M, g[:, None]))
+        M, g, skews = _event_map(cfg, index, starting, floats, plants, input)
+        at = [float(t0) + q for q in skews]
+        steps.append(("event", M, g, np.array(at)))
         Phi, Gamma = M @ Phi, np.column_stack([M @ Gamma, g])
-        taus.append(float(t0))
+        taus += at
         seen.append(Phi)
         h = float((instants[e + 1] if e + 1 < len(instants) else period) - t0)
         P = np.eye(n)
         for xs, u, A, B, C in blocks.values():
-            m = len(xs)
-            block = np.zeros((m + 1, m + 1))
-            block[:m, :m], block[:m, m] = A, B
-            E = scipy.linalg.expm(block * h)
-            P[np.ix_(xs, xs)] = E[:m, :m]
-            P[list(xs), u] = E[:m, m]
+            Ad, Bd = _held_step(A, B, h)
+            P[np.ix_(xs, xs)] = Ad
+            P[list(xs), u] = Bd
         steps.append(("advance", h, P))
         Phi, Gamma = P @ Phi, P @ Gamma
     owner, name = resolve_variable(cfg, output)

@@ -9,27 +9,54 @@
   transport delay over the 1.56 s slip cycle by the lifted buffer register and by the
   simulator, with its figure and CSV.
 
-Data skew (Sec. II.C) is not treated here yet.
+* Data skew (Sec. II.C; Table 4: the 1819 inputs its analog variables one after another, 224 µs
+  each): Case 1 with CONTROL's d read as the k-th variable, skew (k - 1) x 224 µs, by the
+  transition matrix, against the unskewed Case 1 and checked against the simulator.
 """
 from __future__ import annotations
 
-import numpy as np
+from dataclasses import replace
 
-from ..program.config import load_configuration
+import numpy as np
+import sympy as sp
+
+from ..program.config import Configuration, load_configuration
 from ..report.output import Artifact
 from ..report.render import Section
 from ..report.response_figures import figure_with_csv, pyplot, system_data
+from ..responses import fidelity as F
 from ..responses.transition import transition_model
 from ..simulation.events import steady_state_gain, test_frequency
 from . import case4_response, frame_slip
 from .responses import SINUSOID_B, models
-from .sources import CONFIGS_DIR
+from .sources import CONFIGS_DIR, builtin_configuration
 
-__all__ = ["FIFTY_SEVENTY", "AGREEMENT_RTOL", "section"]
+__all__ = ["FIFTY_SEVENTY", "AGREEMENT_RTOL", "SKEW_PER_VARIABLE", "SKEW_PLACES", "skewed_case1", "computed_values",
+           "section"]
 
 FIFTY_SEVENTY = CONFIGS_DIR / "case3_50_70.toml"
 #: The fundamental by the transition matrix against the simulator, relative (as Case 4's).
 AGREEMENT_RTOL = 1e-6
+
+
+#: Table 4: "Input 64 analog variables ... (224 µs per analog variable)" on the Sperry 1819B.
+SKEW_PER_VARIABLE = sp.Rational(224, 10**6)
+#: Places of CONTROL's d in the 1819's input queue (d_c first): next to d_c, mid-queue, last of 64.
+SKEW_PLACES = (2, 32, 64)
+
+
+def skewed_case1(place: int) -> Configuration:
+    """Case 1 with CONTROL's d read as the ``place``-th analog input, (place - 1) x 224 µs after d_c."""
+    cfg = builtin_configuration("case1")
+    fcc = cfg.computers["FCC"]
+    reads = {**fcc.reads, "D": replace(fcc.reads["D"], skew=(place - 1) * SKEW_PER_VARIABLE)}
+    return replace(cfg, computers={**cfg.computers, "FCC": replace(fcc, reads=reads)})
+
+
+def computed_values() -> dict:
+    """``sec2a4.period_ms``: the 50/70 ms common period, for the printed "350 msec"."""
+    cfg = load_configuration(FIFTY_SEVENTY, allow_outside=True, multirate=True)
+    return {"sec2a4.period_ms": float(cfg.timing.period) * 1000}
 
 
 def _rows(omega, ours, theirs) -> list[dict]:
@@ -99,12 +126,34 @@ def _frame_slip() -> tuple[dict, list[Artifact]]:
             "path": _rows(omega, model.response(omega).fundamental, simulated_gain)}, artifacts
 
 
+def _skew() -> dict:
+    plain = models()["case1"][2]
+    omega = [0.3, 1.0, 3.0]
+    rows = []
+    for place in SKEW_PLACES:
+        cfg = skewed_case1(place)
+        m = transition_model(cfg)
+        shift = np.angle(m.response(omega).fundamental / plain.response(omega).fundamental, deg=True)
+        rows.append({"place": place, "skew": f"{float(cfg.computers['FCC'].reads['D'].skew) * 1000:.3f}",
+                     "shift": [f"{q:.3f}" for q in shift],
+                     "excess": f"{F.effective_delay(m, plain).delay * 1000:.2f}"})
+    cfg = skewed_case1(SKEW_PLACES[-1])
+    m = transition_model(cfg)
+    b = [test_frequency(1, q, m.T) for q in (400, 40, 7)]
+    simulated = steady_state_gain(cfg, b, "D", "DC", settle=150.0)
+    ours = m.response(b).fundamental
+    worst = float(np.max(np.abs(ours / simulated - 1)))
+    if not worst < AGREEMENT_RTOL:
+        raise ValueError(f"data skew: the transition matrix and the simulator differ by {worst:.2e}")
+    return {"rows": rows, "omega": [f"{w:g}" for w in omega], "agreement": _rows(b, ours, simulated),
+            "worst": f"{worst:.1e}", "per_variable": f"{float(SKEW_PER_VARIABLE) * 1e6:g}"}
+
+
 def section() -> Section:
     """The "Beyond the seed" section."""
     fifty, artifacts = _fifty_seventy()
     slip, arts = _frame_slip()
-    return Section("beyond", "Beyond the seed: any commensurate rates, the transition matrix, frame slip",
-                   "Sec. II.A.4-5; Sec. IV.B", artifacts=artifacts + arts, template="beyond",
-                   data={"fifty": fifty, "routes": _routes(), "slip": slip,
-                         "rtol": f"{AGREEMENT_RTOL:g}",
-                         "not_done": "Data skew (Sec. II.C, serially sampled inputs) is not modelled yet."})
+    return Section("beyond", "Beyond the seed: any commensurate rates, the transition matrix, frame slip, data skew",
+                   "Sec. II.A.4-5; Sec. II.C; Table 4; Sec. IV.B", artifacts=artifacts + arts, template="beyond",
+                   data={"fifty": fifty, "routes": _routes(), "slip": slip, "skew": _skew(),
+                         "rtol": f"{AGREEMENT_RTOL:g}"})

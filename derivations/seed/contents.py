@@ -127,9 +127,9 @@ def _summary(checks: list[CheckResult]) -> dict:
 
 def _checks(computed: dict, formula_checks: list[CheckResult], delay_checks: list[CheckResult] | None = None,
             claim_checks: list[CheckResult] | None = None, case4_checks: list[CheckResult] | None = None):
-    entries = [e for name in ("cases_1_3.toml", "table2.toml", "frame_slip.toml")
+    entries = [e for name in ("cases_1_3.toml", "table2.toml", "multirate.toml")
                for e in load_registry(REGISTRY_DIR / name)]
-    computed = {**computed, **frame_slip.computed_values()}
+    computed = {**computed, **frame_slip.computed_values(), **beyond.computed_values()}
     if delay_checks is None:
         delay_checks = algorithmic_delay.extra_checks()
     if claim_checks is None:

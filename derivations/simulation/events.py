@@ -17,6 +17,9 @@ Timing (the seed's idealized timing, Sec. II.D, Fig. 11; the same rules as the t
   output is sampled (ADC); a variable from another computer is that computer's register
   (its latest write), or, for ``frame = "same"``, the value the writer computes in its frame
   at this instant (the writer runs first).
+* A read with a skew (``{ from = "plant", skew = 0.000224 }``, data skew, Sec. II.C) is made
+  that many seconds after the frame start: the outside input at t + skew, the plant's
+  output propagated over the skew with its DAC input as it is at the frame start.
 * It then executes its subroutines statement by statement (instantaneously; all variables
   start at 0.0).  Its results are seen by others only at its next frame start.
 * A plant path G(s) is a state-space realization (:func:`scipy.signal.tf2ss`) propagated
@@ -134,8 +137,12 @@ class _Plant:
         self._steps: dict = {}
         self._integrals: dict = {}
 
-    def output(self) -> float:
-        return float(self.C @ self.x)
+    def output(self, after: float = 0.0, u: float = 0.0) -> float:
+        """C x now, or ``after`` seconds later with the input held at ``u`` (a skewed read)."""
+        if after == 0:
+            return float(self.C @ self.x)
+        Ad, Bd = self._step(after)
+        return float(self.C @ (Ad @ self.x + Bd * u))
 
     def _step(self, h: float):
         # frame starts are exact rationals rounded to floats: their differences agree to an ulp
@@ -227,6 +234,9 @@ def simulate(cfg: Configuration, until: float, inputs: dict[str, Callable[[float
     plants = {p.output: _Plant(p) for p in cfg.plant}
     drivers = {y: cfg.writer(p.path.input).name for y, p in plants.items()}
     periods = frame_times(cfg)
+    # data skew (Sec. II.C): a read made after its frame start; the frame's computation follows
+    # its reads, its results are written at the next frame start as without skew
+    skews = {rd.key: float(rd.skew) for c in cfg.computers.values() for rd in c.reads.values()}
     queue = [(Fraction(0) if isinstance(T, Fraction) else 0.0, 0, name) for name, T in periods.items()]
     heapq.heapify(queue)
     counts = {name: 0 for name in machines}
@@ -287,9 +297,9 @@ def simulate(cfg: Configuration, until: float, inputs: dict[str, Callable[[float
                 for var, rd in cfg.computers[name].reads.items():
                     if rd.source == "outside":
                         f = inputs.get(var)
-                        latched[var] = float(f(now)) if f is not None else 0.0
+                        latched[var] = float(f(now + skews[rd.key])) if f is not None else 0.0
                     elif rd.source == "plant":
-                        latched[var] = plants[var].output()
+                        latched[var] = plants[var].output(skews[rd.key], dac(var))
                     elif rd.same_frame:
                         latched[var] = machines[rd.source].memory[var]
                     else:
