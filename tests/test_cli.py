@@ -122,7 +122,7 @@ def test_unknown_section_lists_the_keys(tmp_path):
     result = run("--quiet", "--only", "case9", "--out", str(tmp_path / "r"))
     assert result.returncode == 2
     assert one_line(result) == ("--only: no section 'case9' (sections: algorithmic_delay, formulation, "
-                                "translation, parameters, case1, case2, case3, responses, case4, checks, errata)")
+                                "translation, parameters, case1, case2, case3, responses, case4, beyond, checks, errata)")
     assert not (tmp_path / "r").exists()
 
 

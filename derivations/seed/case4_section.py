@@ -12,6 +12,7 @@ import numpy as np
 import sympy as sp
 
 from ..checks.registry import CheckResult
+from ..checks.status import count_statuses
 from ..core.printing import Math
 from ..core.symbols import T
 from ..report.render import Section
@@ -80,7 +81,7 @@ def _element(prefix: str, which, title: str, symbol: str, checks: list[CheckResu
         ledgers = [case4.element(which).ledger]
     own = [row(c) for c in checks if c.id == prefix or c.id.startswith(prefix + ".")]
     return {"title": title, "symbol": Math(symbol), "ledgers": [L.to_data() for L in ledgers], "checks": own,
-            "counts": {s: sum(1 for c in own if c["status"] == s) for s in ("agrees", "transcription", "disagrees")}}
+            "counts": count_statuses(c["status"] for c in own)}
 
 
 def comparison_rows() -> list[dict]:
