@@ -64,15 +64,23 @@ def _rows(omega, ours, theirs) -> list[dict]:
             for w, x, y in zip(omega, ours, theirs)]
 
 
-def _fifty_seventy() -> tuple[dict, list[Artifact]]:
-    cfg = load_configuration(FIFTY_SEVENTY, allow_outside=True, multirate=True)
-    model = transition_model(cfg)
-    omega = [test_frequency(1, q, model.T) for q in (60, 17, 5)]
-    simulated = steady_state_gain(cfg, omega, "D", "DC", settle=200.0)
+def _against_simulator(cfg: Configuration, model, qs, settle: float, what: str, output: str = "D",
+                       input: str = "DC") -> tuple[list[dict], float]:
+    """The fundamental at b = 2 pi/(q T) by ``model`` and by the simulator: table rows and the worst
+    relative difference, which must be below :data:`AGREEMENT_RTOL`."""
+    omega = [test_frequency(1, q, model.T) for q in qs]
+    simulated = steady_state_gain(cfg, omega, output, input, settle=settle)
     ours = model.response(omega).fundamental
     worst = float(np.max(np.abs(ours / simulated - 1)))
     if not worst < AGREEMENT_RTOL:
-        raise ValueError(f"50/70 ms: the transition matrix and the simulator differ by {worst:.2e}")
+        raise ValueError(f"{what}: the transition matrix and the simulator differ by {worst:.2e}")
+    return _rows(omega, ours, simulated), worst
+
+
+def _fifty_seventy() -> tuple[dict, list[Artifact]]:
+    cfg = load_configuration(FIFTY_SEVENTY, allow_outside=True, multirate=True)
+    model = transition_model(cfg)
+    agreement, worst = _against_simulator(cfg, model, (60, 17, 5), 200.0, "50/70 ms")
     system, artifacts = system_data(
         None, model, None, "Case 3's programs at 50 ms and 70 ms", ("beyond_50_70_frequency", "beyond_50_70_sinusoid"),
         sinusoid_b=SINUSOID_B, reference=models()["case3"][2], reference_label="Case 3 (both computers at 50 ms)",
@@ -81,7 +89,7 @@ def _fifty_seventy() -> tuple[dict, list[Artifact]]:
         sinusoid_n=70)
     return {"phases": ", ".join(f"{k} {v}" for k, v in cfg.timing.phases.items()),
             "period_ms": f"{float(cfg.timing.period) * 1000:g}", "system": system,
-            "agreement": _rows(omega, ours, simulated), "worst": f"{worst:.1e}"}, artifacts
+            "agreement": agreement, "worst": f"{worst:.1e}"}, artifacts
 
 
 def _routes() -> dict:
@@ -118,12 +126,11 @@ def _frame_slip() -> tuple[dict, list[Artifact]]:
                                         [t, lifted, steady], "Frame slip (Sec. II.A.5): the transport delay from "
                                         "the writer's read to the reader's read over one 1.56 s slip cycle")
     jump = float(np.max(np.diff(lifted)))
-    model = frame_slip.path_model()
-    omega = [test_frequency(1, 4, model.T), test_frequency(3, 4, model.T)]
-    simulated_gain = steady_state_gain(frame_slip.configuration(), omega, "Z", "X", settle=5.0)
+    path, _ = _against_simulator(frame_slip.configuration(), frame_slip.path_model(), (4, 5), 5.0, "frame slip",
+                                 "Z", "X")
     return {"low": f"{lifted.min() * 1000:.0f}", "high": f"{lifted.max() * 1000:.0f}", "jump": f"{jump * 1000:.0f}",
             "mean": f"{lifted.mean() * 1000:.1f}", "worst": f"{worst:.1e}", "figure": figure,
-            "path": _rows(omega, model.response(omega).fundamental, simulated_gain)}, artifacts
+            "path": path}, artifacts
 
 
 def _skew() -> dict:
@@ -138,14 +145,8 @@ def _skew() -> dict:
                      "shift": [f"{q:.3f}" for q in shift],
                      "excess": f"{F.effective_delay(m, plain).delay * 1000:.2f}"})
     cfg = skewed_case1(SKEW_PLACES[-1])
-    m = transition_model(cfg)
-    b = [test_frequency(1, q, m.T) for q in (400, 40, 7)]
-    simulated = steady_state_gain(cfg, b, "D", "DC", settle=150.0)
-    ours = m.response(b).fundamental
-    worst = float(np.max(np.abs(ours / simulated - 1)))
-    if not worst < AGREEMENT_RTOL:
-        raise ValueError(f"data skew: the transition matrix and the simulator differ by {worst:.2e}")
-    return {"rows": rows, "omega": [f"{w:g}" for w in omega], "agreement": _rows(b, ours, simulated),
+    agreement, worst = _against_simulator(cfg, transition_model(cfg), (400, 40, 7), 150.0, "data skew")
+    return {"rows": rows, "omega": [f"{w:g}" for w in omega], "agreement": agreement,
             "worst": f"{worst:.1e}", "per_variable": f"{float(SKEW_PER_VARIABLE) * 1e6:g}"}
 
 
