@@ -7,7 +7,8 @@ from the programs, then d/d_c at 50 frequencies with aliases -2..2) on Case 3's 
 the two computers at T/n_1 = 50 ms and T/n_2 for several (n_1, n_2) (Case 4 is (3, 2), then
 70 ms, 51.3 ms, 50.5 ms); and the residue route of Case 4 (:mod:`derivations.seed.case4_loop`: the
 symbolic lifts, A^T, B^T, the poles' cross-check), which exists for (3, 2) only, cold (its
-caches cleared).  Printed: seconds per route and the ratio to the transition route at (3, 2).
+caches cleared).  Then frame slip, 40 ms against 39 ms: the lifted buffer register, the transition
+matrix of the data path and the simulator.  Printed: seconds per route and their ratios.
 """
 from __future__ import annotations
 
@@ -72,6 +73,16 @@ def main(argv=None) -> int:
 
     seconds = timed(residue, 1)
     print(f"residue route (Case 4 only), phases (3, 2): {seconds:.2f} s  ({seconds / base:.0f} x the transition matrix)")
+
+    from derivations.seed import frame_slip
+
+    cfg = frame_slip.configuration()
+    register = timed(lambda: frame_slip.lifted_ages(cfg), args.repeat)
+    path = timed(lambda: transition_model(cfg).response(omega, 2), args.repeat)
+    simulated = timed(lambda: frame_slip.simulated_ages(cfg, periods=2), args.repeat)
+    print(f"frame slip 40/39 ms (dimensions 39, 40): lifted buffer register {register:.3f} s, transition matrix "
+          f"of the data path {path:.3f} s, simulator over two slip cycles {simulated:.3f} s "
+          f"(register/simulator {register / simulated:.1f})")
     return 0
 
 
