@@ -39,3 +39,8 @@ def test_response_command_takes_a_multirate_configuration(capsys):
     row, = json.loads(capsys.readouterr().out)
     simulated = steady_state_gain(load_configuration(EXAMPLE, multirate=True), [b], "D", "DC", settle=200.0)[0]
     assert abs(10 ** (row["magnitude_db"] / 20) / abs(simulated) - 1) < 1e-9
+
+
+def test_route_rows_compare_vector_switch_decomposition(configuration):
+    rows = multirate.route_checks(configuration, transition_model(configuration))
+    assert [r["step"] for r in rows] == [1, 2] and all(0 <= r["measured"] <= multirate.ROUTES_RTOL for r in rows)

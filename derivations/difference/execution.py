@@ -41,12 +41,11 @@ class _Machine:
         self.computer = computer
         self.memory = {name: 0.0 for name in computer.computed}
         self.program = []
-        for sub in computer.calls:
-            for asg in sub.assignments:
-                reads = [q for q in asg.reads if q not in floats]
-                expr = asg.value.xreplace({FortranName(k): sp.Float(v, 30) for k, v in floats.items()})
-                func = sp.lambdify([FortranName(q) for q in reads], expr, modules="math", dummify=True)
-                self.program.append((sub.name, asg.target, reads, func))
+        for asg in computer.assignments:  # in frame order, with the computer's bind applied
+            reads = [q for q in asg.reads if q not in floats]
+            expr = asg.value.xreplace({FortranName(k): sp.Float(v, 30) for k, v in floats.items()})
+            func = sp.lambdify([FortranName(q) for q in reads], expr, modules="math", dummify=True)
+            self.program.append((asg.subroutine, asg.target, reads, func))
 
     def frame(self, inputs: dict[str, float], cut: Cut | None = None, cut_now=0.0, cut_next=0.0):
         """Execute one frame; ``inputs`` are this frame's latched reads."""

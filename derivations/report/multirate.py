@@ -20,7 +20,7 @@ from .output import Artifact
 from .render import Section, json_bytes
 from .response_figures import bandwidth, system_data
 
-__all__ = ["AGREEMENT_RTOL", "multirate_sections", "simulator_checks"]
+__all__ = ["AGREEMENT_RTOL", "ROUTES_RTOL", "multirate_sections", "simulator_checks", "route_checks"]
 
 #: The fundamental by the transition matrix against the simulator, relative (issue 11 item 5's bound).
 AGREEMENT_RTOL = 1e-6
@@ -64,6 +64,40 @@ def simulator_checks(cfg: Configuration, model: TransitionModel) -> list[dict]:
     return rows
 
 
+#: The transition matrix against vector switch decomposition: poles and fundamentals (issue 14 item 2).
+ROUTES_RTOL = 1e-9
+
+
+def route_checks(cfg: Configuration, model: TransitionModel) -> list[dict]:
+    """The closed-loop poles and the fundamental at the test frequencies by vector switch decomposition
+    (each computer translated alone, lifted, joined by its buffer registers), as ``checks.json`` rows.
+
+    Raises
+    ------
+    DerivationError
+        a disagreement beyond :data:`ROUTES_RTOL`.
+    """
+    from ..responses.lifted import vector_switch_model
+
+    other = vector_switch_model(cfg)
+    big = lambda q: np.sort_complex(np.asarray(q)[np.abs(q) > 1e-3])
+    mine, theirs = big(model.poles), big(other.poles)
+    poles = float(np.max(np.abs(mine - theirs))) if len(mine) == len(theirs) and len(mine) else math.inf
+    omega = _test_frequencies(model)
+    a, b = model.response(omega).fundamental, other.response(omega).fundamental
+    response = float(np.max(np.abs(a / b - 1)))
+    if not (poles <= ROUTES_RTOL and response <= ROUTES_RTOL) and len(mine):
+        raise DerivationError(f"{cfg.name}: the transition matrix and vector switch decomposition disagree: "
+                              f"poles by {poles:.2e}, the fundamental by {response:.2e} relative")
+    ledger = "transition matrix against vector switch decomposition"
+    return [{"ledger": ledger, "step": 1, "action": f"closed-loop poles with |p| > 1e-3 ({len(mine)})",
+             "cite": "Sec. II.A; Sec. IV.B", "kind": "cross-check", "evidence": "largest difference",
+             "measured": poles, "tolerance": ROUTES_RTOL},
+            {"ledger": ledger, "step": 2, "action": f"fundamental of {model.output}/{model.input} at "
+             + ", ".join(f"{w:.6g}" for w in omega) + " rad/s", "cite": "Eq. 16; Case 4", "kind": "cross-check",
+             "evidence": "largest relative difference", "measured": response, "tolerance": ROUTES_RTOL}]
+
+
 def multirate_sections(cfg: Configuration, progress) -> tuple[list[Section], list[Artifact]]:
     """The response section and ``checks.json``/``results.json`` of a multirate configuration."""
     progress(f"building the transition matrix over the common period {cfg.timing.period} s")
@@ -86,6 +120,13 @@ def multirate_sections(cfg: Configuration, progress) -> tuple[list[Section], lis
         rows = simulator_checks(cfg, model)
         notes.append("Checked against the event-driven simulator: " + "; ".join(
             f"{r['action']}: {r['measured']:.1e} relative" for r in rows) + ".")
+        if not cfg.plant and not cfg.skewed:
+            progress("checking the transition matrix against vector switch decomposition")
+            routes = route_checks(cfg, model)
+            rows += routes
+            notes.append("Checked against vector switch decomposition (each computer translated alone at its "
+                         f"frame time, lifted, joined by its buffer registers): poles {routes[0]['measured']:.1e}, "
+                         f"the fundamental {routes[1]['measured']:.1e} relative.")
     results = {"multirate": {"period_s": float(cfg.timing.period), "phases": dict(cfg.timing.phases),
                              "poles": [[float(q.real), float(q.imag)] for q in
                                        sorted(model.poles, key=lambda q: (-abs(q), q.real, q.imag))],

@@ -32,7 +32,8 @@ from scipy import signal
 
 from ..core.ledger import Ledger
 from ..core.symbols import T, p, z
-from ..core.numeric import coefficients, evaluate
+from ..core.numeric import coefficients, compiled
+from ..responses.lifted import characteristic_roots
 from ..transforms.vector_switch import lifted_residues
 from . import case4
 from .case4 import b1, b2, z2
@@ -96,26 +97,15 @@ def open_loop_denominator(values: dict) -> sp.Poly:
     return sp.Poly(sp.expand(out), p)
 
 
-def closed_loop_poles(values: dict | None = None, points: int = 32) -> np.ndarray:
-    """Roots in p of chi(p) = det A^T(p) Delta(p), the closed-loop characteristic polynomial.
-
-    det A^T is evaluated (:func:`derivations.core.numeric.evaluate`) at ``points``
-    points of the circle |p| = 2 and chi's coefficients taken by FFT; the coefficients above
-    Delta's degree must vanish (chi is a polynomial of the loop's order), which is checked.
-    """
+def closed_loop_poles(values: dict | None = None) -> np.ndarray:
+    """Roots in p of chi(p) = det A^T(p) Delta(p), the closed-loop characteristic polynomial
+    (:func:`derivations.responses.lifted.characteristic_roots`: det A^T sampled on a circle,
+    chi's coefficients by FFT, the vanishing of those above Delta's degree checked)."""
     values = numeric_values() if values is None else values
     _, AT, _ = lifted_loop()
-    circle = 2.0 * np.exp(2j * np.pi * np.arange(points) / points)
-    entries = [[evaluate(AT[i, k], p, circle, values=values) for k in range(2)] for i in range(2)]
-    det = entries[0][0] * entries[1][1] - entries[0][1] * entries[1][0]
-    delta = open_loop_denominator(values)
-    chi = det * np.polyval(np.array([complex(c) for c in delta.all_coeffs()]), circle)
-    coeffs = np.fft.fft(chi) / points / 2.0 ** np.arange(points)  # chi(2 w^k) = sum c_j 2^j w^{jk}
-    order = delta.degree()
-    tail = np.max(np.abs(coeffs[order + 1:])) if points > order + 1 else 0.0
-    if tail > 1e-9 * np.max(np.abs(coeffs[:order + 1])):
-        raise ValueError(f"det A^T Delta(p) is not a polynomial of degree {order} (tail {tail:.1e})")
-    return np.roots(coeffs[:order + 1][::-1])
+    e = [[compiled(AT[i, k], p, values=values) for k in range(2)] for i in range(2)]
+    delta = np.array([complex(c) for c in open_loop_denominator(values).all_coeffs()])
+    return characteristic_roots(lambda q: e[0][0](q) * e[1][1](q) - e[0][1](q) * e[1][0](q), delta)
 
 
 def _state_space(G, var, values):
