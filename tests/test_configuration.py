@@ -192,7 +192,7 @@ def test_case4_frame_times_are_scheduled_then_refused(tmp_path, monkeypatch):
     import derivations.program.config as config_module
 
     seen = []
-    monkeypatch.setattr(config_module, "_validate", lambda r, cfg, used, multirate=False: seen.append(cfg))
+    monkeypatch.setattr(config_module, "_validate", lambda r, cfg, used, *rest: seen.append(cfg))
     load_configuration(write(tmp_path, config))
     timing = seen[0].timing
     assert timing.period == sp.Rational(3, 20) and timing.phases == {"FCC": 2, "SIM": 3}
@@ -206,9 +206,50 @@ def test_every_existing_configuration_still_loads():
 
     files = sorted(Path(CONFIGS_DIR).glob("*.toml")) + [Path(__file__).resolve().parents[1] / "examples"
                                                         / "pi_euler" / "system.toml"]
-    assert len(files) == 9  # Cases 1-3, Case 4 and its four element configurations, the example
+    # Cases 1-3, Case 4 and its four element configurations, 50/70 ms, frame slip, the example
+    assert len(files) == 11
     for path in files:
         # the seed's configurations name its programs in seed/programs/, beside configs/
-        multirate = path.name == "case4.toml"
+        multirate = path.name in ("case4.toml", "case3_50_70.toml", "frame_slip.toml")
         cfg = load_configuration(path, allow_outside=path.parent == Path(CONFIGS_DIR), multirate=multirate)
         assert cfg.timing.synchronous != multirate and cfg.transfer
+
+
+def _two_rates(fcc: str, sim: str) -> str:
+    config = BASE.replace('DT = { symbol = "T", value = 0.1 }',
+                          f'DT1 = {{ symbol = "T_1", value = {fcc} }}\nDT2 = {{ symbol = "T_2", value = {sim} }}')
+    config = config.replace('frame_time = "DT"\nprograms = ["control.f"]', 'frame_time = "DT1"\nprograms = ["control.f"]')
+    return config.replace('frame_time = "DT"\nprograms = ["plant.f"]',
+                          'frame_time = "DT2"\nbind = { DT = "DT2" }\nprograms = ["plant.f"]')
+
+
+def test_multirate_loads_when_asked_and_binds_each_computers_names(tmp_path):
+    cfg = load_configuration(write(tmp_path, _two_rates("0.05", "0.075")), multirate=True)
+    assert cfg.timing.period == sp.Rational(3, 20) and cfg.timing.phases == {"FCC": 3, "SIM": 2}
+    # PLANT's DT is the simulation computer's own frame time
+    assert [q.reads for q in cfg.computers["SIM"].assignments] == [["D", "DELTC", "DT2"]]
+    with pytest.raises(InputError, match=r"^system\.toml: computer: frame times DT1, DT2 differ: the translator"):
+        load_configuration(write(tmp_path, _two_rates("0.05", "0.075")))
+
+
+def test_incommensurate_frame_times_are_refused(tmp_path):
+    with pytest.raises(InputError, match=r"^system\.toml: computer: frame times DT1, DT2 are not commensurate"):
+        load_configuration(write(tmp_path, _two_rates("0.05", '"0.05*SQRT(2.)"')), multirate=True)
+
+
+def test_same_frame_reads_need_one_rate(tmp_path):
+    config = _two_rates("0.05", "0.075").replace('reads = { DC = "outside", D = "SIM" }',
+                                                 'reads = { DC = "outside", D = { from = "SIM", frame = "same" } }')
+    with pytest.raises(InputError, match=r'computer\.FCC\.reads\.D: frame = "same" needs SIM and FCC at one frame time'):
+        load_configuration(write(tmp_path, config), multirate=True)
+
+
+def test_a_common_period_of_too_many_frames_is_refused(tmp_path):
+    # 50 ms against 50.1 ms: 501 frames in a 25.05 s period
+    with pytest.raises(InputError, match=r"^system\.toml: computer: frame times DT1, DT2 have a common period of "
+                                         r"25\.05 s, 501 frames of FCC: more than max_phases = 400; round"):
+        load_configuration(write(tmp_path, _two_rates("0.05", "0.0501")), multirate=True)
+    cfg = load_configuration(write(tmp_path, "max_phases = 600\n" + _two_rates("0.05", "0.0501")), multirate=True)
+    assert cfg.timing.phases == {"FCC": 501, "SIM": 500}
+    with pytest.raises(InputError, match=r"^system\.toml: max_phases: expected a positive integer"):
+        load_configuration(write(tmp_path, "max_phases = 0\n" + _two_rates("0.05", "0.075")), multirate=True)

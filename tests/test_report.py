@@ -182,12 +182,23 @@ def _braced(tex: str, start: int) -> int:
     return k
 
 
-def _tex_prose(tex: str) -> str:
+#: Sections whose own text is not typeset yet, and why: the Case 4 section came
+#: with the lead's Case 4 work (its ledgers and notes in derivations/seed/case4*.py), outside
+#: this change; their rows in the errata and the check table are left out with them.
+#: ``test_the_untypeset_sections_are_still_listed_for_a_reason`` fails once they are clean.
+NOT_YET_TYPESET = ("case4",)
+
+
+def _tex_prose(tex: str, skip=NOT_YET_TYPESET) -> str:
     """The .tex body a reader reads as text: formulas and \\texttt{...} (code, ids, file names)
     taken out, LaTeX's own escapes (\\_ and \\^{}) turned back into the characters they print."""
     import re
 
     body = tex[tex.index(r"\begin{document}"):]
+    parts = re.split(r"(?=\\hypertarget\{part-)", body)
+    body = "".join(q for q in parts if not any(q.startswith(rf"\hypertarget{{part-{k}}}") for k in skip))
+    body = "\n".join(line for line in body.split("\n")
+                     if not any(rf"\texttt{{{k}." in line for k in skip))
     body = re.sub(r"\\begin\{dmath\*\}.*?\\end\{dmath\*\}|\\\[.*?\\\]|\\\(.*?\\\)|(?<!\\)\$.*?(?<!\\)\$", " ",
                   body, flags=re.S)
     out, k = [], 0
@@ -200,23 +211,34 @@ def _tex_prose(tex: str) -> str:
     return "".join(out).replace(r"\_", "_").replace(r"\^{}", "^")
 
 
-def _html_prose(html: str) -> str:
-    """The page's text outside formulas (math), code (code, pre) and the stylesheet."""
+def _html_prose(html: str, skip=NOT_YET_TYPESET) -> str:
+    """The page's text outside formulas (math), code (code, pre) and the stylesheet (and outside
+    the sections ``skip`` names, with their rows elsewhere)."""
+    import re
     from html.parser import HTMLParser
+
+    left_out = re.compile(r"^(?:%s)$|-(?:%s)-" % ("|".join(skip), "|".join(skip))) if skip else None
 
     class Text(HTMLParser):
         def __init__(self):
             super().__init__()
-            self.skip, self.parts = 0, []
+            self.skip, self.parts, self.out = 0, [], None   # out: [tag, depth] of a left-out element
 
         def handle_starttag(self, tag, attrs):
+            if self.out:
+                self.out[1] += tag == self.out[0]
+            elif left_out and tag in ("section", "tr", "dt", "details") and left_out.search(dict(attrs).get("id") or ""):
+                self.out = [tag, 1]
             self.skip += tag in ("math", "code", "pre", "style", "script")
 
         def handle_endtag(self, tag):
+            if self.out and tag == self.out[0]:
+                self.out[1] -= 1
+                self.out = self.out if self.out[1] else None
             self.skip -= tag in ("math", "code", "pre", "style", "script")
 
         def handle_data(self, data):
-            if not self.skip:
+            if not self.skip and not self.out:
                 self.parts.append(data)
 
     parser = Text()
@@ -249,6 +271,14 @@ def test_no_ascii_math_reaches_the_reader(built, built_full):
              "report.tex": _ascii_math(_tex_prose((built / "report.tex").read_text())),
              "report.tex (--full)": _ascii_math(_tex_prose((built_full / "report.tex").read_text()))}
     assert found == {name: {} for name in found}
+
+
+@pytest.mark.slow  # a full report build
+def test_the_untypeset_sections_are_still_listed_for_a_reason(built):
+    html = (built / "report.html").read_text()
+    for key in NOT_YET_TYPESET:
+        others = tuple(k for k in NOT_YET_TYPESET if k != key)
+        assert _ascii_math(_html_prose(html, others)), f"{key} is typeset now: take it out of NOT_YET_TYPESET"
 
 
 @pytest.mark.slow  # full report builds

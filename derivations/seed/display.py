@@ -66,6 +66,37 @@ NOTATION = {
     "Y_u + Y_c V_u/(1 - V_c)": r"Y_u + Y_c V_u/(1 - V_c)",
     "d = M_0 [1 + G]^{-1} G d_c^T": r"d = M_0 \left[1 + G\right]^{-1} G\, d_c^T",
     "[1 + G]^{-1} G": r"\left[1 + G\right]^{-1} G",
+    # Case 4 (Table 15): the vector switches W_n, the lifted elements, Sec. III's printed forms
+    "[W_3* G_1 W_3]^T": r"[W_3^* G_1 W_3]^T",
+    "[W_2* G_2 W_2]^T": r"[W_2^* G_2 W_2]^T",
+    "[W_2* G_3 W_2]^T": r"[W_2^* G_3 W_2]^T",
+    "W_3* G_1 W_3": r"W_3^* G_1 W_3",
+    "W_2* M_3 W_3": r"W_2^* M_3 W_3",
+    "G_1^{T/3}": r"G_1^{T/3}",
+    "[1 e^{-sT/3} e^{-2sT/3}]": r"[1\; e^{-sT/3}\; e^{-2sT/3}]",
+    "[[p, e^{-aT/2}], [e^{-aT/2} p, p]]": r"\begin{bmatrix} p & e^{-aT/2} \\ e^{-aT/2} p & p \end{bmatrix}",
+    "p = z^6 = e^{-sT}": r"p = z^6 = e^{-sT}",
+    "1 - e^{-aT/2}": r"1 - e^{-aT/2}",
+    "1 - e^{-aT}": r"1 - e^{-aT}",
+    "p - e^{-aT}": r"p - e^{-aT}",
+    "e^{-sT/6}": r"e^{-sT/6}",
+    "e^{-sT/3}": r"e^{-sT/3}",
+    "e^{-2sT/3}": r"e^{-2sT/3}",
+    "e^{-sT}": r"e^{-sT}",
+    "e^{sT}": r"e^{sT}",
+    "p = e^{sT}": r"p = e^{sT}",
+    "(a_0*z_3 - a_1)/z_3**2": r"(a_0 z_3 - a_1)/z_3^2",
+    "(a_0 z_3 - a_1)/z_3": r"(a_0 z_3 - a_1)/z_3",
+    "-(a_1/p)": r"-(a_1/p)",
+    "-(a_1)": r"-(a_1)",
+    "z_3^-1": r"z_3^{-1}",
+    "z_2^-1": r"z_2^{-1}",
+    ".../z^2": r"\ldots/z^2",
+    "a_0": r"a_0",
+    "a_1": r"a_1",
+    "b_1": r"b_1",
+    "b_2": r"b_2",
+    "G_3": r"G_3",
 }
 
 
@@ -73,7 +104,7 @@ NOTATION = {
 def _pattern() -> re.Pattern:
     # longest first, so that d_c^T is read before d_c; never inside a longer name
     keys = sorted(NOTATION, key=len, reverse=True)
-    return re.compile(r"(?<![\w'\\$])(?:" + "|".join(re.escape(k) for k in keys) + r")(?![\w])")
+    return re.compile(r"(?<![\w\\$])(?:" + "|".join(re.escape(k) for k in keys) + r")(?![\w])")
 
 
 def display(text) -> Prose:

@@ -17,6 +17,9 @@ Timing (the seed's idealized timing, Sec. II.D, Fig. 11; the same rules as the t
   output is sampled (ADC); a variable from another computer is that computer's register
   (its latest write), or, for ``frame = "same"``, the value the writer computes in its frame
   at this instant (the writer runs first).
+* A read with a skew (``{ from = "plant", skew = 0.000224 }``, data skew, Sec. II.C) is made
+  that many seconds after the frame start: the outside input at t + skew, the plant's
+  output propagated over the skew with its DAC input as it is at the frame start.
 * It then executes its subroutines statement by statement (instantaneously; all variables
   start at 0.0).  Its results are seen by others only at its next frame start.
 * A plant path G(s) is a state-space realization (:func:`scipy.signal.tf2ss`) propagated
@@ -54,7 +57,7 @@ from ..program.config import Computer, Configuration
 from ..program.fortran import FortranName
 
 __all__ = ["Projection", "SimulationResult", "NotSteadyError", "simulate", "steady_state_gain",
-           "commensurate", "test_frequency", "frame_times"]
+           "commensurate", "test_frequency", "frame_times", "frame_order", "resolve_variable"]
 
 
 class NotSteadyError(RuntimeError):
@@ -134,8 +137,12 @@ class _Plant:
         self._steps: dict = {}
         self._integrals: dict = {}
 
-    def output(self) -> float:
-        return float(self.C @ self.x)
+    def output(self, after: float = 0.0, u: float = 0.0) -> float:
+        """C x now, or ``after`` seconds later with the input held at ``u`` (a skewed read)."""
+        if after == 0:
+            return float(self.C @ self.x)
+        Ad, Bd = self._step(after)
+        return float(self.C @ (Ad @ self.x + Bd * u))
 
     def _step(self, h: float):
         # frame starts are exact rationals rounded to floats: their differences agree to an ulp
@@ -168,7 +175,7 @@ class _Plant:
         self.x = Ad @ self.x + Bd * u
 
 
-def _order(cfg: Configuration, names) -> list[str]:
+def frame_order(cfg: Configuration, names) -> list[str]:
     """Computers starting a frame together, same-frame writers before their readers."""
     names, done = list(names), []
 
@@ -185,7 +192,7 @@ def _order(cfg: Configuration, names) -> list[str]:
     return done
 
 
-def _resolve(cfg: Configuration, variable: str) -> tuple[str, str]:
+def resolve_variable(cfg: Configuration, variable: str) -> tuple[str, str]:
     """``("plant", NAME)`` or ``(computer, NAME)`` for a recorded variable (``COMPUTER.NAME`` allowed)."""
     if "." in variable:
         comp, name = variable.split(".", 1)
@@ -227,10 +234,13 @@ def simulate(cfg: Configuration, until: float, inputs: dict[str, Callable[[float
     plants = {p.output: _Plant(p) for p in cfg.plant}
     drivers = {y: cfg.writer(p.path.input).name for y, p in plants.items()}
     periods = frame_times(cfg)
+    # data skew (Sec. II.C): a read made after its frame start; the frame's computation follows
+    # its reads, its results are written at the next frame start as without skew
+    skews = {rd.key: float(rd.skew) for c in cfg.computers.values() for rd in c.reads.values()}
     queue = [(Fraction(0) if isinstance(T, Fraction) else 0.0, 0, name) for name, T in periods.items()]
     heapq.heapify(queue)
     counts = {name: 0 for name in machines}
-    where = {v: _resolve(cfg, v) for v in list(record) + [p.variable for p in projections]}
+    where = {v: resolve_variable(cfg, v) for v in list(record) + [p.variable for p in projections]}
     instants = np.sort(np.asarray(instants, dtype=float))
     samples = {v: np.zeros(len(instants)) for v in record}
     integrals = [0j] * len(projections)
@@ -282,14 +292,14 @@ def simulate(cfg: Configuration, until: float, inputs: dict[str, Callable[[float
                 heapq.heappush(queue, (start + periods[name], k + 1, name))
             for name in starting:              # writes first: last frame's values
                 machines[name].write()
-            for name in _order(cfg, starting):
+            for name in frame_order(cfg, starting):
                 latched = {}
                 for var, rd in cfg.computers[name].reads.items():
                     if rd.source == "outside":
                         f = inputs.get(var)
-                        latched[var] = float(f(now)) if f is not None else 0.0
+                        latched[var] = float(f(now + skews[rd.key])) if f is not None else 0.0
                     elif rd.source == "plant":
-                        latched[var] = plants[var].output()
+                        latched[var] = plants[var].output(skews[rd.key], dac(var))
                     elif rd.same_frame:
                         latched[var] = machines[rd.source].memory[var]
                     else:
