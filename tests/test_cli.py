@@ -121,8 +121,8 @@ def test_a_forbidden_out_is_refused_in_one_line(tmp_path, where):
 def test_unknown_section_lists_the_keys(tmp_path):
     result = run("--quiet", "--only", "case9", "--out", str(tmp_path / "r"))
     assert result.returncode == 2
-    assert one_line(result) == ("--only: no section 'case9' (sections: algorithmic_delay, formulation, "
-                                "translation, parameters, case1, case2, case3, responses, case4, beyond, checks, errata)")
+    assert one_line(result) == ("--only: no section 'case9' (sections: errata, algorithmic_delay, formulation, "
+                                "translation, parameters, case1, case2, case3, responses, case4, beyond, checks)")
     assert not (tmp_path / "r").exists()
 
 
