@@ -18,8 +18,9 @@ def test_seven_elements_in_the_seeds_order_hold_every_printed_entry(section):
     assert [e["title"][:3] for e in elements] == ["(1)", "(2)", "(3)", "(4)", "(5)", "(6)", "(6)"]
     ids = [c["id"] for e in elements for c in e["checks"]]
     assert sorted(ids) == sorted(c.id for c in case4.checks()) and len(ids) == len(set(ids)) == 50
-    # the buffer registers show both conventions; each element its ledger
-    assert [len(e["ledgers"]) for e in elements] == [2, 2, 1, 1, 1, 1, 1]
+    # results first: the ledgers (both conventions for each buffer register, one per element, the
+    # chain and the loop) are the section's, after its results
+    assert len(section.ledgers) == 2 + 2 + 5 + 2 and all(e["steps"] > 0 for e in elements)
     for e in elements:
         assert sum(e["counts"].values()) == len(e["checks"])
 

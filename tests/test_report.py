@@ -182,11 +182,10 @@ def _braced(tex: str, start: int) -> int:
     return k
 
 
-#: Sections whose own text is not typeset yet, and why: the Case 4 section came
-#: with the lead's Case 4 work (its ledgers and notes in derivations/seed/case4*.py), outside
-#: this change; their rows in the errata and the check table are left out with them.
-#: ``test_the_untypeset_sections_are_still_listed_for_a_reason`` fails once they are clean.
-NOT_YET_TYPESET = ("case4",)
+#: Sections whose own text is not typeset yet, and why (their rows in the errata and the check
+#: table are left out with them); ``test_the_untypeset_sections_are_still_listed_for_a_reason``
+#: fails once one is clean.  None now: Case 4's ledgers and notes are typeset too.
+NOT_YET_TYPESET: tuple[str, ...] = ()
 
 
 def _tex_prose(tex: str, skip=NOT_YET_TYPESET) -> str:

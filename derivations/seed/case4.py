@@ -82,9 +82,10 @@ def _translation(config: str):
     return translate(load_configuration(CONFIGS_DIR / f"{config}.toml", allow_outside=True))
 
 
-def _lift(ledger: Ledger, what: str, G, n: int, zn) -> sp.Matrix:
+def _lift(ledger: Ledger, what: str, G, n: int, zn, whose: str = "") -> sp.Matrix:
+    """``what``: the element in LaTeX; ``whose``: words after it."""
     residues = lifted_residues(G, n, zn, p)
-    return ledger.step(f"[W_{n}* {what} W_{n}]^T by the method of residues (poles of the entries over z_{n}); "
+    return ledger.step(f"${{[W_{n}^* {what} W_{n}]^T}}${whose} by the method of residues (poles of the entries over $z_{n}$); "
                        "checked against the direct polyphase sum of the impulse response",
                        "Table 15; Sec. II.A Eqs. 4-7", residues, lifted_polyphase(G, n, zn, p))
 
@@ -94,54 +95,54 @@ def element(name: str) -> Element:
     """The element ``G1`` .. ``G5`` from the translator, at its frame time T/n, lifted."""
     config, transfers, n, delayed, title = ELEMENTS[name]
     tr, zn = _translation(config), ZN[n]
-    ledger = Ledger(f"Case 4 element {name}^{{T/{n}}}: {title}", f"Sec. III, Case 4; configs/{config}.toml")
+    ledger = Ledger(f"Case 4 element ${name[0]}_{name[1]}^{{T/{n}}}$: {title}", f"Sec. III, Case 4; configs/{config}.toml")
     frame = {T: T / n, z: zn}
-    given = [ledger.given(f"the translator's {t} at frame time T (configs/{config}.toml)", "Sec. II.D; Table 12",
+    given = [ledger.given(f"the translator's {t} at frame time $T$ (configs/{config}.toml)", "Sec. II.D; Table 12",
                          sp.Eq(sp.Symbol(t), tr.transfer_functions[t])) for t in transfers]
     raw = given[0].rhs if len(given) == 1 else given[0].rhs / given[1].rhs
-    G = ledger.step(f"frame time T/{n} of the common period T = 150 ms; z = z_{n} = e^{{sT/{n}}}",
+    G = ledger.step(f"frame time $T/{n}$ of the common period $T$ = 150 ms; $z = z_{n} = e^{{sT/{n}}}$",
                     "Sec. III, Case 4", sp.factor(sp.cancel(raw.xreplace(frame))), raw.xreplace(frame))
     seed = G
     if delayed:
-        seed = ledger.step(f"the seed's form: the input at index n+1 (z_{n} times the translator's, whose input "
+        seed = ledger.step(f"the seed's form: the input at index $n+1$ ($z_{n}$ times the translator's, whose input "
                            "is read at frame start, index n)", "Sec. III, Case 4; cf. Table 11",
                            sp.factor(sp.cancel(zn * G)), zn * G)
     extra = {}
     if name == "G1":
-        ledger.step("with a_0 = K(3T_L/T + 1), a_1 = 3K T_L/T: G_1 = (a_0 z_3 - a_1)/z_3", "Case 4 (3)",
+        ledger.step("with $a_0 = K(3T_L/T + 1)$, $a_1 = 3K T_L/T$: $G_1 = (a_0 z_3 - a_1)/z_3$", "Case 4 (3)",
                     ((a0 * z3 - a1) / z3).subs({a0: A0, a1: A1}), seed)
     if name == "G3":
         num, den = sp.fraction(sp.cancel(seed))
         lead = sp.Poly(den, zn).LC()
         monic = sp.Poly(sp.expand(den / lead), zn).all_coeffs()
         sums = {"b_1 + b_2": -monic[1], "b_1 b_2": monic[2]}
-        ledger.step("denominator (z_2 - b_1)(z_2 - b_2): b_1 + b_2 and b_1 b_2", "Case 4 (5)",
+        ledger.step("denominator $(z_2 - b_1)(z_2 - b_2)$: $b_1 + b_2$ and $b_1 b_2$", "Case 4 (5)",
                     [zn**2 - sums["b_1 + b_2"] * zn + sums["b_1 b_2"]], [sp.expand(den / lead)])
         extra["sums"] = sums
         extra["numerator"] = sp.factor(num / lead)
-        seed_b = ledger.given("G_3 with its poles named b_1, b_2 (the lift is then free of radicals)", "Case 4 (5)",
+        seed_b = ledger.given("$G_3$ with its poles named $b_1$, $b_2$ (the lift is then free of radicals)", "Case 4 (5)",
                               extra["numerator"] / ((zn - b1) * (zn - b2)))
         lifted = _lift(ledger, "G_3", seed_b, n, zn)
-        lifted_tr = _lift(ledger, "z_2^{-1} G_3 (the translator's)", seed_b / zn, n, zn)
+        lifted_tr = _lift(ledger, "z_2^{-1} G_3", seed_b / zn, n, zn, " (the translator's)")
     else:
         lifted = _lift(ledger, f"G_{name[1]}", seed, n, zn)
-        lifted_tr = _lift(ledger, f"the translator's G_{name[1]}", G, n, zn) if delayed else lifted
+        lifted_tr = _lift(ledger, f"G_{name[1]}", G, n, zn, " (the translator's)") if delayed else lifted
     return Element(name, n, ledger, G, seed, lifted, lifted_tr, extra)
 
 
 @lru_cache(maxsize=None)
 def buffer_register(n_write: int, n_read: int, convention: str = "write-first") -> tuple[Ledger, sp.Matrix, sp.Matrix]:
     """(W_{n_r*} M_{n_w} W_{n_w})^T: (ledger, the matrix before sampling in s, the sampled matrix)."""
-    ledger = Ledger(f"Case 4 buffer register (W_{n_read}* M_{n_write} W_{n_write})^T ({convention})",
+    ledger = Ledger(f"Case 4 buffer register $(W_{n_read}^* M_{n_write} W_{n_write})^T$ ({convention})",
                     "Sec. III, Case 4 (1), (2); issue 11 item 3")
     hold = (1 - sp.exp(-s * T / n_write)) / s
     shifted = (advance_vector(n_read, z3 if n_read == 3 else z2) * hold
                * delay_vector(n_write, z2 if n_write == 2 else z3))
     shifted = shifted.subs({z2: sp.exp(s * T / 2), z3: sp.exp(s * T / 3)})
-    shifted = ledger.given(f"the T/{n_write} hold advanced by iT/{n_read} and delayed by kT/{n_write}",
+    shifted = ledger.given(f"the $T/{n_write}$ hold advanced by $iT/{n_read}$ and delayed by $kT/{n_write}$",
                            "Case 4 (1), (2); Eqs. 4-7", shifted.applyfunc(sp.powsimp))
-    sampled = ledger.step(f"from the timing: at read instant iT/{n_read} the value written last "
-                          f"({convention}); checked against the unit pulses sampled at t = mT",
+    sampled = ledger.step(f"from the timing: at read instant $iT/{n_read}$ the value written last "
+                          f"({convention}); checked against the unit pulses sampled at $t = mT$",
                           "issue 11 item 3", hold_sample_matrix(n_write, n_read, p, convention),
                           hold_sample_shifted(n_write, n_read, p, convention))
     return ledger, shifted, sampled
@@ -152,10 +153,10 @@ def chain_ledger() -> Ledger:
     """The 8400 at T/2 from the translator: d/delta_Tc = z_2^{-1} G_2 G_3 G_4 G_5 (seed's forms)."""
     tr = _translation("case4_sim")
     ledger = Ledger("Case 4: the simulation computer's chain", "Sec. III, Case 4; configs/case4_sim.toml")
-    chain = ledger.given("the translator's d/delta_Tc at frame time T", "Sec. II.D; Table 12",
+    chain = ledger.given("the translator's $d/\\delta_{T_c}$ at frame time $T$", "Sec. II.D; Table 12",
                          tr.transfer_functions["chain"])
     product = sp.Mul(*[element(k).seed_form for k in ("G2", "G3", "G4", "G5")]) / z2
-    ledger.step("equals z_2^{-1} G_2 G_3 G_4 G_5 at T/2: one frame read delay for the computer",
+    ledger.step("equals $z_2^{-1} G_2 G_3 G_4 G_5$ at $T/2$: one frame read delay for the computer",
                 "Case 4 (4)-(6)", chain.xreplace({T: T / 2, z: z2}), product)
     return ledger
 

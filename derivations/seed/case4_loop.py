@@ -55,16 +55,16 @@ def numeric_values() -> dict:
 @lru_cache(maxsize=None)
 def lifted_loop() -> tuple[Ledger, sp.Matrix, sp.Matrix]:
     """(ledger, A^T, B^T), exact in the report's symbols and b_1, b_2."""
-    ledger = Ledger("Case 4: A^T and B^T of the lifted loop", "Sec. III, Case 4; Fig. 24 (lost); issue 11 item 3")
-    L1 = ledger.given("L_1 = [W_3* G_1 W_3]^T, the translator's CONTROL at T/3", "Case 4 (3)",
+    ledger = Ledger("Case 4: $A^T$ and $B^T$ of the lifted loop", "Sec. III, Case 4; Fig. 24 (lost); issue 11 item 3")
+    L1 = ledger.given("$L_1 = [W_3^* G_1 W_3]^T$, the translator's CONTROL at $T/3$", "Case 4 (3)",
                       case4.element("G1").lifted_translated)
-    delay = ledger.given("D_2 = [W_2* z_2^-1 W_2]^T: the 8400's frame read delay", "Case 4 (4); Sec. II.D",
+    delay = ledger.given("$D_2 = [W_2^* z_2^{-1} W_2]^T$: the 8400's frame read delay", "Case 4 (4); Sec. II.D",
                          lifted_residues(1 / z2, 2, z2, p))
     LS = delay
     for k in ("G2", "G3", "G4", "G5"):
         LS = LS * case4.element(k).lifted
-    B83 = ledger.given("B_83 = (W_3* M_2 W_2)^T", "Case 4 (1)", case4.buffer_register(2, 3)[2])
-    B18 = ledger.given("B_18 = (W_2* M_3 W_3)^T", "Case 4 (2)", case4.buffer_register(3, 2)[2])
+    B83 = ledger.given("$B_{83} = (W_3^* M_2 W_2)^T$", "Case 4 (1)", case4.buffer_register(2, 3)[2])
+    B18 = ledger.given("$B_{18} = (W_2^* M_3 W_3)^T$", "Case 4 (2)", case4.buffer_register(3, 2)[2])
     BT, AT = LS * B18 * L1, sp.eye(2) + LS * B18 * L1 * B83
     # The products are assembled, not simplified (a gcd over the exponentials takes minutes),
     # and their entries (about 2,300 characters each) are recorded by their structure; the
@@ -72,13 +72,13 @@ def lifted_loop() -> tuple[Ledger, sp.Matrix, sp.Matrix]:
     # the simulator (derivations.seed.case4_response).
     M = sp.MatrixSymbol
     names = {"L_S": M("L_S", 2, 2), "L_1": M("L_1", 3, 3), "B_18": M("B_{18}", 2, 3), "B_83": M("B_{83}", 3, 2)}
-    ledger.given("L_S, the 8400's chain: its read delay D_2 times the lifts L_k = [W_2* G_k W_2]^T, "
-                 "k = 2 ... 5 (entries not printed: their products are long)", "Case 4 (4)-(6)",
+    ledger.given("$L_S$, the 8400's chain: its read delay $D_2$ times the lifts $L_k = [W_2^* G_k W_2]^T$, "
+                 "$k = 2 \\ldots 5$ (entries not printed: their products are long)", "Case 4 (4)-(6)",
                  sp.Eq(names["L_S"], sp.MatMul(*[M(q, 2, 2) for q in ("D_2", "L_2", "L_3", "L_4", "L_5")]),
                        evaluate=False))
-    ledger.given("B^T, assembled from the elements (entries not printed)", "Case 4, mixed-domain expression",
+    ledger.given("$B^T$, assembled from the elements (entries not printed)", "Case 4, mixed-domain expression",
                  sp.Eq(M("B^{T}", 2, 3), names["L_S"] * names["B_18"] * names["L_1"], evaluate=False))
-    ledger.given("A^T, assembled from the elements (entries not printed)", "Case 4, mixed-domain expression",
+    ledger.given("$A^T$, assembled from the elements (entries not printed)", "Case 4, mixed-domain expression",
                  sp.Eq(M("A^{T}", 2, 2), sp.Identity(2) + names["L_S"] * names["B_18"] * names["L_1"] * names["B_83"],
                        evaluate=False))
     return ledger, AT, BT
@@ -170,8 +170,8 @@ def verified_loop() -> tuple[Ledger, sp.Matrix, sp.Matrix, np.ndarray]:
     big = np.abs(stepped) > 1e-3
     if np.any(np.abs(lifted[~big] - stepped[~big]) > 1e-5):
         raise ValueError("the poles near p = 0 disagree between det A^T and the period map")
-    ledger.cross_check("closed-loop poles: roots of det A^T(p) Delta(p), against the eigenvalues of the "
-                       "two computers' state map over one period (ticks of T/6, writes before reads)",
+    ledger.cross_check("closed-loop poles: roots of $\\det A^T(p)\\,\\Delta(p)$, against the eigenvalues of the "
+                       "two computers' state map over one period (ticks of $T/6$, writes before reads)",
                        "issue 11 items 3, 4", sp.Matrix([complex(r) for r in lifted[big]]),
                        lifted[big], stepped[big], 1e-8, "one-period state map")
     return ledger, AT, BT, stepped

@@ -13,7 +13,7 @@ import sympy as sp
 
 from ..checks.registry import CheckResult
 from ..checks.status import count_statuses
-from ..core.printing import Math
+from ..core.printing import Math, Prose
 from ..core.symbols import T
 from ..report.render import Section
 from ..report.response_figures import (figure_with_csv, frequency_grid, overlay_columns, overlay_data, overlay_plot,
@@ -39,23 +39,24 @@ ELEMENT_ORDER = (
 #: decade and a half below and a decade above the closed loop's dominant pole pair near 0.32 rad/s.
 COMPARISON_BAND = (0.01, 3.0)
 
-_INTRO = ("Case 3's programs on two computers at different rates: the Sperry 1819 runs CONTROL every "
-          "T/3 = 50 ms, the EAI 8400 runs ENGINE, AERO and SMART every T/2 = 75 ms; their common period is "
-          "T = 150 ms. The 1819 samples the command d_c and reads the 8400's d from its buffer register; "
-          "CONTROL's delta_Tc goes to the 8400 through the other buffer register; ENGINE, AERO and the two "
-          "integrations of SMART produce d, which the 8400 writes and holds. The seed formulates the loop by "
-          "vector switch decomposition (Fig. 24, lost in the transcription) and stops there: its frequency "
-          "response \"would require the aid of a digital computer\". Here every element is derived from the "
-          "programs, the loop is assembled and solved, and the result is checked by simulating the two "
-          "computers at 75 ms and 50 ms.")
+_INTRO = Prose(
+    "Case 3's programs on two computers at different rates: the Sperry 1819 runs CONTROL every "
+    "$T/3$ = 50 ms, the EAI 8400 runs ENGINE, AERO and SMART every $T/2$ = 75 ms; their common period is "
+    "$T$ = 150 ms. The 1819 samples the command $d_c$ and reads the 8400's $d$ from its buffer register; "
+    "CONTROL's $\\delta_{T_c}$ goes to the 8400 through the other buffer register; ENGINE, AERO and the two "
+    "integrations of SMART produce $d$, which the 8400 writes and holds. The seed formulates the loop by "
+    "vector switch decomposition (Fig. 24, lost in the transcription) and stops there: its frequency "
+    "response \"would require the aid of a digital computer\". Here every element is derived from the "
+    "programs, the loop is assembled and solved, and the result is checked by simulating the two "
+    "computers at 75 ms and 50 ms.")
 
-_TIMING = ["Both frame clocks start together at t = 0.",
+_TIMING = [Prose("Both frame clocks start together at $t = 0$."),
            "At an instant where a computer starts a frame, it first writes its outputs: the values computed "
            "in its previous frame.",
            "Every computer that starts a frame at that instant reads its inputs after all such writes.",
-           "This is Case 3's convention (Table 13) extended to two rates (Fig. 23 is lost). The printed "
-           "sampled buffer matrix (2) is what this convention gives; reading before the writes would put "
-           "a factor 1/p in it. Both conventions' ledgers are shown for each buffer register."]
+           Prose("This is Case 3's convention (Table 13) extended to two rates (Fig. 23 is lost). The printed "
+                 "sampled buffer matrix (2) is what this convention gives; reading before the writes would put "
+                 "a factor $1/p$ in it. Both conventions' ledgers are shown for each buffer register.")]
 
 
 def _structure() -> list[Math]:
@@ -81,7 +82,7 @@ def _element(prefix: str, which, title: str, symbol: str, checks: list[CheckResu
         ledgers = [case4.element(which).ledger]
     own = [row(c) for c in checks if c.id == prefix or c.id.startswith(prefix + ".")]
     return {"title": title, "symbol": Math(symbol), "ledgers": [L.to_data() for L in ledgers], "checks": own,
-            "counts": count_statuses(c["status"] for c in own)}
+            "counts": count_statuses(c["status"] for c in own), "steps": sum(len(L.steps) for L in ledgers)}
 
 
 def comparison_rows() -> list[dict]:
@@ -132,24 +133,28 @@ def section(checks: list[CheckResult], row) -> Section:
     system, artifacts = system_data(
         None, m4, None, "Case 4 (the lifted loop)", ("case4_frequency", "case4_sinusoid"), sinusoid_b=SINUSOID_B,
         alias_b=ALIAS_TABLE_B, reference=reference, reference_label="Case 1, the system to be simulated",
-        frequency_caption="Case 4 frequency response of d/d_c, the fundamental and the aliases i = ±1, ±2, ±3 "
-                          "(T = 150 ms, the common period): the even aliases are the 8400's hold at T/2",
-        sinusoid_caption=f"Case 4 response of d to the sinusoidal input d_c = sin({SINUSOID_B:g} t), steady state, "
-                         "exact at every t (the 8400's held output)",
+        frequency_caption=Prose("Case 4 frequency response of $d/d_c$, the fundamental and the aliases "
+                                "$i = \\pm 1, \\pm 2, \\pm 3$ ($T$ = 150 ms, the common period): the even aliases are "
+                                "the 8400's hold at $T/2$"),
+        sinusoid_caption=Prose(f"Case 4 response of $d$ to the sinusoidal input $d_c = \\sin({SINUSOID_B:g} t)$, "
+                               "steady state, exact at every $t$ (the 8400's held output)"),
         aliases=case4_response.ALIASES, sinusoid_n=48)
     grid = frequency_grid(reference.T)
     od = overlay_data({**{f"Case {k[-1]}": m for k, (_, _, m) in models().items()}, "Case 4": m4}, grid)
     header, columns = overlay_columns(od)
     overlay, arts = figure_with_csv(overlay_plot(od, "Cases 1-4: d/d_c, fundamental"), "case4_overlay", header,
-                                    columns, "Cases 1-4 together: the fundamental of d/d_c (curve1..curve4 = "
-                                             "Cases 1..4 in the CSV)")
+                                    columns, Prose("Cases 1-4 together: the fundamental of $d/d_c$ (curve1..curve4 = "
+                                                   "Cases 1..4 in the CSV)"))
     artifacts += arts
     big = poles[np.abs(poles) > 1e-3]
     return Section("case4", "Case 4: two computers at 75 ms and 50 ms (vector switch decomposition)",
-                   "Sec. III, Case 4; Table 15; Figs. 23-24 (lost)", artifacts=artifacts, template="case4", data={
+                   "Sec. III, Case 4; Table 15; Figs. 23-24 (lost)", artifacts=artifacts, template="case4",
+                   # results first: the ledgers follow (folded in HTML, an appendix in the PDF)
+                   ledgers=[L for e in elements for L in e.pop("ledgers")]
+                   + [case4.chain_ledger().to_data(), loop_ledger.to_data()], data={
                        "intro": _INTRO, "timing": _TIMING, "elements": elements,
-                       "chain": case4.chain_ledger().to_data(), "loop": loop_ledger.to_data(),
-                       "structure": _structure(),
+                       "structure": [m for q in loop_ledger.steps if q.action.startswith(("$A^T$", "$B^T$"))
+                                     for m in q.math()] + _structure(),
                        "poles": [_pole(q, m4.T) for q in sorted(big, key=lambda q: (-abs(q), q.imag))],
                        "near_zero": int(np.sum(np.abs(poles) <= 1e-3)),
                        "system": system, "agreement": _agreement(), "overlay": overlay,
