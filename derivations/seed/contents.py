@@ -64,7 +64,8 @@ META = {
     "subtitle": "After R. K. Heffley, W. F. Jewell, R. F. Whitbeck, T. M. Schulman, NASA CR-152340 "
                 "(STI TR-1140-1-I), February 1980. Every derivation below is recomputed and every "
                 "printed number checked.",
-    "abstract": "This document regenerates the report's single-rate results mechanically: sympy derives "
+    "abstract": "This document regenerates the report's results mechanically, including Case 4's two-rate loop, "
+                "which the report formulated but left unsolved: sympy derives "
                 "each transfer function as a ledger of verified steps, numpy and scipy recompute each "
                 "number by an independent route, and every number the report prints is compared at its "
                 "printed precision. Disagreements are listed as errata, never tuned away.",
