@@ -33,7 +33,7 @@ from .algebra import generic_atoms
 from .symbols import z
 
 __all__ = ["require_numeric", "number", "FactoredRational", "factored", "coefficients", "coefficients_at", "compiled", "evaluate", "tf_eval",
-           "product_values", "impulse_coefficients"]
+           "product_values", "impulse_coefficients", "merged_poles"]
 
 
 def require_numeric(expr, var=z, what: str = "expression") -> sp.Expr:
@@ -232,6 +232,20 @@ def _mp(q, digits: int):
     if im == 0:
         return mpmath.mpf(str(re))
     return mpmath.mpc(str(re), str(im))
+
+
+def merged_poles(pole_lists) -> list[complex]:
+    """The poles of several transfer functions as one list: a pole within 1e-9 (relative) of one
+    already listed is counted once per list's multiplicity, not once per list."""
+    merged: list[complex] = []
+    for poles in pole_lists:
+        poles = list(poles)
+        for p in merged:
+            near = [q for q in poles if abs(q - p) < 1e-9 * max(1.0, abs(p))]
+            if near:
+                poles.remove(near[0])
+        merged += poles
+    return merged
 
 
 @dataclass(frozen=True)

@@ -46,7 +46,7 @@ class HeldPlant:
         self.order = A.shape[0]
         self._augmented = np.zeros((self.order + 1, self.order + 1))
         self._augmented[:self.order, :self.order], self._augmented[:self.order, self.order:] = A, B
-        self.C, self.D = C, D
+        self.A, self.B, self.C, self.D = A, B, C, D
         self._cache: dict[float, tuple[np.ndarray, np.ndarray]] = {}
         self.x = np.zeros((self.order, 1))
         self.time = 0.0

@@ -36,7 +36,7 @@ import sympy as sp
 from ..core.errors import InputError
 from ..core.symbols import z as _z
 from ..program.config import Configuration
-from ..core.numeric import factored
+from ..core.numeric import factored, merged_poles
 from .hybrid import HybridModel, closed_loop_wanted
 
 __all__ = ["AliasAttenuation", "EffectiveDelay", "Mismatch", "Stability", "Margins", "StandardVerdict",
@@ -235,16 +235,8 @@ def stability(cfg: Configuration, translation=None) -> Stability:
     (poles within 1e-9 of one another counted once per transfer function's multiplicity)."""
     tr = _translate(cfg, translation)
     closed_loop_wanted(cfg)  # a configuration without a closed loop has no closed-loop poles: say so
-    merged: list[complex] = []
-    for name, w in cfg.transfer.items():
-        if w.cut is not None:
-            continue
-        poles = list(factored(sp.sympify(tr.transfer_functions[name]).subs(cfg.values), _z).poles)
-        for p in merged:
-            near = [q for q in poles if abs(q - p) < 1e-9 * max(1.0, abs(p))]
-            if near:
-                poles.remove(near[0])
-        merged += poles
+    merged = merged_poles(factored(sp.sympify(tr.transfer_functions[name]).subs(cfg.values), _z).poles
+                          for name, w in cfg.transfer.items() if w.cut is None)
     poles = np.array(sorted(merged, key=lambda p: (-abs(p), p.real, p.imag)), dtype=complex)
     return Stability(poles, float(np.max(np.abs(poles))) if len(poles) else 0.0)
 

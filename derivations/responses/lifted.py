@@ -30,8 +30,11 @@ import numpy as np
 import sympy as sp
 
 from ..core.errors import InputError
-from ..core.numeric import compiled
-from .hybrid import HybridResponse, UnstableLoopError, hold_response
+from ..core.numeric import compiled, factored, merged_poles
+from ..core.symbols import p as _p, z as _z
+from ..loops.elements import computer_transfers
+from ..transforms.vector_switch import hold_sample_matrix
+from .hybrid import HybridResponse, UnstableLoopError, closed_loop_wanted, hold_response
 
 __all__ = ["LiftedModel", "lifted_model", "vector_switch_model", "characteristic_roots"]
 
@@ -146,21 +149,6 @@ def characteristic_roots(det: Callable[[np.ndarray], np.ndarray], delta: np.ndar
     return roots
 
 
-def _merged_poles(rationals) -> list[complex]:
-    """The poles of several transfer functions of one computer, each with its largest multiplicity."""
-    out: list[complex] = []
-    for r in rationals:
-        mine = list(r.poles)
-        seen = list(out)
-        for q in mine:
-            near = [s for s in seen if abs(s - q) < 1e-9 * max(1.0, abs(q))]
-            if near:
-                seen.remove(near[0])
-            else:
-                out.append(q)
-    return out
-
-
 def vector_switch_model(cfg, transfers=None, output: str | None = None, input: str | None = None) -> LiftedModel:
     """A multirate configuration's d/d_c by vector switch decomposition (Sec. II.A; Case 4).
 
@@ -173,12 +161,6 @@ def vector_switch_model(cfg, transfers=None, output: str | None = None, input: s
     :func:`characteristic_roots` of det(I - sum L B) times each computer's lifted denominator
     prod (p - q^{n_c}).  Shares nothing with the transition matrix but the parser and the model.
     """
-    from ..core.numeric import factored
-    from ..core.symbols import p as _p, z as _z
-    from ..loops.elements import computer_transfers
-    from ..transforms.vector_switch import hold_sample_matrix
-    from .hybrid import closed_loop_wanted
-
     wanted = closed_loop_wanted(cfg) if output is None or input is None else None
     output, input = (output or wanted.output).upper(), (input or wanted.input).upper()
     transfers = transfers or computer_transfers(cfg)
@@ -235,7 +217,7 @@ def vector_switch_model(cfg, transfers=None, output: str | None = None, input: s
 
     delta = np.array([1.0 + 0j])
     for c in transfers:
-        for q in _merged_poles([G[key] for key in G if key[0] == c]):
+        for q in merged_poles(G[key].poles for key in G if key[0] == c):
             delta = np.convolve(delta, [1.0, -(q ** phases[c])])
     poles = characteristic_roots(lambda pp: np.linalg.det(system(pp, None)[0]), delta)
     return LiftedModel(T, phases[writer.name], solve, poles, output, input,

@@ -21,7 +21,8 @@ omega_i = b + 2 pi i/T:  (1/T) int_0^T g(tau) e^{-j omega_i tau} d tau, in close
 by piece (a held register: constant; a plant output C x: Van Loan's block exponential).
 
 It shares nothing with the residue route (translator, z-domain, vector switch) but the
-FORTRAN parser and the configuration model, and works for any commensurate frame times.
+FORTRAN parser, the configuration model and the one held-input plant
+(:mod:`derivations.difference.held_plant`), and works for any commensurate frame times.
 """
 from __future__ import annotations
 
@@ -30,10 +31,10 @@ from fractions import Fraction
 
 import numpy as np
 import scipy.linalg
-import scipy.signal
 import sympy as sp
 
 from ..core.errors import InputError
+from ..difference.held_plant import HeldPlant
 from ..program.config import Configuration
 from ..program.fortran import FortranName
 from ..simulation.events import frame_order, frame_times, resolve_variable
@@ -79,7 +80,7 @@ class TransitionModel:
     Gamma: np.ndarray                  # one column per input instant tau_j
     taus: np.ndarray
     steps: tuple                       # the period's walk: ("event", M, G, instants) and ("advance", h, P)
-    readout: tuple                     # ("held", index) or ("plant", output, x indices, u index, A, B, C)
+    readout: tuple                     # ("held", index) or ("plant", x indices, u index, HeldPlant)
     poles: np.ndarray
     output: str
     input: str
@@ -134,10 +135,11 @@ class TransitionModel:
         if self.readout[0] == "held":
             v = S[self.readout[1]]
             return v * (h if w == 0 else (np.exp(-1j * w * start) - np.exp(-1j * w * (start + h))) / (1j * w))
-        _, xs, u, A, B, C = self.readout
+        _, xs, u, plant = self.readout
         m = len(xs)
         block = np.zeros((m + 2, m + 2), dtype=complex)
-        block[:m, :m], block[:m, m], block[m, m], block[m + 1, :m] = A - 1j * w * np.eye(m), B, -1j * w, C
+        block[:m, :m], block[:m, m], block[m, m] = plant.A - 1j * w * np.eye(m), plant.B[:, 0], -1j * w
+        block[m + 1, :m] = plant.C[0]
         row = scipy.linalg.expm(block * h)[m + 1, :m + 1]
         return complex(np.exp(-1j * w * start) * (row[:m] @ S[list(xs)] + row[m] * S[u]))
 
@@ -157,9 +159,9 @@ class TransitionModel:
             if self.readout[0] == "held":
                 g = S[self.readout[1]]
             else:
-                _, xs, u, A, B, C = self.readout
-                Ad, Bd = _held_step(A, B, s - start)
-                g = C @ (Ad @ S[list(xs)] + Bd * S[u])
+                _, xs, u, plant = self.readout
+                Phi, Gamma = plant.propagator(s - start)
+                g = plant.C[0] @ (Phi @ S[list(xs)] + Gamma[:, 0] * S[u])
             out[n] = np.imag(g * np.exp(1j * omega * kk * self.T))
         return out
 
@@ -191,13 +193,11 @@ def _event_map(cfg, index, starting, floats, plants, input_name):
                 if var == input_name:
                     coeff[skews.index(float(rd.skew))] = 1.0
             elif rd.source == "plant":
-                xs, u, A, B, C = plants[var]
-                if rd.skew == 0:
-                    row[list(xs)] = C
-                else:  # the output rd.skew after the frame start, its DAC input as written at it
-                    Ad, Bd = _held_step(A, B, float(rd.skew))
-                    row[list(xs)] = C @ Ad
-                    row[u] += C @ Bd
+                xs, u, plant = plants[var]
+                # the output rd.skew after the frame start (0: at it), its DAC input as written at it
+                Phi, Gamma = plant.propagator(float(rd.skew))
+                row[list(xs)] = plant.C[0] @ Phi
+                row[u] += plant.C[0] @ Gamma[:, 0]
             else:
                 row[index[("mem" if rd.same_frame else "held", rd.source, var)]] = 1.0
             latched[var] = (row, coeff)
@@ -212,15 +212,6 @@ def _event_map(cfg, index, starting, floats, plants, input_name):
     return M, g, skews
 
 
-def _held_step(A: np.ndarray, B: np.ndarray, h: float) -> tuple[np.ndarray, np.ndarray]:
-    """e^{Ah} and int_0^h e^{At} dt B: a plant over h with its input held (Van Loan's block exponential)."""
-    m = A.shape[0]
-    block = np.zeros((m + 1, m + 1))
-    block[:m, :m], block[:m, m] = A, B
-    E = scipy.linalg.expm(block * h)
-    return E[:m, :m], E[:m, m]
-
-
 def transition_model(cfg: Configuration, output: str | None = None, input: str | None = None) -> TransitionModel:
     """The one-period map of ``cfg`` from its programs and timing, for ``output``/``input``
     (defaults: the closed loop, :func:`~derivations.responses.hybrid.closed_loop_wanted`)."""
@@ -232,16 +223,15 @@ def transition_model(cfg: Configuration, output: str | None = None, input: str |
     index = _index(cfg)
     n = len(index)
     floats = {name: float(sp.N(q.value, 30)) for name, q in cfg.parameters.items()}
-    plants, blocks = {}, {}
+    plants = {}   # output -> (its state's positions, its DAC register's position, the held plant)
     for p in cfg.plant:
-        A, B, C, _ = scipy.signal.tf2ss(p.numerator, p.denominator)
-        xs = tuple(index[("plant", p.output, k)] for k in range(A.shape[0]))
-        u = index[("held", cfg.writer(p.input).name, p.input)]
-        blocks[p.output] = plants[p.output] = (xs, u, A, B[:, 0], C[0])
+        plant = HeldPlant(p.numerator, p.denominator)
+        xs = tuple(index[("plant", p.output, k)] for k in range(plant.order))
+        plants[p.output] = (xs, index[("held", cfg.writer(p.input).name, p.input)], plant)
     periods = frame_times(cfg)
-    period = Fraction(str(cfg.timing.period)) if isinstance(next(iter(periods.values())), Fraction) else None
-    if period is None:
+    if not all(isinstance(q, Fraction) for q in periods.values()):
         raise InputError(cfg.where("computer"), "the frame times must be rational numbers for the transition matrix")
+    period = Fraction(str(cfg.timing.period))
     instants = sorted({k * Tc for Tc in periods.values() for k in range(int(period / Tc))})
     steps, taus, seen = [], [], []          # seen: the map from S_k to the state on each segment
     Phi, Gamma = np.eye(n), np.zeros((n, 0))
@@ -255,16 +245,16 @@ def transition_model(cfg: Configuration, output: str | None = None, input: str |
         seen.append(Phi)
         h = float((instants[e + 1] if e + 1 < len(instants) else period) - t0)
         P = np.eye(n)
-        for xs, u, A, B, C in blocks.values():
-            Ad, Bd = _held_step(A, B, h)
-            P[np.ix_(xs, xs)] = Ad
-            P[list(xs), u] = Bd
+        for xs, u, plant in plants.values():
+            Phi_h, Gamma_h = plant.propagator(h)
+            P[np.ix_(xs, xs)] = Phi_h
+            P[list(xs), u] = Gamma_h[:, 0]
         steps.append(("advance", h, P))
         Phi, Gamma = P @ Phi, P @ Gamma
     owner, name = resolve_variable(cfg, output)
     if owner == "plant":
-        xs, u, A, B, C = blocks[name]
-        readout, hold, read = ("plant", xs, u, A, B, C), "plant", [*xs, u]
+        xs, u, plant = plants[name]
+        readout, hold, read = ("plant", xs, u, plant), "plant", [*xs, u]
     else:
         readout, hold = ("held", index[("held", owner, name)]), "zoh"
         read = [readout[1]]

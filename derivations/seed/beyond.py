@@ -64,12 +64,11 @@ def _rows(omega, ours, theirs) -> list[dict]:
             for w, x, y in zip(omega, ours, theirs)]
 
 
-def _against_simulator(cfg: Configuration, model, qs, settle: float, what: str, output: str = "D",
-                       input: str = "DC") -> tuple[list[dict], float]:
-    """The fundamental at b = 2 pi/(q T) by ``model`` and by the simulator: table rows and the worst
-    relative difference, which must be below :data:`AGREEMENT_RTOL`."""
+def _against_simulator(cfg: Configuration, model, qs, settle: float, what: str) -> tuple[list[dict], float]:
+    """The fundamental of ``model``'s output/input at b = 2 pi/(q T) by ``model`` and by the simulator:
+    table rows and the worst relative difference, which must be below :data:`AGREEMENT_RTOL`."""
     omega = [test_frequency(1, q, model.T) for q in qs]
-    simulated = steady_state_gain(cfg, omega, output, input, settle=settle)
+    simulated = steady_state_gain(cfg, omega, model.output, model.input, settle=settle)
     ours = model.response(omega).fundamental
     worst = float(np.max(np.abs(ours / simulated - 1)))
     if not worst < AGREEMENT_RTOL:
@@ -126,8 +125,7 @@ def _frame_slip() -> tuple[dict, list[Artifact]]:
                                         [t, lifted, steady], "Frame slip (Sec. II.A.5): the transport delay from "
                                         "the writer's read to the reader's read over one 1.56 s slip cycle")
     jump = float(np.max(np.diff(lifted)))
-    path, _ = _against_simulator(frame_slip.configuration(), frame_slip.path_model(), (4, 5), 5.0, "frame slip",
-                                 "Z", "X")
+    path, _ = _against_simulator(frame_slip.configuration(), frame_slip.path_model(), (4, 5), 5.0, "frame slip")
     return {"low": f"{lifted.min() * 1000:.0f}", "high": f"{lifted.max() * 1000:.0f}", "jump": f"{jump * 1000:.0f}",
             "mean": f"{lifted.mean() * 1000:.1f}", "worst": f"{worst:.1e}", "figure": figure,
             "path": path}, artifacts
