@@ -73,25 +73,27 @@ alone.
 """
 from __future__ import annotations
 
+import copy
 import re
 import tomllib
 from dataclasses import replace
 from decimal import Decimal
 from pathlib import Path
+from typing import Mapping
 
 import sympy as sp
 
 from ..core.errors import InputError
 from ..core.numeric import coefficients_at
 from ..core.text import check_text
-from .fortran import FortranName, ProgramFile, load_program, parse_expression
+from .fortran import FREE_FORM_SUFFIXES, FortranName, ProgramFile, load_program, parse_expression, parse_program
 from .model import Computer, Configuration, Cut, Parameter, PlantPath, Read, Wanted
 from .timing import Schedule, Timing
 from ..core import symbols as _symbols
 
 # the dataclasses live in .model; they are re-exported here for the readers of a configuration
 __all__ = ["Configuration", "Computer", "Read", "Parameter", "PlantPath", "Cut", "Wanted",
-           "load_configuration", "check_latex", "REPORT_SYMBOLS"]
+           "load_configuration", "configuration_from_data", "check_latex", "REPORT_SYMBOLS"]
 
 
 #: Report symbols a parameter may name (derivations.core.symbols); others are created real.
@@ -404,13 +406,15 @@ def _plant(r: _Reader, data: dict, params, used) -> tuple[PlantPath, ...]:
     return tuple(out)
 
 
-def _program_path(r: _Reader, key: str, rel: str, base: Path, allow_outside: bool) -> Path:
-    """A program file named relative to the configuration, kept under its directory."""
+def _program_path(r: _Reader, key: str, rel: str, base: Path, allow_outside: bool,
+                  sources: Mapping[Path, str] | None = None) -> Path:
+    """A program file named relative to the configuration, kept under its directory (or its text
+    given in ``sources``)."""
     path = (base / rel).resolve()
     if not allow_outside and not path.is_relative_to(base.resolve()):
         r.fail(key, f"{rel} is outside the configuration's directory ({base.name}/); move it there, "
                     "or pass --allow-outside")
-    if not path.is_file():
+    if not (sources and path in sources) and not path.is_file():
         r.fail(key, f"no such program file: {rel}")
     return path
 
@@ -427,7 +431,8 @@ def _source(r: _Reader, rkey: str, src: str, computers) -> str:
     r.fail(rkey, f"unknown source {src!r}: expected outside, plant or one of {', '.join(computers)}")
 
 
-def _computers(r: _Reader, data: dict, base: Path, allow_outside: bool = False) -> dict[str, Computer]:
+def _computers(r: _Reader, data: dict, base: Path, allow_outside: bool = False,
+               sources: Mapping[Path, str] | None = None) -> dict[str, Computer]:
     table = r.table(data["computer"], "computer")
     if not table:
         r.fail("computer", "at least one [computer.NAME] is needed")
@@ -442,9 +447,10 @@ def _computers(r: _Reader, data: dict, base: Path, allow_outside: bool = False) 
                {"frame_time", "programs", "calls"})
         programs = []
         for j, rel in enumerate(r.strings(spec, key, "programs")):
-            path = _program_path(r, f"{key}.programs[{j}]", rel, base, allow_outside)
+            path = _program_path(r, f"{key}.programs[{j}]", rel, base, allow_outside, sources)
             if path not in loaded:
-                loaded[path] = load_program(path)
+                loaded[path] = (parse_program(sources[path], path.name, free=path.suffix.lower() in FREE_FORM_SUFFIXES)
+                                if sources and path in sources else load_program(path))
             programs.append(loaded[path])
         available = {}
         for p in programs:
@@ -714,7 +720,7 @@ def _optional_string(r: _Reader, data: dict, key: str, lines: str = "one") -> st
 
 
 def _parse(data: dict, name: str, path: Path | None, base: Path, allow_outside: bool = False,
-           multirate: bool = False) -> Configuration:
+           multirate: bool = False, sources: Mapping[Path, str] | None = None) -> Configuration:
     r = _Reader(name)
     r.keys(data, "", {"title", "cite", "description", "tables", "parameters", "names", "computer", "plant", "max_phases",
                       "transfer", "note"}, {"title", "computer", "transfer"})
@@ -749,7 +755,7 @@ def _parse(data: dict, name: str, path: Path | None, base: Path, allow_outside: 
             note["variable"] = str(note["variable"]).upper()
     title, cite = r.string(data, "", "title"), _optional_string(r, data, "cite")
     description = _optional_string(r, data, "description", lines="paragraph")
-    computers = _computers(r, data, base, allow_outside)
+    computers = _computers(r, data, base, allow_outside, sources)
     plant = _plant(r, data, params, used)
     transfer = _transfer(r, data)
     cfg = Configuration(
@@ -766,6 +772,16 @@ def _parse(data: dict, name: str, path: Path | None, base: Path, allow_outside: 
 #: Frames of one computer in the common period beyond which a multirate configuration is refused
 #: (the top-level key ``max_phases`` changes it): 40 ms against 39 ms (Sec. II.A.5) needs 40.
 MAX_PHASES = 400
+
+
+def configuration_from_data(data: dict, name: str, base: Path, sources: Mapping[Path, str] | None = None,
+                            multirate: bool = False, allow_outside: bool = False) -> Configuration:
+    """A configuration from its TOML tree, as :func:`load_configuration` reads a file's: program
+    paths relative to ``base``, and ``sources`` (resolved path -> text) standing for the text of
+    the program files it names (a study's variant rewrites a statement, :mod:`derivations.study`).
+    ``data`` is not modified."""
+    return _parse(copy.deepcopy(data), name, None, Path(base).resolve(), allow_outside, multirate,
+                  {Path(k).resolve(): v for k, v in (sources or {}).items()})
 
 
 def load_configuration(path, allow_outside: bool = False, multirate: bool = False) -> Configuration:

@@ -87,9 +87,18 @@ class TransitionModel:
     hold: str
     where: str
 
+    #: Poles on the unit circle allowed (an open-loop integrator compared with 1/s, Eqs. 12, 14):
+    #: the steady state is then the particular solution, defined for every b with e^{jbT} not a pole.
+    marginal: bool = False
+
     @property
     def stable(self) -> bool:
         return bool(np.all(np.abs(self.poles) < 1.0))
+
+    def _require_steady_state(self):
+        if self.stable or (self.marginal and np.all(np.abs(self.poles) <= 1.0 + 1e-9)):
+            return
+        raise UnstableLoopError(self.where, self.poles)
 
     def _steady(self, b: float) -> np.ndarray:
         p = np.exp(1j * b * self.T)
@@ -114,10 +123,9 @@ class TransitionModel:
         Raises
         ------
         UnstableLoopError
-            an eigenvalue of Phi with |p| >= 1.
+            an eigenvalue of Phi with |p| >= 1 (> 1 if :attr:`marginal`).
         """
-        if not self.stable:
-            raise UnstableLoopError(self.where, self.poles)
+        self._require_steady_state()
         if aliases < 0:
             raise ValueError(f"aliases must be >= 0, got {aliases}")
         omega = np.atleast_1d(np.asarray(omega, dtype=float))
@@ -129,6 +137,26 @@ class TransitionModel:
                 w = b + 2 * np.pi * i / self.T
                 out[f, n] = sum(self._integral(start, h, S, w) for start, h, S in segments) / self.T
         return HybridResponse(omega, idx, out, self.T, self.output, self.input, self.hold)
+
+    def sampled(self, omega) -> np.ndarray:
+        """d(kT)/d_c(kT) for d_c = e^{jbt}: the output just after the period's first frame start,
+        the sampled response the seed compares in Eqs. 12 and 14 (no hold), at each ``omega``.
+
+        Raises
+        ------
+        UnstableLoopError
+            an eigenvalue of Phi with |p| >= 1 (> 1 if :attr:`marginal`).
+        """
+        self._require_steady_state()
+        out = []
+        for b in np.atleast_1d(np.asarray(omega, dtype=float)):
+            _, _, S = self._walk(b)[0]
+            if self.readout[0] == "held":
+                out.append(S[self.readout[1]])
+            else:
+                _, xs, _, plant = self.readout
+                out.append(plant.C[0] @ S[list(xs)])
+        return np.array(out, dtype=complex)
 
     def _integral(self, start: float, h: float, S: np.ndarray, w: float) -> complex:
         """int_start^{start+h} g(tau) e^{-j w tau} d tau on one segment."""

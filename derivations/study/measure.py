@@ -1,0 +1,242 @@
+"""One candidate measured against the system it simulates (Sec. IV.B, "problem detection").
+
+The seed lists the comparisons a simulator engineer needs: the frequency response of the
+implementation against the actual system, stability by the transition matrix, and the
+comparison of competing implementations.  :func:`measure` does them for one candidate, from
+its programs and timing alone: the transition-matrix route
+(:mod:`derivations.responses.transition`, any commensurate frame times), and the fidelity
+metrics of Sec. IV.A (:mod:`derivations.responses.fidelity`):
+
+* amplitude and phase mismatch of the fundamental against the reference over the band;
+* the excess (effective) delay against the reference;
+* the first-alias attenuation at a stated frequency;
+* the Table 2 band: the largest omega below which the mismatch stays within 6 dB and 45 deg
+  (the seed's "performance" of an integration algorithm, Table 2's footnotes);
+* the closed-loop poles (largest |p|).
+
+``signal = "held"`` compares the continuous output (the fundamental A_0 + jB_0 of Eq. 16, the
+DAC's hold included); ``"sampled"`` the output at the frame starts, as the seed compares the
+integration algorithms in Eqs. 12 and 14 (no hold).
+
+A row is plain data; a candidate that fails (an unstable loop, a rewrite that does not apply)
+is a row that says so, and the sweep goes on.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+import traceback
+from dataclasses import dataclass, field
+
+import numpy as np
+import scipy.optimize
+
+from ..core.errors import InputError, ToolkitError
+from ..responses.fidelity import alias_attenuation, continuous_reference, effective_delay, mismatch
+from ..responses.hybrid import HybridResponse, UnstableLoopError
+from ..responses.integration_response import THETA_MAX
+from ..responses.transition import TransitionModel, transition_model
+from .variation import Variant
+
+__all__ = ["Comparison", "Reference", "Candidate", "SampledView", "measure", "table2_band", "reference_function",
+           "AMPLITUDE_DB", "PHASE_DEG", "CRITERIA", "score"]
+
+#: Table 2's thresholds: "less than 6 db amplitude deviation", "less than 45 deg phase deviation".
+AMPLITUDE_DB, PHASE_DEG = 6.0, 45.0
+#: The ranking criteria: name -> (row field, True if larger is better, what it means).
+CRITERIA = {
+    "fidelity": ("fidelity", False, "the worst of |amplitude mismatch|/6 dB and |phase mismatch|/45 deg "
+                                    "over the band (Table 2's thresholds as units)"),
+    "amplitude": ("amplitude_db", False, "the largest |amplitude mismatch| over the band, dB"),
+    "phase": ("phase_deg", False, "the largest |phase mismatch| over the band, deg"),
+    "delay": ("excess_delay_s", False, "|excess delay| against the reference, s"),
+    "band": ("band_rad_s", True, "Table 2's band: the largest omega below which the mismatch stays "
+                                 "within 6 dB and 45 deg, rad/s"),
+}
+_BAND_GRID = 2000
+
+
+@dataclass(frozen=True)
+class Comparison:
+    """What every candidate is measured by (the study's ``[compare]`` table)."""
+
+    output: str
+    input: str
+    band: tuple[float, float]       # rad/s
+    criterion: str = "fidelity"
+    signal: str = "held"            # "held" | "sampled"
+    alias_frequency: float | None = None   # rad/s; default the band's geometric middle
+    points: int = 200
+    band_limit_wT: float | None = None     # Table 2's scan ends here (default: pi held, 10 sampled)
+
+    @property
+    def scan_end_wT(self) -> float:
+        """Where the Table 2 band's scan ends, in omega T: the folding frequency for the held output;
+        for the sampled one the seed's own range (it evaluated Eqs. 12, 14 to omega T = 10, beyond
+        folding: its "> 10" cell)."""
+        if self.band_limit_wT is not None:
+            return self.band_limit_wT
+        return math.pi if self.signal == "held" else THETA_MAX
+
+
+@dataclass(frozen=True)
+class Reference:
+    """The system being simulated: a configuration (a :class:`Variant`) or num/den in s."""
+
+    name: str
+    variant: Variant | None = None
+    numerator: tuple = ()
+    denominator: tuple = ()
+
+
+@dataclass(frozen=True)
+class Candidate:
+    """One implementation to measure: a variant, or a base and the changes that make it
+    (applied where it is measured, so that a sweep's rewriting runs in its workers)."""
+
+    name: str
+    base: Variant
+    changes: tuple = ()     # (kind, args...) for derivations.study.axes.apply
+    labels: tuple = ()      # (axis, value label) pairs, for tables
+
+    def variant(self) -> Variant:
+        from .axes import apply
+        return apply(self.base, self.changes, self.name)
+
+
+class SampledView:
+    """A transition model answering with its sampled response (Eqs. 12, 14), as a fidelity model."""
+
+    def __init__(self, model: TransitionModel):
+        self.model, self.T = model, model.T
+
+    def response(self, omega, aliases: int = 0) -> HybridResponse:
+        if aliases:
+            raise InputError("compare.signal", "a sampled comparison has no aliases")
+        omega = np.atleast_1d(np.asarray(omega, dtype=float))
+        values = self.model.sampled(omega)[:, None]
+        return HybridResponse(omega, np.array([0]), values, self.T, self.model.output, self.model.input, "sampled")
+
+
+def _model(variant: Variant, comparison: Comparison, where: str, marginal: bool = False):
+    cfg = variant.configuration()
+    known = set(cfg.outside_inputs)
+    if comparison.input not in known:
+        raise InputError(where, f"{cfg.name} does not read {comparison.input} from outside "
+                                f"(its outside inputs: {', '.join(sorted(known)) or 'none'})")
+    produced = set(cfg.writers) | {p.output for p in cfg.plant}
+    if comparison.output not in produced:
+        raise InputError(where, f"{cfg.name} does not output {comparison.output} "
+                                f"(written or plant outputs: {', '.join(sorted(produced))})")
+    model = transition_model(cfg, comparison.output, comparison.input)
+    model = dataclasses.replace(model, marginal=marginal)
+    return model if comparison.signal == "held" else SampledView(model)
+
+
+def reference_function(reference: Reference, comparison: Comparison):
+    """The reference's response as a function of omega (rad/s), complex."""
+    if reference.variant is None:
+        return continuous_reference(reference.numerator, reference.denominator)
+    model = _model(reference.variant, comparison, "reference")
+    if not (model.model if isinstance(model, SampledView) else model).stable:
+        raise InputError("reference", f"the reference {reference.name} is unstable: it cannot be compared with")
+    return lambda w: model.response(w).fundamental
+
+
+def _marginal(denominator) -> bool:
+    """The system simulated has poles on the imaginary axis (an integrator, 1/s^2): its simulation
+    is compared by its transfer function on the unit circle, as the seed compares Eqs. 12 and 14."""
+    roots = np.roots(np.trim_zeros(np.asarray(denominator, dtype=float), "f"))
+    return bool(len(roots)) and bool(np.any(np.abs(roots.real) <= 1e-12 * max(1.0, float(np.max(np.abs(roots))))))
+
+
+def table2_band(model, ref, w_max: float, lo: float) -> float:
+    """The largest omega in (lo, w_max] below which |20 log10|F/F_ref|| < 6 dB and |arg| < 45 deg
+    (Table 2's performance measure), refined by Brent's method; w_max if never exceeded."""
+    grid = np.geomspace(lo, w_max, _BAND_GRID)
+    F = lambda w: model.response(np.atleast_1d(w)).fundamental / ref(np.atleast_1d(w))  # noqa: E731
+    r = F(grid)
+    phase = np.unwrap(np.angle(r))
+    phase -= 2 * np.pi * np.round(phase[0] / (2 * np.pi))
+    excess = np.maximum(np.abs(20 * np.log10(np.abs(r))) / AMPLITUDE_DB, np.abs(np.degrees(phase)) / PHASE_DEG) - 1
+    over = np.nonzero(excess >= 0)[0]
+    if not len(over):
+        return float(w_max)
+    k = over[0]
+    if k == 0:
+        return float(grid[0])
+
+    def g(w):
+        x = F(w)[0]
+        ph = phase[k - 1] + np.angle(x / r[k - 1])
+        return max(abs(20 * np.log10(abs(x))) / AMPLITUDE_DB, abs(np.degrees(ph)) / PHASE_DEG) - 1
+
+    return float(scipy.optimize.brentq(g, grid[k - 1], grid[k], xtol=1e-12 * grid[k]))
+
+
+@dataclass
+class _Row:
+    name: str
+    labels: dict
+    rewrites: list
+    status: str = "ok"          # ok | unstable | failed
+    error: str = ""
+    T: float = math.nan
+    max_pole: float = math.nan
+    amplitude_db: float = math.nan
+    phase_deg: float = math.nan
+    fidelity: float = math.nan
+    excess_delay_s: float = math.nan
+    alias_db: float = math.nan
+    band_rad_s: float = math.nan
+    band_wT: float = math.nan
+    curves: dict = field(default_factory=dict)
+
+
+def measure(candidate: Candidate, reference: Reference, comparison: Comparison, only: str | None = None) -> dict:
+    """The candidate's row (see the module docstring); never raises for the candidate's own faults.
+    ``only`` (a criterion) computes that metric alone (an optimizer's evaluations)."""
+    row = _Row(candidate.name, dict(candidate.labels), [])
+    try:
+        variant = candidate.variant()
+        row.rewrites = [f"{q.where}: {q.before} -> {q.after}" for q in variant.rewrites]
+        marginal = reference.variant is None and _marginal(reference.denominator)
+        model = _model(variant, comparison, f"candidate {candidate.name}", marginal)
+        base = model.model if isinstance(model, SampledView) else model
+        row.T = float(base.T)
+        row.max_pole = float(np.max(np.abs(base.poles))) if len(base.poles) else 0.0
+        if not base.stable and not (marginal and row.max_pole <= 1 + 1e-9):
+            row.status = "unstable"
+            return row.__dict__
+        ref = reference_function(reference, comparison)
+        wanted = lambda *names: only is None or only in names  # noqa: E731
+        if wanted("fidelity", "amplitude", "phase"):
+            m = mismatch(model, ref, comparison.band, comparison.points)
+            row.amplitude_db, row.phase_deg = m.max_amplitude_db, m.max_phase_deg
+            row.fidelity = float(np.max(np.maximum(np.abs(m.amplitude_db) / AMPLITUDE_DB,
+                                                    np.abs(m.phase_deg) / PHASE_DEG)))
+            row.curves = {"omega": m.omega.tolist(), "amplitude_db": m.amplitude_db.tolist(),
+                          "phase_deg": m.phase_deg.tolist()}
+        if wanted("delay"):
+            row.excess_delay_s = effective_delay(model, ref).delay
+        if wanted() and comparison.signal == "held":
+            b = comparison.alias_frequency or math.sqrt(comparison.band[0] * comparison.band[1])
+            row.alias_db = float(alias_attenuation(base, [b]).attenuation_db[0])
+        if wanted("band"):
+            row.band_rad_s = table2_band(model, ref, comparison.scan_end_wT / row.T, comparison.band[0])
+            row.band_wT = row.band_rad_s * row.T
+    except UnstableLoopError:
+        row.status = "unstable"
+    except ToolkitError as exc:
+        row.status, row.error = "failed", str(exc).splitlines()[0]
+    except Exception as exc:  # noqa: BLE001 - a sweep reports a variant's failure in its row
+        row.status = "failed"
+        row.error = f"{type(exc).__name__}: {exc} ({traceback.extract_tb(exc.__traceback__)[-1].name})"
+    return row.__dict__
+
+
+def score(row: dict, criterion: str) -> float:
+    """The row's value of ``criterion`` (:data:`CRITERIA`); nan for a row that is not ok."""
+    key, _, _ = CRITERIA[criterion]
+    value = row[key]
+    return abs(value) if row["status"] == "ok" and key != "band_rad_s" else value
