@@ -29,7 +29,7 @@ from typing import Callable
 __all__ = ["main", "ROOT", "Terminated"]
 
 ROOT = Path(__file__).resolve().parents[1]
-_COMMANDS = ("build", "audit", "check", "response")
+_COMMANDS = ("build", "audit", "check", "response", "compare")
 _LINE_LIMIT = 2000
 
 
@@ -401,6 +401,70 @@ def _response(args) -> int:
 
 # --- parser ------------------------------------------------------------------------------
 
+# --- compare -----------------------------------------------------------------------------
+
+def _workers(text: str) -> int:
+    value = int(text)
+    if value < 1:
+        raise ValueError(text)
+    return value
+
+
+def _compare(args) -> int:
+    def state() -> str:
+        return f", {args.out} left untouched" if args.out else ""
+
+    def run() -> int:
+        from .report.study import study_csv, study_json, study_results, study_section
+        from .study.file import load_study
+
+        say = _progress(not args.quiet and (args.progress or sys.stderr.isatty()))
+        if args.out:
+            from .report.publish import check_output
+            check_output(args.out, [ROOT, args.study, args.study.parent])
+        from .seed.sources import SEED_DIR
+        # the toolkit's own studies name the seed's configurations beside them (seed/configs)
+        own = args.study.resolve().is_relative_to(SEED_DIR.resolve())
+        study = load_study(args.study, allow_outside=args.allow_outside or own)
+        say(f"{study.title}: {len(study.candidates)} candidates, {len(study.corrections)} corrections")
+        results = study_results(study, workers=args.workers, scheduler=args.scheduler, progress=say,
+                                corrections=not args.no_correction)
+        if args.format == "json":
+            sys.stdout.write(study_json(results))
+        elif args.format == "csv":
+            sys.stdout.write(study_csv(results))
+        else:
+            sys.stdout.write(_compare_text(results))
+        if args.out:
+            from .report.publish import normalize
+            from .report.render import build_report, latexmk_available
+            section = study_section(results)
+            meta = {"title": study.title, "subtitle": f"Study {args.study.name}: problem detection and correction "
+                    "by the procedure of NASA CR-152340 (Sec. IV.B)", "abstract": results.rows and
+                    section.data["conclusion"], "author": f"delay-analysis, from the study {args.study.name}",
+                    "subject": study.title, "keywords": ["simulator", "time delay", "fidelity", args.study.stem],
+                    "full": False}
+            formats = ("pdf", "html") if latexmk_available() else ("html",)
+            build_report([section], meta, normalize(args.out), [], progress=say, formats=formats, warn=_error)
+            say(f"wrote the study's report to {args.out}")
+        return 0
+
+    return _guard(run, "compare", state)
+
+
+def _compare_text(results) -> str:
+    from .report.study import COLUMNS, conclusion, table_rows
+
+    rows = results.rows
+    head = ["rank", "candidate"] + [h for _, h, _ in COLUMNS]
+    table = [[r["rank"], r["name"]] + r["cells"] for r in table_rows(rows)]
+    widths = [max(len(str(x[i])) for x in [head] + table) for i in range(len(head))]
+    lines = ["  ".join(str(x).ljust(w) if i < 2 else str(x).rjust(w) for i, (x, w) in enumerate(zip(row, widths)))
+             for row in [head] + table]
+    errors = [f"  {r['name']}: {r['error']}" for r in rows if r["error"]]
+    return "\n".join(lines + (["failed:"] + errors if errors else []) + ["", conclusion(results), ""])
+
+
 class _Parser(argparse.ArgumentParser):
     """argparse whose usage errors are one line (``build.py build: --format: ...``), exit 2."""
 
@@ -419,7 +483,7 @@ def _parser() -> argparse.ArgumentParser:
                          "is `python build.py build --config FILE --out DIR`.\n\n"
                          "exit status: 0 done; 1 a build or check failed (one line says why); 2 bad input,\n"
                          "option or output directory (one line `where: what`); 130/143 interrupted.")
-    sub = top.add_subparsers(dest="command", metavar="{build,audit,check,response}", parser_class=_Parser)
+    sub = top.add_subparsers(dest="command", metavar="{build,audit,check,response,compare}", parser_class=_Parser)
 
     build = sub.add_parser(
         "build", help="write the report (the default)", formatter_class=argparse.RawDescriptionHelpFormatter,
@@ -507,6 +571,33 @@ def _parser() -> argparse.ArgumentParser:
     response.add_argument("--allow-outside", action="store_true",
                           help="let the configuration name program files outside its own directory")
     response.set_defaults(run=_response)
+
+    compare = sub.add_parser(
+        "compare", help="rank competing implementations against the system they simulate (Sec. IV.B)",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        description="Read a study (TOML: a reference, candidate configurations and sweeps of variations along\n"
+                    "axes: integration algorithm, frame time, previous/same-frame data, subroutines per\n"
+                    "computer), measure every candidate by the transition matrix and the fidelity metrics of\n"
+                    "Sec. IV.A, rank them by the study's criterion, and find the advance ratios its\n"
+                    "corrections ask for. The format is documented in derivations/study/file.py and the README.",
+        epilog="examples:\n  python build.py compare derivations/seed/studies/double_integration.toml\n"
+               "  python build.py compare STUDY.toml --format csv --workers 2\n"
+               "  python build.py compare STUDY.toml --scheduler tcp://127.0.0.1:8786 --out /tmp/study")
+    compare.add_argument("study", type=Path, metavar="STUDY", help="the study file (TOML)")
+    compare.add_argument("--format", choices=("text", "json", "csv"), default="text",
+                         help="text (default): a table and the conclusion; json or csv for scripts")
+    compare.add_argument("--workers", type=_workers, metavar="N",
+                         help="worker processes for the candidates (default: the number of cores)")
+    compare.add_argument("--scheduler", metavar="ADDRESS",
+                         help="run the candidates on a Dask cluster (dask.distributed) at ADDRESS instead")
+    compare.add_argument("--out", type=Path, metavar="DIR",
+                         help="also write the study's report (report.html, report.pdf with LaTeX, the CSVs) to DIR")
+    compare.add_argument("--no-correction", action="store_true", help="skip the study's [[correction]] tables")
+    compare.add_argument("--allow-outside", action="store_true",
+                         help="let the study name configurations (and their programs) outside their directories")
+    compare.add_argument("--quiet", "-q", action="store_true", help="no progress lines")
+    compare.add_argument("--progress", action="store_true", help="progress lines even when stderr is not a terminal")
+    compare.set_defaults(run=_compare)
     return top
 
 

@@ -18,7 +18,7 @@ TESTS = ROOT / "tests"
 
 #: The stack, bottom first: a module imports only from its own layer or below.
 #: ``cli`` is the top-level command line (derivations/cli.py), above everything.
-LAYERS = ("core", "program", "difference", "simulation", "transforms", "loops", "responses", "checks", "report", "seed", "cli")
+LAYERS = ("core", "program", "difference", "simulation", "transforms", "loops", "responses", "checks", "study", "report", "seed", "cli")
 #: Imports forbidden although they point down: the report renders what it is given and
 #: never reaches into the 1980 report's own material.
 FORBIDDEN = {("report", "seed")}
@@ -27,6 +27,8 @@ FORBIDDEN = {("report", "seed")}
 #: cover it.  Extend it when a module is tested elsewhere (the test says which entries are missing).
 COVERED_BY = {
     "derivations.checks.registry": ("test_checks.py",),
+    "derivations.study.file": ("test_study.py",),
+    "derivations.report.study": ("test_study.py",),
     "derivations.core.algebra": ("test_z_domain.py",),
     "derivations.core.errors": ("test_configuration.py", "test_program_text.py", "test_build.py"),
     "derivations.core.notation": ("test_seed_notation.py",),

@@ -131,12 +131,34 @@ class TransitionModel:
         omega = np.atleast_1d(np.asarray(omega, dtype=float))
         idx = np.arange(-aliases, aliases + 1)
         out = np.zeros((len(omega), len(idx)), dtype=complex)
-        for f, b in enumerate(omega):
-            segments = self._walk(b)
-            for n, i in enumerate(idx):
-                w = b + 2 * np.pi * i / self.T
-                out[f, n] = sum(self._integral(start, h, S, w) for start, h, S in segments) / self.T
-        return HybridResponse(omega, idx, out, self.T, self.output, self.input, self.hold)
+        if len(omega):
+            walks = [self._walk(b) for b in omega]
+            ws = omega[:, None] + 2 * np.pi * idx[None, :] / self.T
+            for k, (start, h, _) in enumerate(walks[0]):   # every walk has the same segments
+                out += self._integrals(start, h, np.array([walk[k][2] for walk in walks]), ws)
+        return HybridResponse(omega, idx, out / self.T, self.T, self.output, self.input, self.hold)
+
+    def _integrals(self, start: float, h: float, S: np.ndarray, ws: np.ndarray) -> np.ndarray:
+        """int_start^{start+h} g(tau) e^{-j w tau} d tau on one segment, for each test frequency's
+        state (rows of ``S``) and each of its frequencies w (the row of ``ws``)."""
+        shift = np.exp(-1j * ws * start)
+        if self.readout[0] == "held":
+            v = S[:, self.readout[1]][:, None]
+            with np.errstate(divide="ignore", invalid="ignore"):
+                piece = np.where(ws == 0, h, (1 - np.exp(-1j * ws * h)) / (1j * np.where(ws == 0, 1, ws)))
+            return v * shift * piece
+        _, xs, u, plant = self.readout
+        m = len(xs)
+        flat = ws.reshape(-1)
+        # Van Loan's block exponential, one per frequency, computed as one stacked expm
+        block = np.zeros((len(flat), m + 2, m + 2), dtype=complex)
+        block[:, :m, :m] = plant.A[None] - 1j * flat[:, None, None] * np.eye(m)[None]
+        block[:, :m, m] = plant.B[:, 0][None]
+        block[:, m, m] = -1j * flat
+        block[:, m + 1, :m] = plant.C[0][None]
+        rows = scipy.linalg.expm(block * h)[:, m + 1, :m + 1].reshape(ws.shape + (m + 1,))
+        x0, u0 = S[:, list(xs)], S[:, u]
+        return shift * (np.einsum("fam,fm->fa", rows[..., :m], x0) + rows[..., m] * u0[:, None])
 
     def sampled(self, omega) -> np.ndarray:
         """d(kT)/d_c(kT) for d_c = e^{jbt}: the output just after the period's first frame start,
@@ -157,19 +179,6 @@ class TransitionModel:
                 _, xs, _, plant = self.readout
                 out.append(plant.C[0] @ S[list(xs)])
         return np.array(out, dtype=complex)
-
-    def _integral(self, start: float, h: float, S: np.ndarray, w: float) -> complex:
-        """int_start^{start+h} g(tau) e^{-j w tau} d tau on one segment."""
-        if self.readout[0] == "held":
-            v = S[self.readout[1]]
-            return v * (h if w == 0 else (np.exp(-1j * w * start) - np.exp(-1j * w * (start + h))) / (1j * w))
-        _, xs, u, plant = self.readout
-        m = len(xs)
-        block = np.zeros((m + 2, m + 2), dtype=complex)
-        block[:m, :m], block[:m, m], block[m, m] = plant.A - 1j * w * np.eye(m), plant.B[:, 0], -1j * w
-        block[m + 1, :m] = plant.C[0]
-        row = scipy.linalg.expm(block * h)[m + 1, :m + 1]
-        return complex(np.exp(-1j * w * start) * (row[:m] @ S[list(xs)] + row[m] * S[u]))
 
     def sinusoid(self, omega: float, t) -> np.ndarray:
         """The steady state d(t) for d_c = sin(bt), exact at every t."""

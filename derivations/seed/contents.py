@@ -23,6 +23,9 @@ A^T, B^T, the solved response)         forms), :mod:`derivations.seed.case4_loop
 Beyond the seed: 50/70 ms, the         :mod:`derivations.seed.beyond` (on
 transition matrix, frame slip          :mod:`derivations.responses.transition`),
                                        :mod:`derivations.seed.frame_slip`
+Problem detection and correction       :mod:`derivations.seed.studies` (the studies in
+(Sec. IV.B): the shipped studies        ``seed/studies/``), run by :mod:`derivations.study`,
+                                       shown by :mod:`derivations.report.study`
 Published vs regenerated, errata       :mod:`derivations.checks.registry`,
                                        :mod:`derivations.checks.status`
 =====================================  ==================================================
@@ -40,6 +43,7 @@ from . import case4
 from . import case4_section
 from . import frame_slip
 from . import responses
+from . import studies
 from . import translation as seed_translation
 from .case_result import CaseResult
 from .display import displayed
@@ -77,7 +81,8 @@ META = {
 }
 #: The sections' keys, in the report's order (``build.py --only KEY``): the errata lead.
 SECTION_KEYS = ("errata", "algorithmic_delay", "formulation", "translation", "parameters", "case1", "case2", "case3",
-                "responses", "case4", "beyond", "checks")
+                "responses", "case4", "beyond", "study-double-integration", "study-cases-integration",
+                "study-case3-frame-times", "study-case4-vs-case3", "checks")
 
 
 def _case_section(result: CaseResult, title: str, cite: str, checks: list[CheckResult], intro: str,
@@ -191,7 +196,7 @@ def _algorithmic_delay():
 #: The seed's FORTRAN and configurations: inputs of the units that read them (the translation,
 #: the parameters and the cases, which load the configurations for their parameter values),
 #: kept out of the other units' cache keys (:mod:`derivations.report.cache`).
-SEED_SOURCES = (PROGRAMS_DIR, CONFIGS_DIR)
+SEED_SOURCES = (PROGRAMS_DIR, CONFIGS_DIR, studies.STUDIES_DIR)
 
 
 def _sources() -> list:
@@ -243,6 +248,8 @@ def seed_sections(progress: Callable[[str], None] = lambda m: None,
     sections.append(cache.memo("case4", lambda: case4_section.section(checks, _row), _sources()))
     progress("beyond the seed: 50/70 ms and frame slip by the transition matrix and the simulator")
     sections.append(cache.memo("beyond", beyond.section, _sources()))
+    progress("problem detection and correction: the seed's studies (Sec. IV.B)")
+    sections += cache.memo("studies", lambda: studies.study_sections(progress), _sources())
     sections.append(Section("checks", "Published values against regenerated values", "all printed numbers", {
         "summary": _summary(checks), "rows": [_row(c) for c in checks if not c.formulas],
         "formula_checks": [_row(c) for c in checks if c.formulas]}))

@@ -24,17 +24,18 @@ is a row that says so, and the sweep goes on.
 from __future__ import annotations
 
 import dataclasses
+import hashlib
 import math
+import pickle
 import traceback
 from dataclasses import dataclass, field
 
 import numpy as np
-import scipy.optimize
 
 from ..core.errors import InputError, ToolkitError
 from ..responses.fidelity import alias_attenuation, continuous_reference, effective_delay, mismatch
 from ..responses.hybrid import HybridResponse, UnstableLoopError
-from ..responses.integration_response import THETA_MAX
+from ..responses.integration_response import SCAN_POINTS, THETA_MAX, amplitude_db, first_limit, phase_deg
 from ..responses.transition import TransitionModel, transition_model
 from .variation import Variant
 
@@ -53,7 +54,6 @@ CRITERIA = {
     "band": ("band_rad_s", True, "Table 2's band: the largest omega below which the mismatch stays "
                                  "within 6 dB and 45 deg, rad/s"),
 }
-_BAND_GRID = 2000
 
 
 @dataclass(frozen=True)
@@ -133,8 +133,31 @@ def _model(variant: Variant, comparison: Comparison, where: str, marginal: bool 
     return model if comparison.signal == "held" else SampledView(model)
 
 
+_MEMO: dict[bytes, dict] = {}
+
+
 def reference_function(reference: Reference, comparison: Comparison):
-    """The reference's response as a function of omega (rad/s), complex."""
+    """The reference's response as a function of omega (rad/s), complex.
+
+    Every candidate evaluates the reference on the same grids: the values are kept per process
+    (keyed by the reference and comparison's pickled bytes), each omega computed once."""
+    key = hashlib.sha256(pickle.dumps((reference, comparison))).digest()
+    if key not in _MEMO:
+        _MEMO.clear()   # one study at a time
+        _MEMO[key] = {"f": _reference_function(reference, comparison), "values": {}}
+    memo = _MEMO[key]
+
+    def F(w):
+        w = np.atleast_1d(np.asarray(w, dtype=float))
+        missing = np.array(sorted({float(q) for q in w} - memo["values"].keys()))
+        if len(missing):
+            memo["values"].update(zip(missing.tolist(), memo["f"](missing)))
+        return np.array([memo["values"][float(q)] for q in w], dtype=complex)
+
+    return F
+
+
+def _reference_function(reference: Reference, comparison: Comparison):
     if reference.variant is None:
         return continuous_reference(reference.numerator, reference.denominator)
     model = _model(reference.variant, comparison, "reference")
@@ -150,28 +173,33 @@ def _marginal(denominator) -> bool:
     return bool(len(roots)) and bool(np.any(np.abs(roots.real) <= 1e-12 * max(1.0, float(np.max(np.abs(roots))))))
 
 
-def table2_band(model, ref, w_max: float, lo: float) -> float:
-    """The largest omega in (lo, w_max] below which |20 log10|F/F_ref|| < 6 dB and |arg| < 45 deg
-    (Table 2's performance measure), refined by Brent's method; w_max if never exceeded."""
-    grid = np.geomspace(lo, w_max, _BAND_GRID)
-    F = lambda w: model.response(np.atleast_1d(w)).fundamental / ref(np.atleast_1d(w))  # noqa: E731
-    r = F(grid)
-    phase = np.unwrap(np.angle(r))
-    phase -= 2 * np.pi * np.round(phase[0] / (2 * np.pi))
-    excess = np.maximum(np.abs(20 * np.log10(np.abs(r))) / AMPLITUDE_DB, np.abs(np.degrees(phase)) / PHASE_DEG) - 1
-    over = np.nonzero(excess >= 0)[0]
-    if not len(over):
-        return float(w_max)
-    k = over[0]
-    if k == 0:
-        return float(grid[0])
+def table2_band(model, ref, T: float, scan_end_wT: float) -> float:
+    """Table 2's band in omega T: the first omega T in (0, ``scan_end_wT``] at which the amplitude
+    deviation |20 log10 |F/F_ref|| reaches 6 dB or the phase deviation |arg F/F_ref| (principal
+    value) reaches 45 deg; ``scan_end_wT`` if neither does.  The same scan as the seed's Table 2
+    regenerated (:func:`~derivations.responses.integration_response.first_limit`: a dense scan, a
+    narrow excursion refined, Brent's method), so that the two routes differ only in F."""
+    # the seed's Table 2 scan spacing (THETA_MAX / SCAN_POINTS = 5e-4 in omega T), over this range
+    points = max(1000, round(scan_end_wT * SCAN_POINTS / THETA_MAX))
+    grid = np.linspace(0.0, scan_end_wT, points + 1)[1:]
+    on_grid = {}
 
-    def g(w):
-        x = F(w)[0]
-        ph = phase[k - 1] + np.angle(x / r[k - 1])
-        return max(abs(20 * np.log10(abs(x))) / AMPLITUDE_DB, abs(np.degrees(ph)) / PHASE_DEG) - 1
+    def ratio(theta):
+        theta = np.atleast_1d(np.asarray(theta, dtype=float))
+        if theta.shape == grid.shape and np.array_equal(theta, grid):
+            if "r" not in on_grid:
+                on_grid["r"] = model.response(grid / T).fundamental / ref(grid / T)
+            return on_grid["r"]
+        return model.response(theta / T).fundamental / ref(theta / T)
 
-    return float(scipy.optimize.brentq(g, grid[k - 1], grid[k], xtol=1e-12 * grid[k]))
+    limits = []
+    for deviation, threshold in ((lambda th: np.abs(amplitude_db(ratio(th))), AMPLITUDE_DB),
+                                 (lambda th: np.abs(phase_deg(ratio(th))), PHASE_DEG)):
+        try:
+            limits.append(first_limit(deviation, threshold, scan_end_wT, points).value)
+        except ValueError:     # already beyond the threshold at the scan's first point
+            limits.append(0.0)
+    return float(min(min(limits), scan_end_wT))
 
 
 @dataclass
@@ -223,8 +251,8 @@ def measure(candidate: Candidate, reference: Reference, comparison: Comparison, 
             b = comparison.alias_frequency or math.sqrt(comparison.band[0] * comparison.band[1])
             row.alias_db = float(alias_attenuation(base, [b]).attenuation_db[0])
         if wanted("band"):
-            row.band_rad_s = table2_band(model, ref, comparison.scan_end_wT / row.T, comparison.band[0])
-            row.band_wT = row.band_rad_s * row.T
+            row.band_wT = table2_band(model, ref, row.T, comparison.scan_end_wT)
+            row.band_rad_s = row.band_wT / row.T
     except UnstableLoopError:
         row.status = "unstable"
     except ToolkitError as exc:

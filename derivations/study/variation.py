@@ -180,7 +180,11 @@ def _integration(cfg: Configuration, target: str, where: str):
     pairs = [(past[str(n)], n) for n in names if str(n) in past and (len(names) == 1 or past[str(n)] in names)]
     if len(names) == 2 and not pairs:
         raise fail("two variables, neither assigned the other's value after it (XPAST = X)")
-    X, XP = pairs[0] if pairs else (names[0], None)
+    if pairs:
+        X, XP = pairs[0]
+    else:   # Y = Y + DT*X: a past value may still be kept after it (XPAST = X)
+        X = names[0]
+        XP = next((FortranName(t) for t, v in past.items() if v == X), None)
     if sum(poly.coeffs()) != 1:
         raise fail(f"the weights of the integrand sum to {sum(poly.coeffs())}, not 1")
     return owner, sub, q, X, XP, DT
@@ -222,7 +226,9 @@ def _fresh_name(cfg: Configuration, stem: str) -> str:
 def _statement(Y: str, X: str, XP: str, DT: str, delta: sp.Expr) -> str:
     """Table 1's statement (:func:`~derivations.responses.integration.fortran_statement`) in the
     program's names, its frame time named as the program names it."""
-    rec = integration_recursion(delta if delta.is_Rational else sp.Float(sp.N(delta, 20), 20))
+    # Table 1 writes its ratios as small fractions (3*X/2); others print as decimals (0.818310*X)
+    small = delta.is_Rational and delta.q <= 12
+    rec = integration_recursion(delta if small else sp.Float(sp.N(delta, 20), 20))
     step = sp.Symbol(DT)
     rec = Recursion(rec.a, tuple(c.subs(_T, step) for c in rec.b))
     return fortran_statement(rec, names=(Y, X, XP), digits=_DIGITS, step=step).replace(" ", "")
