@@ -11,7 +11,7 @@ def test_product_first_axis_slowest():
     a = axis_changes({"kind": "integration", "targets": ["SMART:D"], "algorithms": ["euler", 0.7]}, "a")
     b = axis_changes({"kind": "frame_time", "values": [0.025, 0.05]}, "b")
     names = [n for n, _, _ in expand("Case 3", [a, b])]
-    assert names == ["Case 3: euler, 25 ms", "Case 3: euler, 50 ms", "Case 3: Δ=0.7, 25 ms", "Case 3: Δ=0.7, 50 ms"]
+    assert names == ["Case 3: Euler, 25 ms", "Case 3: Euler, 50 ms", "Case 3: Δ=0.7, 25 ms", "Case 3: Δ=0.7, 50 ms"]
 
 
 @pytest.mark.parametrize("axis, match", [

@@ -6,7 +6,7 @@ import pytest
 from derivations.responses import integration_response as ir
 from derivations.responses.integration import DELTA_EQ13
 from derivations.seed.studies import STUDIES_DIR
-from derivations.study.correction import SENSITIVITY, correct, folding_match
+from derivations.study.correction import SENSITIVITY, candidate_at, correct, folding_match
 from derivations.study.file import load_study
 
 
@@ -20,6 +20,7 @@ def double():
     return load_study(STUDIES_DIR / "double_integration.toml", allow_outside=True)
 
 
+@pytest.mark.slow
 def test_table2_optimum_of_the_second_ratio(double):
     """With the first integration rectangular, the Δ that maximises Table 2's band (the program through
     the transition matrix) is at least as good as its neighbours and as 0.818 by Eq. 14's algebra."""
@@ -33,3 +34,19 @@ def test_table2_optimum_of_the_second_ratio(double):
     assert not found.at_bound and len(found.sensitivity) == 2 and all(q["worse_by"] >= 0 for q in found.sensitivity)
     # the seed's 0.818 is not this optimum: it comes from Eq. 13's criterion (test above)
     assert not math.isclose(d, 0.81831, abs_tol=0.05)
+
+
+@pytest.mark.slow
+def test_two_free_ratios(double):
+    """Two free Δ (grid, then Nelder-Mead) by the fidelity criterion: no worse than the best grid
+    point and than the seed's pair, each ±0.01 move no better."""
+    import dataclasses
+    study = dataclasses.replace(double, comparison=dataclasses.replace(double.comparison, criterion="fidelity"))
+    c = dataclasses.replace(double.corrections[0], targets=("DINT:V", "DINT:X"), fixed=(), bounds=(0.5, 1.5))
+    found = correct(study, c)
+    assert len(found.deltas) == 2 and found.status == "ok"
+    assert all(q["worse_by"] >= -1e-12 for q in found.sensitivity)
+    from derivations.study.correction import _candidate
+    from derivations.study.measure import measure, score
+    seed = score(measure(candidate_at(c, (1.0, 0.81831)), study.reference, study.comparison), "fidelity")
+    assert found.value <= seed

@@ -24,11 +24,10 @@ def test_every_candidate_measured(results):
 
 def test_double_integration_matches_table2_algebra(results):
     res = results["double_integration"]
-    seed = next(r for r in res.rows if r["name"] == "DINT: rectangular+eq13")
+    seed = next(r for r in res.rows if r["name"] == "DINT: rectangular+Eq. 13")
     assert seed["band_wT"] == pytest.approx(ir.band((1.0, 0.81831), True)[0], rel=1e-9)
-    (fixed, both) = res.corrections
+    (fixed,) = res.corrections
     assert fixed.value * 0.05 > seed["band_wT"]          # the text's "not the optimum of its own measure"
-    assert both.value >= fixed.value * (1 - 1e-9)         # two free ratios do at least as well
 
 
 def test_faster_simulation_computer(results):

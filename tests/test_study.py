@@ -64,7 +64,7 @@ def test_a_good_study(folder):
     table = list(csv.DictReader(io.StringIO(study_csv(results))))
     assert table[0]["name"] == rows[0]["name"] and "smart.f" in table[0]["rewrites"]
     section = study_section(results)
-    assert section.template == "study" and section.data["conclusion"].startswith("By ")
+    assert section.template == "study" and section.data["conclusion"].source.startswith("Ranked by the fidelity index")
     assert {a.name for a in section.artifacts} >= {"figures/study_study.svg", "figures/study_study_table.csv"}
 
 
@@ -106,5 +106,5 @@ def test_users_study_and_its_report(tmp_path, capsys):
     out = tmp_path / "out"
     assert cli.main(["compare", str(PI / "study.toml"), "--workers", "1", "--quiet", "--out", str(out)]) == 0
     text = capsys.readouterr().out
-    assert "PI: euler, 100 ms" in text and "Correction" in text
+    assert "PI: Euler, 100 ms" in text and "Correction" in text
     assert (out / "report.html").is_file() and (out / "figures" / "study_study_table.csv").is_file()

@@ -20,6 +20,7 @@ from ..study.file import Study
 from ..study.measure import CRITERIA
 from ..study.ranking import rank
 from ..study.sweep import run
+from ..core.printing import Prose
 from .output import Artifact
 from .render import Section
 from .response_figures import figure_with_csv, pyplot
@@ -68,14 +69,14 @@ def _rank(row) -> str:
 def conclusion(results: StudyResults) -> str:
     """The study's finding in one paragraph, from its numbers."""
     study, rows = results.study, results.rows
-    key, larger, meaning = CRITERIA[study.comparison.criterion]
+    key, _, short, _ = CRITERIA[study.comparison.criterion]
     ok = [r for r in rows if r["rank"] is not None]
     bad = [r for r in rows if r["rank"] is None]
     parts = []
     if ok:
         best = ok[0]
         ties = [r["name"] for r in ok[1:] if r["rank"] == best["rank"]]
-        parts.append(f"By {meaning} against {study.reference.name}, the most faithful of the {len(rows)} candidates "
+        parts.append(f"Ranked by {short} against {study.reference.name}, the most faithful of the {len(rows)} candidates "
                      f"is {best['name']} ({_score(best, key)})" + (f", tied with {', '.join(ties)}" if ties else "")
                      + (f"; the least faithful is {ok[-1]['name']} ({_score(ok[-1], key)})" if len(ok) > 1 else "") + ".")
     else:
@@ -99,15 +100,16 @@ def conclusion(results: StudyResults) -> str:
 
 
 def _score(row, key: str) -> str:
-    value = row[key]
     if key == "band_rad_s":
-        return f"band ωT = {row['band_wT']:.3f}"
-    return f"{key.replace('_', ' ')} = {value:.4g}"
+        return f"band ωT {'≥ ' if row['band_capped'] else '= '}{row['band_wT']:.3f}"
+    unit = {"fidelity": "", "amplitude_db": " dB", "phase_deg": " deg", "excess_delay_s": " s"}[key]
+    return f"{row[key]:.4g}{unit}"
 
 
 def table_rows(rows) -> list[dict]:
     """The ranked rows as the table shows them (formatted cells)."""
-    return [{"rank": _rank(r), "name": r["name"], "cells": [_fmt(r[k], f) for k, _, f in COLUMNS],
+    return [{"rank": _rank(r), "name": Prose(r["name"]),
+             "cells": [("≥ " if k == "band_wT" and r.get("band_capped") else "") + _fmt(r[k], f) for k, _, f in COLUMNS],
              "status": r["status"], "error": r["error"], "rewrites": r["rewrites"],
              "score": _fmt(r["score"], "{:.4g}")} for r in rows]
 
@@ -135,7 +137,7 @@ def _overlay(results: StudyResults, stem: str):
     fig.tight_layout()
     caption = (f"{results.study.title}: the mismatch against {results.study.reference.name} over the band, "
                f"the best {min(len(ok), OVERLAY_MAX - 1)} candidates" + (" and the worst" if len(ok) >= OVERLAY_MAX else ""))
-    return figure_with_csv(fig, stem, header, columns, caption)
+    return figure_with_csv(fig, stem, header, columns, Prose(caption))
 
 
 def study_section(results: StudyResults, key: str = "study", stem: str | None = None,
@@ -147,18 +149,18 @@ def study_section(results: StudyResults, key: str = "study", stem: str | None = 
     table_csv = Artifact(f"figures/{stem}_table.csv", study_csv(results).encode("utf-8"))
     comparison = study.comparison
     data = {
-        "description": study.description,
-        "reference": study.reference.name,
+        "description": Prose(study.description),
+        "reference": Prose(study.reference.name),
         "signal": "the continuous (held) output, the fundamental of Eq. 16" if comparison.signal == "held"
                   else "the output at the frame starts, as Eqs. 12 and 14 compare",
         "compared": f"{comparison.output}/{comparison.input}",
         "band": f"{comparison.band[0]:g} to {comparison.band[1]:g} rad/s",
-        "criterion": CRITERIA[comparison.criterion][2],
+        "criterion": CRITERIA[comparison.criterion][3],
         "columns": [h for _, h, _ in COLUMNS],
         "rows": table_rows(results.rows),
         "corrections": [_correction_row(c) for c in results.corrections],
-        "conclusion": conclusion(results),
-        "findings": findings,
+        "conclusion": Prose(conclusion(results)),
+        "findings": Prose(findings),
         "figure": figure,
         "table_csv": table_csv.name,
     }
@@ -166,7 +168,7 @@ def study_section(results: StudyResults, key: str = "study", stem: str | None = 
 
 
 def _correction_row(c: Corrected) -> dict:
-    return {"name": c.name, "targets": ", ".join(c.targets), "deltas": ", ".join(f"{d:.6f}" for d in c.deltas),
+    return {"name": Prose(c.name), "targets": ", ".join(c.targets), "deltas": ", ".join(f"{d:.6f}" for d in c.deltas),
             "value": f"{c.value:.5g}", "statements": list(c.statements), "evaluations": c.evaluations,
             "sensitivity": "; ".join(f"{q['target']} {q['offset']:+.2f}: {q['value']:.4g}" for q in c.sensitivity),
             "at_bound": c.at_bound}

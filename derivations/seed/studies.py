@@ -35,7 +35,7 @@ def _row(results: StudyResults, name: str) -> dict:
 
 
 def _double(results: StudyResults) -> str:
-    seed = _row(results, "DINT: rectangular+eq13")
+    seed = _row(results, "DINT: rectangular+Eq. 13")
     fixed = results.corrections[0]
     eq13 = folding_match()
     below = next(q["value"] for q in fixed.sensitivity if q["offset"] < 0)
@@ -58,7 +58,7 @@ def _cases(results: StudyResults) -> str:
     parts = []
     for case in ("Case 2", "Case 3"):
         rows = [r for r in results.rows if r["name"].startswith(case + ":") and r["rank"] is not None]
-        printed = _row(results, f"{case}: adams+trapezoidal")
+        printed = _row(results, f"{case}: Adams+trapezoidal")
         parts.append(f"in {case} the best is {rows[0]['name'].split(': ')[1]} (fidelity {rows[0]['fidelity']:.4f}), "
                      f"the printed Adams plus trapezoidal ranks {printed['rank']} of {len(results.rows)} "
                      f"({printed['fidelity']:.4f})")

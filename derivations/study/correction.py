@@ -27,7 +27,7 @@ from ..responses.integration_response import single_ratio
 from .file import Correction, Study
 from .measure import CRITERIA, Candidate, measure, score
 
-__all__ = ["Corrected", "correct", "folding_match", "GRID", "GRID_2D", "MAXFEV", "SENSITIVITY", "DIGITS"]
+__all__ = ["Corrected", "correct", "candidate_at", "folding_match", "GRID", "GRID_2D", "MAXFEV", "SENSITIVITY", "DIGITS"]
 
 #: Grid points per free Δ: one Δ, and each of two (a product).
 GRID, GRID_2D = 21, 11
@@ -56,7 +56,9 @@ class Corrected:
     at_bound: bool = False             # the optimum is a bound of the search: it may improve beyond
 
 
-def _candidate(c: Correction, deltas) -> Candidate:
+def candidate_at(c: Correction, deltas) -> Candidate:
+    """The correction's configuration with its free integrations at ``deltas`` (rounded to the
+    statement's digits) and its fixed ones as stated."""
     changes = [("integration", f"{c.where}.fixed", (t,), (a,)) for t, a in c.fixed]
     changes += [("integration", c.where, (t,), (round(float(d), DIGITS),)) for t, d in zip(c.targets, deltas)]
     label = ", ".join(f"{t} Δ={round(float(d), DIGITS):g}" for t, d in zip(c.targets, deltas))
@@ -66,7 +68,7 @@ def _candidate(c: Correction, deltas) -> Candidate:
 def correct(study: Study, c: Correction, progress=lambda s: None) -> Corrected:
     """The Δ of ``c.targets`` optimising the study's criterion (module docstring)."""
     criterion = study.comparison.criterion
-    _, larger_better, _ = CRITERIA[criterion]
+    larger_better = CRITERIA[criterion][1]
     calls = [0]
     cache: dict[tuple, float] = {}
 
@@ -74,7 +76,7 @@ def correct(study: Study, c: Correction, progress=lambda s: None) -> Corrected:
         key = tuple(round(float(min(max(d, c.bounds[0]), c.bounds[1])), DIGITS) for d in deltas)
         if key not in cache:
             calls[0] += 1
-            row = measure(_candidate(c, key), study.reference, study.comparison, only=criterion)
+            row = measure(candidate_at(c, key), study.reference, study.comparison, only=criterion)
             v = score(row, criterion)
             cache[key] = v if row["status"] == "ok" and not math.isnan(v) else math.nan
         return cache[key]
@@ -113,7 +115,7 @@ def correct(study: Study, c: Correction, progress=lambda s: None) -> Corrected:
             w = value(tuple(moved))
             worse = (v - w) if larger_better else (w - v)
             sensitivity.append({"target": t, "offset": offset, "value": w, "worse_by": worse})
-    variant = _candidate(c, optimum).variant()
+    variant = candidate_at(c, optimum).variant()
     free = {t.split(":")[1] for t in c.targets}
     statements = tuple(q.after for q in variant.rewrites if q.axis == "integration" and q.names[0] in free)
     grid_values = tuple(value((d,)) for d in grid) if len(c.targets) == 1 else ()

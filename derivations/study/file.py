@@ -3,7 +3,8 @@
 Layout (TOML; paths relative to the study file)::
 
     title = "Case 3: which integration algorithms in SMART?"
-    description = "..."                    # optional: a paragraph for the report
+    description = "..."                    # optional: a paragraph for the report; formulas
+                                           # between $ signs ($1/s^2$) are typeset, as in names
 
     [reference]                            # the system being simulated: one of
     configuration = "../configs/case1.toml"
@@ -42,17 +43,23 @@ Every error names the study file and the key (``study.toml: sweep[0].axis[1].kin
 """
 from __future__ import annotations
 
+import re
 import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
 from ..core.errors import InputError
+from ..core.printing import Prose
 from ..core.text import check_text
+from ..program.config import check_latex
 from .axes import apply, axis_changes, expand
 from .measure import CRITERIA, Candidate, Comparison, Reference, _model
 from .variation import Variant, advance_ratio, load_variant
 
 __all__ = ["Study", "Correction", "load_study", "MAX_CANDIDATES"]
+
+#: Keys whose text may carry formulas between $ signs (shown typeset: core.printing.Prose).
+_PROSE = {"description", "name"}
 
 #: A sweep larger than this is refused (a typo in an axis should not start a day's run).
 MAX_CANDIDATES = 100_000
@@ -103,8 +110,15 @@ class _Keys:
         value = data.get(k, default)
         if not isinstance(value, str) or (default is None and not value):
             self.fail(f"{key}.{k}" if key else k, "expected a string")
-        return check_text(value, f"{self.name}: {key}.{k}" if key else f"{self.name}: {k}",
-                          lines="paragraph" if k == "description" else "one")
+        where = f"{self.name}: {key}.{k}" if key else f"{self.name}: {k}"
+        value = check_text(value, where, lines="paragraph" if k == "description" else "one")
+        if k in _PROSE:   # formulas between $ signs, each held to what a configuration's names may use
+            pieces = re.split(r"(?<!\\)\$", value)
+            if len(pieces) % 2 == 0:
+                raise InputError(where, "an unbalanced $: formulas stand between two $ signs (write \\$ for a dollar)")
+            for formula in pieces[1::2]:
+                check_latex(formula, where)
+        return value
 
 
 def _configuration(r: _Keys, spec: dict, key: str, base: Path, allow_outside: bool) -> Variant:
@@ -132,13 +146,14 @@ def _reference(r: _Keys, data: dict, base: Path, allow_outside: bool) -> Referen
         r.fail("reference", "expected exactly one of configuration = \"...\" or transfer = { numerator, denominator }")
     if "configuration" in spec:
         variant = _configuration(r, spec, "reference", base, allow_outside)
-        return Reference(spec.get("name") or variant.configuration().title, variant)
+        return Reference(r.string(spec, "reference", "name", default="") or Prose.quote(variant.configuration().title),
+                         variant)
     tf = r.table(spec["transfer"], "reference.transfer", {"numerator", "denominator"}, {"numerator", "denominator"})
     num = _numbers(r, tf["numerator"], "reference.transfer.numerator")
     den = _numbers(r, tf["denominator"], "reference.transfer.denominator")
     if not any(den):
         r.fail("reference.transfer.denominator", "the denominator is zero")
-    return Reference(spec.get("name") or "the continuous system G(s)", None, num, den)
+    return Reference(r.string(spec, "reference", "name", default="") or "the continuous system $G(s)$", None, num, den)
 
 
 def _comparison(r: _Keys, data: dict) -> Comparison:
@@ -207,7 +222,8 @@ def load_study(path, allow_outside: bool = False) -> Study:
         key = f"candidate[{i}]"
         r.table(spec, key, {"name", "configuration"}, {"configuration"})
         variant = _configuration(r, spec, key, base, allow_outside)
-        candidates.append(Candidate(spec.get("name") or variant.configuration().title, variant))
+        candidates.append(Candidate(r.string(spec, key, "name", default="") or Prose.quote(variant.configuration().title),
+                                    variant))
     for i, spec in enumerate(_list(r, data, "sweep")):
         key = f"sweep[{i}]"
         r.table(spec, key, {"name", "configuration", "axis"}, {"configuration", "axis"})
@@ -221,7 +237,7 @@ def load_study(path, allow_outside: bool = False) -> Study:
             size *= len(changes)
         if size > MAX_CANDIDATES:
             r.fail(key, f"{size} variants: more than {MAX_CANDIDATES}; split the sweep")
-        prefix = spec.get("name", variant.configuration().title)
+        prefix = r.string(spec, key, "name", default="") or Prose.quote(variant.configuration().title)
         expanded = expand(prefix, named)
         # each axis's first value is applied once here: a target the programs lack fails now, in one line
         for _, changes in named:
@@ -251,7 +267,7 @@ def load_study(path, allow_outside: bool = False) -> Study:
         changes = [("integration", f"{r.name}: {key}", (t.upper(),), (1,)) for t in targets]
         changes += [("integration", f"{r.name}: {key}.fixed", (t.upper(),), (a,)) for t, a in fixed.items()]
         apply(variant, tuple(changes), "check")
-        corrections.append(Correction(spec.get("name") or ", ".join(targets), variant,
+        corrections.append(Correction(r.string(spec, key, "name", default="") or ", ".join(targets), variant,
                                       tuple(t.upper() for t in targets),
                                       tuple((t.upper(), a) for t, a in fixed.items()), (bounds[0], bounds[1]),
                                       f"{r.name}: {key}"))

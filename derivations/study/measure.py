@@ -44,15 +44,16 @@ __all__ = ["Comparison", "Reference", "Candidate", "SampledView", "measure", "ta
 
 #: Table 2's thresholds: "less than 6 db amplitude deviation", "less than 45 deg phase deviation".
 AMPLITUDE_DB, PHASE_DEG = 6.0, 45.0
-#: The ranking criteria: name -> (row field, True if larger is better, what it means).
+#: The ranking criteria: name -> (row field, True if larger is better, its name, what it means).
 CRITERIA = {
-    "fidelity": ("fidelity", False, "the worst of |amplitude mismatch|/6 dB and |phase mismatch|/45 deg "
-                                    "over the band (Table 2's thresholds as units)"),
-    "amplitude": ("amplitude_db", False, "the largest |amplitude mismatch| over the band, dB"),
-    "phase": ("phase_deg", False, "the largest |phase mismatch| over the band, deg"),
-    "delay": ("excess_delay_s", False, "|excess delay| against the reference, s"),
-    "band": ("band_rad_s", True, "Table 2's band: the largest omega below which the mismatch stays "
-                                 "within 6 dB and 45 deg, rad/s"),
+    "fidelity": ("fidelity", False, "the fidelity index",
+                 "the fidelity index, the worst over the band of |amplitude mismatch|/6 dB and |phase "
+                 "mismatch|/45 deg (Table 2's thresholds as units; 1 is Table 2's limit)"),
+    "amplitude": ("amplitude_db", False, "the amplitude mismatch", "the largest |amplitude mismatch| over the band (dB)"),
+    "phase": ("phase_deg", False, "the phase mismatch", "the largest |phase mismatch| over the band (deg)"),
+    "delay": ("excess_delay_s", False, "the excess delay", "|excess delay| against the reference (s)"),
+    "band": ("band_rad_s", True, "Table 2's band", "Table 2's band, the largest omega below which the mismatch "
+                                                    "stays within 6 dB and 45 deg (larger is better)"),
 }
 
 
@@ -218,6 +219,7 @@ class _Row:
     alias_db: float = math.nan
     band_rad_s: float = math.nan
     band_wT: float = math.nan
+    band_capped: bool = False   # within 6 dB and 45 deg to the end of the scan
     curves: dict = field(default_factory=dict)
 
 
@@ -253,6 +255,7 @@ def measure(candidate: Candidate, reference: Reference, comparison: Comparison, 
         if wanted("band"):
             row.band_wT = table2_band(model, ref, row.T, comparison.scan_end_wT)
             row.band_rad_s = row.band_wT / row.T
+            row.band_capped = row.band_wT >= comparison.scan_end_wT * (1 - 1e-12)
     except UnstableLoopError:
         row.status = "unstable"
     except ToolkitError as exc:
@@ -265,6 +268,6 @@ def measure(candidate: Candidate, reference: Reference, comparison: Comparison, 
 
 def score(row: dict, criterion: str) -> float:
     """The row's value of ``criterion`` (:data:`CRITERIA`); nan for a row that is not ok."""
-    key, _, _ = CRITERIA[criterion]
+    key = CRITERIA[criterion][0]
     value = row[key]
     return abs(value) if row["status"] == "ok" and key != "band_rad_s" else value

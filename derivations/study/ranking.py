@@ -18,7 +18,7 @@ TIE_RTOL = 1e-9
 
 def rank(rows: list[dict], criterion: str) -> list[dict]:
     """``rows`` in ranked order, each with ``rank`` (int or None), ``tie`` (bool) and ``score``."""
-    _, larger_better, _ = CRITERIA[criterion]
+    larger_better = CRITERIA[criterion][1]
     scored = [dict(row, score=score(row, criterion)) for row in rows]
     ok = [r for r in scored if r["status"] == "ok" and not math.isnan(r["score"])]
     rest = [dict(r, rank=None, tie=False) for r in scored if r not in ok]

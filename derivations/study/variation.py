@@ -46,7 +46,9 @@ __all__ = ["Rewrite", "Variant", "load_variant", "integrate", "frame_time", "fra
 #: Table 1's family by name (and Eq. 13's fifth value); any number is an advance ratio too.
 ALGORITHMS = {"euler": sp.Integer(0), "trapezoidal": sp.Rational(1, 2), "rectangular": sp.Integer(1),
               "adams": sp.Rational(3, 2), "eq13": DELTA_EQ13}
-_LABELS = {v: k for k, v in ALGORITHMS.items()}
+#: How tables name them (Table 1's common names; Eq. 13's ratio by its equation).
+_LABELS = {sp.Integer(0): "Euler", sp.Rational(1, 2): "trapezoidal", sp.Integer(1): "rectangular",
+           sp.Rational(3, 2): "Adams", DELTA_EQ13: "Eq. 13"}
 # Eq. 13's ratio is irrational: the statement carries it to the seed's six decimals (0.818310)
 _DIGITS = 6
 
