@@ -207,7 +207,7 @@ def _known_section(key: str | None, keys) -> None:
 
 # --- audit -------------------------------------------------------------------------------
 
-def _audit_ledgers(target: str, allow_outside: bool = False):
+def _audit_ledgers(target: str, allow_outside: bool = False, candidate: str | None = None):
     """The configuration and the ledgers of its translation (a built-in case adds the comparison
     with the seed's hand derivation)."""
     from .core.errors import InputError
@@ -216,15 +216,40 @@ def _audit_ledgers(target: str, allow_outside: bool = False):
     from .seed.sources import BUILTIN, builtin_configuration
     from .seed.translation import seed_comparison
 
-    if target in BUILTIN:
+    if target in BUILTIN and candidate is None:
         configuration = builtin_configuration(target)
         translation = translate(configuration)
         return configuration, translation.ledgers + [seed_comparison(target, translation)]
     path = Path(target)
     if not path.is_file():
         raise InputError(target, f"neither a built-in case ({', '.join(BUILTIN)}) nor a configuration file")
+    if candidate is not None:
+        return _candidate_ledgers(path, candidate, allow_outside)
     configuration = load_configuration(path, allow_outside=allow_outside)
     return configuration, translate(configuration).ledgers
+
+
+def _candidate_ledgers(path: Path, name: str, allow_outside: bool):
+    """A study's candidate (Sec. IV.B): its rewrites' ledger, then its translation's ledgers (a
+    single-rate variant; a multirate one is the transition matrix's, which has no ledger)."""
+    from .core.errors import InputError
+    from .loops.translate import translate
+    from .seed.sources import SEED_DIR
+    from .study.file import load_study
+
+    own = path.resolve().is_relative_to(SEED_DIR.resolve())
+    study = load_study(path, allow_outside=allow_outside or own)
+    found = [c for c in study.candidates if c.name == name]
+    if not found:
+        names = [c.name for c in study.candidates]
+        raise InputError("--candidate", f"{path.name} has no candidate {name!r} (it has {len(names)}: "
+                                        + ", ".join(repr(n) for n in names[:6]) + (", ..." if len(names) > 6 else "") + ")")
+    variant = found[0].variant()
+    configuration = variant.configuration()
+    ledgers = [variant.ledger()]
+    if configuration.timing.synchronous and not configuration.skewed:
+        ledgers += translate(configuration).ledgers
+    return configuration, ledgers
 
 
 def _shown_text(step) -> list[str]:
@@ -257,7 +282,7 @@ def _audit_json(configuration, ledgers) -> dict:
 
 def _audit(args) -> int:
     def run() -> int:
-        configuration, ledgers = _audit_ledgers(args.target, args.allow_outside)
+        configuration, ledgers = _audit_ledgers(args.target, args.allow_outside, args.candidate)
         if args.json:
             print(json.dumps(_audit_json(configuration, ledgers), indent=1, ensure_ascii=False))
             return 0
@@ -526,10 +551,14 @@ def _parser() -> argparse.ArgumentParser:
                     "transfer functions) and print its ledgers: every step, its citation, its result and\n"
                     "how it was verified (exact, numeric at seeded points, cross-check by an independent\n"
                     "route, or given: a premise from the report).",
-        epilog="examples:\n  python build.py audit case2\n  python build.py audit examples/pi_euler/system.toml --json")
+        epilog="examples:\n  python build.py audit case2\n  python build.py audit examples/pi_euler/system.toml --json\n"
+               "  python build.py audit examples/pi_euler/study.toml --candidate 'PI: Adams, 50 ms'")
     audit.add_argument("target", metavar="CASE_OR_CONFIG",
                        help="case1, case2 or case3 (the seed's cases), or a configuration file")
     audit.add_argument("--json", action="store_true", help="the ledgers as JSON on stdout")
+    audit.add_argument("--candidate", metavar="NAME",
+                       help="with a study file as the target: that candidate's ledgers (its rewrites, verified "
+                            "against Table 1's family, then its translation)")
     audit.add_argument("--allow-outside", action="store_true",
                        help="let the configuration name program files outside its own directory")
     audit.set_defaults(run=_audit)

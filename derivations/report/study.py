@@ -26,7 +26,7 @@ from .render import Section
 from .response_figures import figure_with_csv, pyplot
 
 __all__ = ["StudyResults", "study_results", "study_section", "study_json", "study_csv", "conclusion", "table_rows",
-           "COLUMNS", "OVERLAY_MAX"]
+           "COLUMNS", "OVERLAY_MAX", "LEDGER_MAX"]
 
 #: The table's columns: (row key, heading, format).
 COLUMNS = (("amplitude_db", "amplitude (dB)", "{:+.3f}"), ("phase_deg", "phase (deg)", "{:+.2f}"),
@@ -34,6 +34,9 @@ COLUMNS = (("amplitude_db", "amplitude (dB)", "{:+.3f}"), ("phase_deg", "phase (
            ("band_wT", "Table 2 band (ωT)", "{:.3f}"), ("max_pole", "largest |p|", "{:.5f}"))
 #: Curves on the overlay figure at most: the best ones, and the worst for contrast.
 OVERLAY_MAX = 6
+#: A study with more candidates carries no rewrite ledgers in its section (``audit STUDY
+#: --candidate NAME`` prints any one's).
+LEDGER_MAX = 60
 
 
 @dataclass(frozen=True)
@@ -164,7 +167,15 @@ def study_section(results: StudyResults, key: str = "study", stem: str | None = 
         "figure": figure,
         "table_csv": table_csv.name,
     }
-    return Section(key, study.title, "Sec. IV.B", data, artifacts + [table_csv], template="study")
+    ledgers = []
+    if len(study.candidates) <= LEDGER_MAX:
+        for c in study.candidates:
+            if c.changes:
+                ledgers.append(dict(c.variant().ledger().to_data(), group=Prose(c.name)))
+    data["ledger_note"] = ("" if ledgers or not any(c.changes for c in study.candidates) else
+                           f"{len(study.candidates)} candidates: more than {LEDGER_MAX}, so their rewrite ledgers are "
+                           "not listed here; `build.py audit STUDY --candidate NAME` prints any one's.")
+    return Section(key, study.title, "Sec. IV.B", data, artifacts + [table_csv], template="study", ledgers=ledgers)
 
 
 def _correction_row(c: Corrected) -> dict:

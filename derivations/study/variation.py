@@ -66,6 +66,7 @@ class Rewrite:
     names: tuple[str, ...] = ()     # (Y, X, XPAST, frame time) of an integration
     intended: sp.Expr | None = None  # the advance ratio asked for (Eq. 13's is irrational)
     transfer: sp.Expr | None = None  # Y/X of the parsed new statement, in z
+    equation: sp.Basic | None = None  # the change as the program or configuration now states it
 
 
 @dataclass(frozen=True)
@@ -90,7 +91,8 @@ class Variant:
         """Each rewrite as a step; an integration's new statement verified against Eq. 9."""
         ledger = Ledger(f"variant {self.name} of {self.label}", "Sec. IV.B; Table 1; Eqs. 9-10")
         for q in self.rewrites:
-            ledger.given(f"{q.axis} at {q.where}: {q.before} to {q.after}", "rewrite", sp.Symbol("rewritten"))
+            ledger.given(f"{q.axis} at {q.where}: {q.before} to {q.after}", "rewrite",
+                         q.equation if q.equation is not None else ())
             if q.axis == "integration":
                 ledger.step(f"the new statement's $Y/X$ in $z$ (its past value $X/z$) is $G(z, \\Delta)$ "
                             f"of Table 1's family at $\\Delta = {sp.latex(q.delta)}$", "Eqs. 9-10",
@@ -256,7 +258,8 @@ def integrate(variant: Variant, target: str, algorithm, where: str) -> Variant:
     new_sub = parsed.subroutines[sub.name]
     rw = Rewrite("integration", q.where, q.text.strip(), statement + (f"; {XP}={X}" if new_past else ""),
                  _parsed_delta(new_sub, q.target, str(X), str(DT)), names, delta,
-                 _statement_transfer(new_sub, names))
+                 _statement_transfer(new_sub, names),
+                 next(a.equation() for a in new_sub.assignments if a.target == q.target))
     return variant.with_rewrite(variant.name, sources={**variant.sources, path: new}, rewrite=rw)
 
 
@@ -286,7 +289,8 @@ def frame_time(variant: Variant, computer: str | None, seconds, where: str) -> V
         name = _parameter_key(params, used[0], where)
         before = f"{name} = {params[name]['value']}"
         params[name] = {**params[name], "value": value}
-        rw = Rewrite("frame time", f"parameters.{name}", before, f"{name} = {value} s")
+        rw = Rewrite("frame time", f"parameters.{name}", before, f"{name} = {value} s",
+                     equation=sp.Eq(FortranName(name.upper()), sp.Rational(value)))
         return variant.with_rewrite(variant.name, data=data, rewrite=rw)
     key = next((k for k in comps if k.upper() == computer.upper()), None)
     if key is None:
@@ -297,8 +301,9 @@ def frame_time(variant: Variant, computer: str | None, seconds, where: str) -> V
     if not shared:
         before = f"{old} = {params[old]['value']}"
         params[old] = {**params[old], "value": value}
-        return variant.with_rewrite(variant.name, data=data,
-                                    rewrite=Rewrite("frame time", f"parameters.{old}", before, f"{old} = {value} s"))
+        return variant.with_rewrite(variant.name, data=data, rewrite=Rewrite(
+            "frame time", f"parameters.{old}", before, f"{old} = {value} s",
+            equation=sp.Eq(FortranName(old.upper()), sp.Rational(value))))
     # Case 4's convention: the frame time is no parameter of its own; each computer has one,
     # which its programs read for the shared name (bind)
     elsewhere = _references(data, old)
@@ -321,7 +326,8 @@ def frame_time(variant: Variant, computer: str | None, seconds, where: str) -> V
         if bind:
             spec["bind"] = bind
     rw = Rewrite("frame time", f"computer.{key}.frame_time", f"{old} = {shared_value} s (shared)",
-                 f"{old}_{key} = {value} s".upper().replace(" S", " s"))
+                 f"{old}_{key} = {value} s".upper().replace(" S", " s"),
+                 equation=sp.Eq(FortranName(f"{old}_{key}".upper()), sp.Rational(value)))
     return variant.with_rewrite(variant.name, data=data, rewrite=rw)
 
 
