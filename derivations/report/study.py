@@ -94,10 +94,10 @@ def conclusion(results: StudyResults) -> str:
         if c.status != "ok":
             parts.append(f"The correction of {c.name} failed.")
             continue
-        moved = "; ".join(f"{q['target']} {q['offset']:+.2f}: worse by {q['worse_by']:.3g}" for q in c.sensitivity)
+        moved = "; ".join(f"{q['target']} {q['offset']:+.2f}: {c.shown(q['value'])}" for q in c.sensitivity)
         bound = (" It lies on a bound of the search: the criterion may improve beyond it." if c.at_bound else "")
         parts.append(f"Correction ({c.name}): Δ = {', '.join(f'{d:.6f}' for d in c.deltas)} for "
-                     f"{', '.join(c.targets)} gives {c.value:.4g} ({moved}); the statement to use: "
+                     f"{', '.join(c.targets)} gives {c.shown(c.value)} ({moved}); the statement to use: "
                      f"{'; '.join(c.statements)}.{bound}")
     return " ".join(parts)
 
@@ -180,8 +180,8 @@ def study_section(results: StudyResults, key: str = "study", stem: str | None = 
 
 def _correction_row(c: Corrected) -> dict:
     return {"name": Prose(c.name), "targets": ", ".join(c.targets), "deltas": ", ".join(f"{d:.6f}" for d in c.deltas),
-            "value": f"{c.value:.5g}", "statements": list(c.statements), "evaluations": c.evaluations,
-            "sensitivity": "; ".join(f"{q['target']} {q['offset']:+.2f}: {q['value']:.4g}" for q in c.sensitivity),
+            "value": c.shown(c.value), "statements": list(c.statements), "evaluations": c.evaluations,
+            "sensitivity": "; ".join(f"{q['target']} {q['offset']:+.2f}: {c.shown(q['value'])}" for q in c.sensitivity),
             "at_bound": c.at_bound}
 
 

@@ -54,6 +54,11 @@ class Corrected:
     grid: tuple[tuple[float, ...], tuple[float, ...]]   # the grid's Δ and its values (one free Δ)
     status: str = "ok"
     at_bound: bool = False             # the optimum is a bound of the search: it may improve beyond
+    T: float = math.nan                # the loop's period at the optimum (Table 2's band in omega T)
+
+    def shown(self, value: float) -> str:
+        """A value of the criterion as tables show it (Table 2's band in omega T)."""
+        return f"ωT = {value * self.T:.4f}" if self.criterion == "band" else f"{value:.5g}"
 
 
 def candidate_at(c: Correction, deltas) -> Candidate:
@@ -120,9 +125,10 @@ def correct(study: Study, c: Correction, progress=lambda s: None) -> Corrected:
     statements = tuple(q.after for q in variant.rewrites if q.axis == "integration" and q.names[0] in free)
     grid_values = tuple(value((d,)) for d in grid) if len(c.targets) == 1 else ()
     at_bound = any(math.isclose(d, b, abs_tol=10.0 ** -DIGITS) for d in optimum for b in c.bounds)
+    period = measure(candidate_at(c, optimum), study.reference, study.comparison, only=criterion)["T"]
     return Corrected(c.name, c.targets, optimum, v, criterion, tuple(sensitivity), statements, calls[0],
                      (tuple(float(d) for d in grid), grid_values) if grid_values else ((), ()),
-                     "ok" if not math.isnan(v) else "failed", at_bound)
+                     "ok" if not math.isnan(v) else "failed", at_bound, period)
 
 
 def folding_match(delay: bool = False) -> float:

@@ -174,6 +174,8 @@ def _integration(cfg: Configuration, target: str, where: str):
     names = sorted(increment.free_symbols, key=str)
     if Y in names or DT in names:
         raise fail("the increment is not DT times a combination of other variables")
+    if len(names) > 2:
+        raise fail(f"the increment combines {len(names)} variables; Table 1's family has the integrand and its past value")
     poly = sp.Poly(increment, *names) if names else None
     if poly is None or poly.total_degree() != 1 or poly.coeff_monomial(1) != 0 or \
             any(not c.is_number for c in poly.coeffs()):
