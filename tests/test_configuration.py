@@ -206,8 +206,9 @@ def test_every_existing_configuration_still_loads():
 
     files = sorted(Path(CONFIGS_DIR).glob("*.toml")) + [Path(__file__).resolve().parents[1] / "examples"
                                                         / "pi_euler" / "system.toml"]
-    # Cases 1-3, Case 4 and its four element configurations, 50/70 ms, frame slip, the example
-    assert len(files) == 11
+    # Cases 1-3, Case 4 and its four element configurations, 50/70 ms, frame slip, the double
+    # integration (issue 13's study), the example
+    assert len(files) == 12
     for path in files:
         # the seed's configurations name its programs in seed/programs/, beside configs/
         multirate = path.name in ("case4.toml", "case3_50_70.toml", "frame_slip.toml")
