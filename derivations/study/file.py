@@ -53,7 +53,7 @@ from ..core.printing import Prose
 from ..core.text import check_text
 from ..program.config import check_latex
 from .axes import apply, axis_changes, expand
-from .measure import CRITERIA, Candidate, Comparison, Reference, _model
+from .measure import CRITERIA, Candidate, Comparison, Reference, compared_model
 from .variation import Variant, advance_ratio, load_variant
 
 __all__ = ["Study", "Correction", "load_study", "MAX_CANDIDATES"]
@@ -214,7 +214,7 @@ def load_study(path, allow_outside: bool = False) -> Study:
     reference = _reference(r, data, base, allow_outside)
     comparison = _comparison(r, data)
     try:
-        _model(reference.variant, comparison, "reference") if reference.variant else None
+        compared_model(reference.variant, comparison, "reference") if reference.variant else None
     except InputError as exc:
         r.fail("reference", f"{exc.what}: the reference has no compared signal {comparison.output}/{comparison.input}")
     candidates: list[Candidate] = []

@@ -37,9 +37,10 @@ from ..responses.fidelity import alias_attenuation, continuous_reference, effect
 from ..responses.hybrid import HybridResponse, UnstableLoopError
 from ..responses.integration_response import SCAN_POINTS, THETA_MAX, amplitude_db, first_limit, phase_deg
 from ..responses.transition import TransitionModel, transition_model
+from .axes import apply
 from .variation import Variant
 
-__all__ = ["Comparison", "Reference", "Candidate", "SampledView", "measure", "table2_band", "reference_function",
+__all__ = ["Comparison", "Reference", "Candidate", "SampledView", "measure", "compared_model", "table2_band", "reference_function",
            "AMPLITUDE_DB", "PHASE_DEG", "CRITERIA", "score"]
 
 #: Table 2's thresholds: "less than 6 db amplitude deviation", "less than 45 deg phase deviation".
@@ -101,7 +102,6 @@ class Candidate:
     labels: tuple = ()      # (axis, value label) pairs, for tables
 
     def variant(self) -> Variant:
-        from .axes import apply
         return apply(self.base, self.changes, self.name)
 
 
@@ -119,7 +119,9 @@ class SampledView:
         return HybridResponse(omega, np.array([0]), values, self.T, self.model.output, self.model.input, "sampled")
 
 
-def _model(variant: Variant, comparison: Comparison, where: str, marginal: bool = False):
+def compared_model(variant: Variant, comparison: Comparison, where: str, marginal: bool = False):
+    """The candidate's (or the reference's) transition model of the compared signal, or its
+    sampled view; a configuration without the signal is refused, naming ``where``."""
     cfg = variant.configuration()
     known = set(cfg.outside_inputs)
     if comparison.input not in known:
@@ -161,7 +163,7 @@ def reference_function(reference: Reference, comparison: Comparison):
 def _reference_function(reference: Reference, comparison: Comparison):
     if reference.variant is None:
         return continuous_reference(reference.numerator, reference.denominator)
-    model = _model(reference.variant, comparison, "reference")
+    model = compared_model(reference.variant, comparison, "reference")
     if not (model.model if isinstance(model, SampledView) else model).stable:
         raise InputError("reference", f"the reference {reference.name} is unstable: it cannot be compared with")
     return lambda w: model.response(w).fundamental
@@ -231,7 +233,7 @@ def measure(candidate: Candidate, reference: Reference, comparison: Comparison, 
         variant = candidate.variant()
         row.rewrites = [f"{q.where}: {q.before} -> {q.after}" for q in variant.rewrites]
         marginal = reference.variant is None and _marginal(reference.denominator)
-        model = _model(variant, comparison, f"candidate {candidate.name}", marginal)
+        model = compared_model(variant, comparison, f"candidate {candidate.name}", marginal)
         base = model.model if isinstance(model, SampledView) else model
         row.T = float(base.T)
         row.max_pole = float(np.max(np.abs(base.poles))) if len(base.poles) else 0.0
