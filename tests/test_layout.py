@@ -51,6 +51,7 @@ COVERED_BY = {
     "derivations.seed.case2": ("test_cases.py", "test_checks.py"),
     "derivations.seed.case3": ("test_cases.py", "test_checks.py"),
     "derivations.seed.case_result": ("test_cases.py",),
+    "derivations.seed.check_places": ("test_targets.py", "test_report.py"),
     "derivations.seed.contents": ("test_report.py",),
     "derivations.seed.digital_loop": ("test_cases.py",),
     "derivations.seed.formulation": ("test_report.py",),

@@ -69,3 +69,13 @@ def test_a_step_that_says_nothing_shows_nothing():
     ledger = Ledger("demo")
     ledger.given("premise", "Eq. 1", [sp.Eq(P, P, evaluate=False), sp.Eq(P, 2 * P, evaluate=False)])
     assert [m.tex for m in ledger.steps[0].math()] == ["{(GM_0)^T} = 2 {(GM_0)^T}"]
+
+
+def test_a_mark_names_the_latest_step_for_the_report_links():
+    ledger = Ledger("demo", "Eq. 1")
+    with pytest.raises(ValueError, match="demo: no step to mark"):
+        ledger.mark("x")
+    ledger.given("premise", "Eq. 1", z)
+    ledger.step("square", "algebra", z**2, z * z)
+    ledger.mark("case.x", "case.y")
+    assert ledger.to_data()["marks"] == {"case.x": 2, "case.y": 2}

@@ -7,7 +7,7 @@ import pytest
 
 import build
 from derivations.core.printing import Math, escape_latex
-from derivations.report.render import ReportBuildError, Section, html_environment, latex_environment
+from derivations.report.render import ReportBuildError, Section, anchor, html_environment, latex_environment
 
 EXAMPLE = Path(__file__).resolve().parent.parent / "examples" / "pi_euler" / "system.toml"
 
@@ -318,3 +318,68 @@ def test_a_users_report_reads_like_the_seeds(tmp_path):
     # results first: the ledgers follow the section, folded, with their one-line account
     assert html.index("Transfer functions") < html.index('<details class="ledgers" id="ledgers-translation">')
     assert "steps in" in tex and "Derivation:" not in tex   # the summary view
+
+
+class _CheckRows(HTMLParser):
+    """Every check row of the page (a row of a check table, a printed formula's entry) with the
+    targets of its links, and every id of the page."""
+
+    def __init__(self):
+        super().__init__()
+        self.ids, self.rows, self._in = set(), [], []
+
+    def handle_starttag(self, tag, attrs):
+        attrs = dict(attrs)
+        if "id" in attrs:
+            self.ids.add(attrs["id"])
+        classes = (attrs.get("class") or "").split()
+        if (tag == "table" and "checks" in classes) or (tag == "dl" and "formula-checks" in classes):
+            self._in.append(tag)
+        elif self._in and ((tag == "tr" and self._in[-1] == "table" and "id" in attrs)
+                           or (tag == "dt" and self._in[-1] == "dl")):
+            self.rows.append((attrs.get("id"), []))
+        elif self._in and self.rows and tag == "a" and "target" in classes:
+            self.rows[-1][1].append(attrs["href"])
+
+    def handle_endtag(self, tag):
+        if self._in and tag == self._in[-1]:
+            self._in.pop()
+
+
+def _linked_rows(html: str) -> _CheckRows:
+    parser = _CheckRows()
+    parser.feed(html)
+    return parser
+
+
+@pytest.mark.slow  # a full report build
+def test_every_check_row_links_to_where_its_value_was_computed(built):
+    html, tex = (built / "report.html").read_text(), (built / "report.tex").read_text()
+    checks = json.loads((built / "checks.json").read_text())
+    page = _linked_rows(html)
+    # each check appears at least in the whole table; every row has one link, to an id of the page
+    rows = {row for row, _ in page.rows}
+    assert all({f"check-table-{anchor(c['id'])}", f"check-formula-{anchor(c['id'])}"} & rows for c in checks)
+    missing = [(row, links) for row, links in page.rows if len(links) != 1 or links[0][1:] not in page.ids]
+    assert missing == []
+    # most values come from ledger steps (folded in HTML); the rest say what computed them
+    steps = sum(1 for _, links in page.rows if links[0].startswith("#ledger-"))
+    assert steps > len(page.rows) / 2
+    assert 'title="Table 2 regenerated: a numeric scan' in html
+
+
+def _hyperlinks(tex: str) -> tuple[set, set]:
+    import re
+
+    return set(re.findall(r"\\hyperlink\{([^}]*)\}", tex)), set(re.findall(r"\\hypertarget\{([^}]*)\}", tex))
+
+
+@pytest.mark.slow  # full report builds
+def test_every_pdf_link_has_its_target_in_both_views(built, built_full):
+    for d in (built, built_full):
+        links, anchors = _hyperlinks((d / "report.tex").read_text())
+        assert links and links - anchors == set()
+    summary, full = (_hyperlinks((d / "report.tex").read_text())[0] for d in (built, built_full))
+    # the summary prints no steps: its rows link to each section's ledger account; the full view to the step
+    assert not any(x.startswith("ledger-") for x in summary) and any(x.startswith("ledgers-") for x in summary)
+    assert any(x.startswith("ledger-case1-") for x in full)

@@ -183,6 +183,9 @@ class Ledger:
     title: str
     cite: str = ""
     steps: list[Step] = field(default_factory=list)
+    #: check-id prefixes (``case1.gm0``) -> the index of the step that produces the checked
+    #: value: the report links each check row to its step (:meth:`mark`)
+    marks: dict[str, int] = field(default_factory=dict)
 
     def _add(self, action, cite, result, check, evidence, measured=None, tolerance=None):
         self.steps.append(Step(len(self.steps) + 1, action, cite, result, check, evidence, measured, tolerance))
@@ -221,11 +224,19 @@ class Ledger:
     def result(self):
         return self.steps[-1].result
 
+    def mark(self, *prefixes: str) -> None:
+        """Name the latest step as the one whose result the checks ``prefix`` and ``prefix.*``
+        compare with a printed value (the report links their rows to it)."""
+        if not self.steps:
+            raise ValueError(f"{self.title}: no step to mark")
+        for prefix in prefixes:
+            self.marks[prefix] = self.steps[-1].index
+
     def to_data(self) -> dict:
         """The ledger as plain data for the templates (formulas as :class:`Math`; the title and
-        each action as :class:`Prose`, their ``$...$`` spans typeset)."""
+        each action as :class:`Prose`, their ``$...$`` spans typeset; ``marks`` as :meth:`mark`)."""
         return {
-            "title": Prose(self.title), "cite": self.cite,
+            "title": Prose(self.title), "cite": self.cite, "marks": dict(self.marks),
             "steps": [{"index": q.index, "action": Prose(q.action), "cite": q.cite, "check": q.check,
                        "evidence": q.evidence, "math": q.math()} for q in self.steps],
         }

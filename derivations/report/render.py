@@ -29,7 +29,7 @@ from ..core.printing import Math, Prose, Transcribed, escape_latex
 
 __all__ = ["Section", "TeX", "latex_environment", "html_environment", "render", "build_report",
            "ReportBuildError", "TEX_INSTALL_HINT", "TEX_PACKAGES", "FORMATS", "latexmk_available", "json_bytes",
-           "widest_fraction", "FRACTION_CHARS", "anchor"]
+           "widest_fraction", "FRACTION_CHARS", "anchor", "step_anchor", "ledgers_anchor", "figure_anchor"]
 
 
 
@@ -130,7 +130,7 @@ def latex_environment() -> jinja2.Environment:
         text.tex if isinstance(text, Transcribed) else escape_latex(text).replace(".", r".\allowbreak{}"))
     env.filters["display"] = _tex_display
     env.filters["breakwords"] = _break_long_words
-    env.filters["anchor"] = anchor
+    _anchors(env)
     # a transcribed formula shown as code may break after its braces and operators
     env.filters["breakcode"] = lambda text: markupsafe.Markup(
         re.sub(r"(\\\}|[=+,(*])", r"\1\\allowbreak{}", escape_latex(text)))
@@ -203,7 +203,7 @@ def html_environment() -> jinja2.Environment:
         lstrip_blocks=True, undefined=jinja2.StrictUndefined, keep_trailing_newline=True)
     env.filters["display"] = lambda m: markupsafe.Markup(
         m.mathml.replace('display="inline"', 'display="block"', 1))
-    env.filters["anchor"] = anchor
+    _anchors(env)
     env.filters["plain"] = lambda text: text.plain if isinstance(text, Prose) else str(text)
     return env
 
@@ -211,6 +211,29 @@ def html_environment() -> jinja2.Environment:
 def anchor(text) -> str:
     """An HTML id / PDF destination from a name: ``case1.gm0.gain`` -> ``case1-gm0-gain``."""
     return re.sub(r"[^A-Za-z0-9]+", "-", str(text)).strip("-")
+
+
+def step_anchor(section_key: str, ledger: int, step: int) -> str:
+    """The anchor of step ``step`` of the section's ``ledger``-th ledger (both from 1)."""
+    return anchor(f"ledger-{section_key}-{ledger}-{step}")
+
+
+def ledgers_anchor(section_key: str) -> str:
+    """The anchor of a section's ledgers: the folded block in HTML, the one-line account in the PDF."""
+    return anchor(f"ledgers-{section_key}")
+
+
+def figure_anchor(name: str) -> str:
+    """The anchor of a figure, from its file's name (``figures/fig14_case1_frequency.svg``)."""
+    return "fig-" + anchor(name)
+
+
+def _anchors(env: jinja2.Environment) -> jinja2.Environment:
+    """The one definition of the anchors, for both formats' templates and for the check rows'
+    targets (:mod:`derivations.report.targets`)."""
+    env.filters["anchor"] = anchor
+    env.globals.update(step_anchor=step_anchor, ledgers_anchor=ledgers_anchor, figure_anchor=figure_anchor)
+    return env
 
 
 def render(sections: list[Section], meta: dict) -> tuple[str, str]:

@@ -37,6 +37,7 @@ def _plant_ledger(result: CaseResult) -> sp.Expr:
         sp.Eq(dT.diff(_t), -a * dT + a * dTc), sp.Eq(d.diff(_t, 2), Z_w * d.diff(_t) - Z_dT * dT)])
     laplace = [sp.Eq(s * _dT, -a * _dT + a * _dTc), sp.Eq(s**2 * _d, Z_w * s * _d - Z_dT * _dT)]
     ledger.given("Laplace transform, zero initial conditions", "Case 1 text", laplace)
+    ledger.mark("case1.plant")  # the printed s-domain equations are compared with this step
     sol = sp.solve(laplace, [_dT, _d], dict=True)[0]
     ledger.step("eliminate $\\delta_T$: $G(s) = d/\\delta_{T_c}$", "Case 1 text",
                 sp.Eq(sp.Function("G")(s), plant_G()), sp.Eq(sp.Function("G")(s), sol[_d] / _dTc))
@@ -67,6 +68,7 @@ def _gm0_ledger(result: CaseResult, G: sp.Expr) -> sp.Expr:
     gm0 = sp.Function(r"(GM_0)^T")(z)
     ledger.step("residues of $G(s)/s \\cdot z/(z - e^{sT})$, times $(1 - z^{-1})$: partial fractions",
                 "Case 1 text; Refs. 1, 2", sp.Eq(gm0, sp.Add(*terms, evaluate=False)), sp.Eq(gm0, exact))
+    ledger.mark("case1.gm0.partial_fractions")
     result.formula_checks.append(check_formula(
         "case1.gm0.partial_fractions", "Sec. III, Case 1: (GM_0)^T partial fractions",
         "(GM_0)^T in a, Z_w, Z_deltaT, T", _printed_gm0(+1), sp.Add(*terms),
@@ -75,6 +77,7 @@ def _gm0_ledger(result: CaseResult, G: sp.Expr) -> sp.Expr:
     gm0_num = numeric(exact, values)
     ledger.step("substitute the stated values (exact rationals)", "Case 1 text",
                 sp.Eq(gm0, sp.cancel(gm0_num)), sp.Eq(gm0, numeric(sp.Add(*terms), values)))
+    ledger.mark("case1.gm0")  # its gain, zeros and poles are the checked values
     num_s, den_s = (sp.Poly(q, s) for q in sp.fraction(sp.cancel(numeric(G, values))))
     tf_s = ([float(c) for c in num_s.all_coeffs()], [float(c) for c in den_s.all_coeffs()])
     Tf = float(values[T])
@@ -102,6 +105,7 @@ def derive() -> CaseResult:
     sens = sp.Symbol(r"[1 + G_1^T (GM_0)^T]^{-1}")
     ledger.step("combine with $G_1$ (stated values)", "Eq. 15", sp.Eq(sens, S),
                 sp.Eq(sens, 1 / (1 + G1 * gm0)))
+    ledger.mark("case1.sens")
     # independent of sympy: G_1's coefficients and scipy's (GM_0)^T, combined pointwise
     Tf = float(values[T])
     num_s, den_s = (sp.Poly(q, s).all_coeffs() for q in sp.fraction(sp.cancel(numeric(G, values))))

@@ -43,13 +43,15 @@ from ..transforms.vector_switch import (
 from .sources import CONFIGS_DIR, REGISTRY_DIR
 
 __all__ = ["Element", "z2", "z3", "a0", "a1", "b1", "b2", "ELEMENTS", "element", "buffer_register",
-           "chain_ledger", "derived_forms", "load_printed", "formula_misreadings", "checks", "REGISTRY_FILE"]
+           "chain_ledger", "derived_forms", "BUFFER_TAGS", "load_printed", "formula_misreadings", "checks", "REGISTRY_FILE"]
 
 z2, z3 = sp.Symbol("z_2"), sp.Symbol("z_3")
 #: the transcription's shorthands (Case 4 (3), (5)): a_0, a_1 of CONTROL, b_1, b_2 the poles of G_3
 a0, a1, b1, b2 = sp.symbols("a_0 a_1 b_1 b_2")
 A0, A1 = K * (3 * T_L / T + 1), K * 3 * T_L / T
 ZN = {2: z2, 3: z3}
+#: the buffer registers (n_write, n_read) by the computer they feed, as the registry names them
+BUFFER_TAGS = {(2, 3): "buffer8400", (3, 2): "buffer1819"}
 
 REGISTRY_FILE = REGISTRY_DIR / "case4.toml"
 
@@ -102,15 +104,20 @@ def element(name: str) -> Element:
     raw = given[0].rhs if len(given) == 1 else given[0].rhs / given[1].rhs
     G = ledger.step(f"frame time $T/{n}$ of the common period $T$ = 150 ms; $z = z_{n} = e^{{sT/{n}}}$",
                     "Sec. III, Case 4", sp.factor(sp.cancel(raw.xreplace(frame))), raw.xreplace(frame))
+    # the translator's form at T/n (the registry's <name>.translated); without the read delay
+    # it is also the seed's form (<name>.seed)
+    ledger.mark(f"case4.{name}.switched" if delayed else f"case4.{name}")
     seed = G
     if delayed:
         seed = ledger.step(f"the seed's form: the input at index $n+1$ ($z_{n}$ times the translator's, whose input "
                            "is read at frame start, index n)", "Sec. III, Case 4; cf. Table 11",
                            sp.factor(sp.cancel(zn * G)), zn * G)
+        ledger.mark(f"case4.{name}")  # the seed's form, <name>.seed
     extra = {}
     if name == "G1":
         ledger.step("with $a_0 = K(3T_L/T + 1)$, $a_1 = 3K T_L/T$: $G_1 = (a_0 z_3 - a_1)/z_3$", "Case 4 (3)",
                     ((a0 * z3 - a1) / z3).subs({a0: A0, a1: A1}), seed)
+        ledger.mark("case4.G1.a0", "case4.G1.a1")
     if name == "G3":
         num, den = sp.fraction(sp.cancel(seed))
         lead = sp.Poly(den, zn).LC()
@@ -123,9 +130,11 @@ def element(name: str) -> Element:
         seed_b = ledger.given("$G_3$ with its poles named $b_1$, $b_2$ (the lift is then free of radicals)", "Case 4 (5)",
                               extra["numerator"] / ((zn - b1) * (zn - b2)))
         lifted = _lift(ledger, "G_3", seed_b, n, zn)
+        ledger.mark(f"case4.{name}.lifted")
         lifted_tr = _lift(ledger, "z_2^{-1} G_3", seed_b / zn, n, zn, " (the translator's)")
     else:
         lifted = _lift(ledger, f"G_{name[1]}", seed, n, zn)
+        ledger.mark(f"case4.{name}.lifted")
         lifted_tr = _lift(ledger, f"G_{name[1]}", G, n, zn, " (the translator's)") if delayed else lifted
     return Element(name, n, ledger, G, seed, lifted, lifted_tr, extra)
 
@@ -141,10 +150,15 @@ def buffer_register(n_write: int, n_read: int, convention: str = "write-first") 
     shifted = shifted.subs({z2: sp.exp(s * T / 2), z3: sp.exp(s * T / 3)})
     shifted = ledger.given(f"the $T/{n_write}$ hold advanced by $iT/{n_read}$ and delayed by $kT/{n_write}$",
                            "Case 4 (1), (2); Eqs. 4-7", shifted.applyfunc(sp.powsimp))
+    tag = f"case4.{BUFFER_TAGS[n_write, n_read]}"
+    if convention == "write-first":  # the registry's convention (the other ledger is shown beside it)
+        ledger.mark(f"{tag}.shifted")
     sampled = ledger.step(f"from the timing: at read instant $iT/{n_read}$ the value written last "
                           f"({convention}); checked against the unit pulses sampled at $t = mT$",
                           "issue 11 item 3", hold_sample_matrix(n_write, n_read, p, convention),
                           hold_sample_shifted(n_write, n_read, p, convention))
+    if convention == "write-first":
+        ledger.mark(f"{tag}.sampled")
     return ledger, shifted, sampled
 
 
@@ -173,7 +187,7 @@ def derived_forms() -> dict:
                 out[f"{name}.lifted[{i},{k}]"] = e.lifted[i, k]
                 out[f"{name}.lifted_translated[{i},{k}]"] = e.lifted_translated[i, k]
     out["G1.a0"], out["G1.a1"] = A0, A1
-    for (nw, nr), tag in (((2, 3), "buffer8400"), ((3, 2), "buffer1819")):
+    for (nw, nr), tag in BUFFER_TAGS.items():
         for convention in CONVENTIONS:
             _, shifted, sampled = buffer_register(nw, nr, convention)
             for i in range(nr):

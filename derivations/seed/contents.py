@@ -53,6 +53,9 @@ from ..report.output import Artifact
 from .parameters import infer_T_L, seed_parameters
 from ..report.pole_zero import pole_zero_artifacts
 from ..report.results import results_artifact
+from ..report.targets import link_checks
+from .causes import grouped, likely_cause
+from .check_places import PLACES
 from ..core import symbols
 from ..core.printing import Math
 from ..report.render import Section, json_bytes
@@ -118,20 +121,13 @@ def _parameters_section(entries: list) -> Section:
     }, ledgers=[ledger.to_data()])
 
 
-#: Check ids whose first part is not the key of the section that derives them.
-_HOME_OF_PREFIX = {"t2": "algorithmic_delay"}
-
-
-def _row(check: CheckResult, homes: dict | None = None) -> dict:
+def _row(check: CheckResult) -> dict:
     """A check row for the templates: formulas typeset, numbers as printed (damaged OCR cells
-    as the reader should see them), and with ``homes`` the section that derived it."""
+    as the reader should see them); :func:`seed_sections` adds its ``target``."""
     row = check.to_json()
     for key in ("published", "note"):  # damaged OCR cells as a reader should see them
         shown = transcribed(row[key])
         row[key] = shown if shown != row[key] else row[key]
-    prefix = check.id.split(".", 1)[0]
-    if homes is not None:
-        row["home"] = homes.get(_HOME_OF_PREFIX.get(prefix, prefix), homes["checks"])
     if check.formulas:
         row["published_math"], row["computed_math"] = (Math.of(f) for f in check.formulas)
     return row
@@ -246,15 +242,20 @@ def seed_sections(progress: Callable[[str], None] = lambda m: None,
     sections.append(Section("checks", "Published values against regenerated values", "all printed numbers", {
         "summary": _summary(checks), "rows": [_row(c) for c in checks if not c.formulas],
         "formula_checks": [_row(c) for c in checks if c.formulas]}))
-    # every section is numbered in the PDF, the errata first: a section's number is its place
-    homes = {s.key: {"key": s.key, "name": s.title.split(":")[0], "number": k + 2, "ledgers": bool(s.ledgers)}
-             for k, s in enumerate(sections)}
     # the errata lead the report (a reader's first question); the abstract states their counts
     sections.insert(0, Section("errata", "Errata: where the 1980 report and the regeneration differ", "findings", {
-        "rows": [_row(c, homes) for c in checks if c.status is not Status.AGREES and not c.formulas],
-        "formula_checks": [_row(c, homes) for c in checks if c.status is not Status.AGREES and c.formulas],
+        # each row's cause as a short phrase (one page); the whole note is its HTML title
+        "rows": [dict(_row(c), cause=likely_cause(c.note)) for c in checks
+                 if c.status is not Status.AGREES and not c.formulas],
+        "formula_checks": [dict(_row(c), cause=likely_cause(c.note)) for c in checks
+                           if c.status is not Status.AGREES and c.formulas],
+        # the PDF's one page: a matrix's entries with one finding as one row
+        "formula_rows": grouped([dict(_row(c), cause=likely_cause(c.note)) for c in checks
+                                 if c.status is not Status.AGREES and c.formulas]),
         **_errata_counts(checks)}))
     for section in sections:  # the seed's ASCII notation typeset wherever a reader reads it
         section.data, section.ledgers = displayed(section.data), displayed(section.ledgers)
+    # every check row links to the ledger step (or the figure, table) that computed its value
+    link_checks(sections, PLACES)
     return sections, [Artifact("checks.json", json_bytes([c.to_json() for c in checks])),
                       results_artifact(seed_translation.seed_translations(), BUILTIN)]

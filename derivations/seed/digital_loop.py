@@ -36,6 +36,7 @@ def derive_unity_loop(key: str, title: str, factors: list[tuple[str, sp.Expr]], 
     G_num = numeric(G, values)
     ledger.step("substitute the stated values", "Case 1 values; T_L inferred", sp.Eq(G_sym, sp.cancel(G_num)),
                 sp.Eq(G_sym, numeric(product, values)))
+    ledger.mark(f"{key}.G")  # G(z)'s printed gain, zeros and poles are compared with this step
     g = factor_values([coefficients(numeric(tf, values)) for _, tf in factors])
     ledger.cross_check("frequency response of G: the factors evaluated separately, multiplied pointwise",
                        cite, G_num, g, frequency_values(G_num), 1e-12, "numpy, factor by factor")
@@ -43,6 +44,7 @@ def derive_unity_loop(key: str, title: str, factors: list[tuple[str, sp.Expr]], 
     cl_sym = sp.Symbol(r"\frac{G}{1 + G}")
     ledger.step("close the loop: G/(1 + G)", "d = M_0 [1 + G]^{-1} G d_c^T", sp.Eq(cl_sym, CL),
                 sp.Eq(cl_sym, G_num / (1 + G_num)))
+    ledger.mark(f"{key}.CL")
     ledger.cross_check("frequency response of G/(1 + G), pointwise from the factors", cite, CL,
                        g / (1 + g), frequency_values(CL), 1e-12, "numpy, factor by factor")
     result.ledgers.append(ledger)

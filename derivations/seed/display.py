@@ -141,7 +141,8 @@ def display(text) -> Prose:
 #: The keys of section data whose text a reader reads as prose (never code: FORTRAN, file
 #: names, check ids and configuration keys are under other keys).
 PROSE_KEYS = frozenset({"title", "description", "text", "source", "caption", "intro", "quantity", "note",
-                        "action", "where", "findings", "reading", "group", "cite", "notes", "hold_note"})
+                        "action", "where", "findings", "reading", "group", "cite", "notes", "hold_note",
+                        "cause"})
 
 
 #: Keys whose values are code or files as written (program and configuration listings).

@@ -130,6 +130,7 @@ def eq13_ledger() -> Ledger:
     chosen = _half + 1 / sp.pi
     L.cross_check("the seed takes the root above 1/2 (the larger advance); printed 0.818310", "Eq. 13",
                   chosen, [float(chosen)], [0.818310], 6.2e-7, "printed value, half a unit in the 6th decimal")
+    L.mark("eq13.delta", "t2.rect_eq13.delta2")  # the printed Δ of Eq. 13 and of Table 2's double row
     return L
 
 
