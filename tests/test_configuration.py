@@ -253,3 +253,16 @@ def test_a_common_period_of_too_many_frames_is_refused(tmp_path):
     assert cfg.timing.phases == {"FCC": 501, "SIM": 500}
     with pytest.raises(InputError, match=r"^system\.toml: max_phases: expected a positive integer"):
         load_configuration(write(tmp_path, "max_phases = 0\n" + _two_rates("0.05", "0.075")), multirate=True)
+
+
+def test_a_title_carries_its_formulas_between_dollars_checked_when_read(tmp_path):
+    from derivations.core.printing import Prose, configured
+
+    good = BASE.replace('title = "two computers"', 'title = "two computers, $d/d_c$ at $T_{fcc}$"')
+    cfg = load_configuration(write(tmp_path, good))
+    assert isinstance(configured(cfg.title), Prose) and r"\(d/d_c\)" in configured(cfg.title).tex
+    with pytest.raises(InputError, match=r"^system\.toml: title: unpaired '\$': a formula is written between two"):
+        load_configuration(write(tmp_path, BASE.replace('title = "two computers"', 'title = "costs $5"')))
+    with pytest.raises(InputError, match=r"^system\.toml: title: LaTeX command \\input not allowed in a name$"):
+        load_configuration(write(tmp_path, BASE.replace('title = "two computers"',
+                                                        'title = "x $\\\\input{secret}$"')))

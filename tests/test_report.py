@@ -383,3 +383,16 @@ def test_every_pdf_link_has_its_target_in_both_views(built, built_full):
     # the summary prints no steps: its rows link to each section's ledger account; the full view to the step
     assert not any(x.startswith("ledger-") for x in summary) and any(x.startswith("ledgers-") for x in summary)
     assert any(x.startswith("ledger-case1-") for x in full)
+
+
+@pytest.mark.slow  # a report build with its PDF
+def test_a_users_formulas_in_titles_are_typeset(tmp_path):
+    """double_integrator's titles write their formulas between $ signs ("closed loop $y/y_c$"):
+    no ASCII mathematics reaches the reader of its report, and the formulas are set."""
+    example = EXAMPLE.parent.parent / "double_integrator" / "system.toml"
+    out = tmp_path / "report"
+    assert build.main(["--config", str(example), "--out", str(out), "--quiet"]) == 0
+    html, tex = (out / "report.html").read_text(), (out / "report.tex").read_text()
+    assert _ascii_math(_html_prose(html)) == {} and _ascii_math(_tex_prose(tex)) == {}
+    assert r"closed loop \(y/y_c\)" in tex and "closed loop <math" in html
+    assert "$" not in _html_prose(html) and "$y" not in tex

@@ -11,7 +11,7 @@ from latex2mathml.converter import convert as _latex_to_mathml
 
 from .symbols import LATEX_NAMES
 
-__all__ = ["to_latex", "to_mathml", "escape_latex", "Math", "Prose", "Transcribed", "ILLEGIBLE"]
+__all__ = ["to_latex", "to_mathml", "escape_latex", "Math", "Prose", "Transcribed", "ILLEGIBLE", "configured"]
 
 
 def to_latex(expr, **settings) -> str:
@@ -107,6 +107,20 @@ class Prose:
 
     def __repr__(self):
         return f"Prose({self.plain!r})"
+
+
+def configured(text):
+    """A configuration's own text (a title): its ``$...$`` formulas set as mathematics, as the
+    derivations' :class:`Prose` is, the rest shown as written; text without a ``$`` stays a
+    ``str``.  The configuration reader has checked every formula against its LaTeX grammar
+    (:func:`derivations.program.config.check_latex`) and refused an unpaired ``$``.
+
+    >>> print(configured("loop $d/d_c$").tex)
+    loop \\(d/d_c\\)
+    >>> configured("x/u")
+    'x/u'
+    """
+    return Prose(text) if isinstance(text, str) and "$" in text else text
 
 
 #: What a reader sees where the transcription holds a glyph the PDF's fonts cannot set.

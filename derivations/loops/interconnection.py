@@ -17,7 +17,6 @@ from collections.abc import Mapping
 from ..program.model import Computer, Cut, PlantPath, Wanted
 from ..core.errors import DerivationError, InputError
 from ..core.ledger import Ledger
-from ..core.printing import Prose
 from .algebra import frequency_values, unit_circle_points
 from ..difference.signals import SignalTable
 from ..core.symbols import s, z
@@ -66,7 +65,8 @@ def plant_discrete(ledger: Ledger, path: PlantPath, T: sp.Symbol, values: dict, 
     from ..core.numeric import tf_eval
     from ..transforms.zoh import zoh_partial_fractions, zoh_residues, zoh_scipy
 
-    ledger.given(f"continuous plant from {path.input} to {path.output}: {Prose.quote(path.title)}", cite,
+    # a title's $...$ are formulas (checked when the configuration was read): the action is Prose
+    ledger.given(f"continuous plant from {path.input} to {path.output}: {path.title}", cite,
                  sp.Eq(sp.Symbol("G(s)"), sp.factor(path.G), evaluate=False))
     try:
         H = zoh_residues(path.G, s, z, T)
@@ -157,5 +157,5 @@ def ratio(ledger: Ledger, wanted: Wanted, solution: dict, signals: SignalTable, 
                              "signal") from None
     H = sp.cancel(sp.together(H))
     # an untitled ratio's title is its name: say it once
-    ledger.step(wanted.name if wanted.title == wanted.name else f"{wanted.name}: {Prose.quote(wanted.title)}", cite, presented(name, sp.factor(H)), presented(name, H))
+    ledger.step(wanted.name if wanted.title == wanted.name else f"{wanted.name}: {wanted.title}", cite, presented(name, sp.factor(H)), presented(name, H))
     return sp.factor(H)

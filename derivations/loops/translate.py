@@ -30,7 +30,6 @@ from ..core.errors import InputError, NoUniqueSolution
 from ..difference.execution import execute, execute_computer, parameter_floats
 from .interconnection import connect, processor_relations, ratio
 from ..core.ledger import Ledger
-from ..core.printing import Prose
 from ..difference.signals import SignalTable
 from ..core.algebra import canonical, presented
 from ..core.symbols import z
@@ -300,7 +299,7 @@ def translate(cfg: Configuration) -> "Translation":
     loops, tfs, compact, data, all_plants = [], {}, {}, {}, {}
     for cut in cuts:
         cite = cfg.cite or "Sec. II.D"
-        ledger = Ledger(f"{Prose.quote(cfg.title)}: {_loop_title(cut)}", _cite("Sec. II.D steps 2-4", cfg.cite))
+        ledger = Ledger(f"{cfg.title}: {_loop_title(cut)}", _cite("Sec. II.D steps 2-4", cfg.cite))
         wanted = [w for w in cfg.transfer.values() if w.cut == cut]
         ces = {}
         for name, base in by_name.items():

@@ -147,7 +147,14 @@ class _Reader:
         where = f"{key}.{sub}" if key else sub
         if not isinstance(value, str) or not value.strip():
             self.fail(where, "expected a non-empty string")
-        return check_text(value.strip(), f"{self.name}: {where}", lines=lines)
+        text = check_text(value.strip(), f"{self.name}: {where}", lines=lines)
+        if sub in ("title", "description"):  # their $...$ are set as formulas (core.printing.configured)
+            spans = text.split("$")
+            if len(spans) % 2 == 0:
+                self.fail(where, "unpaired '$': a formula is written between two, $x_c$")
+            for span in spans[1::2]:
+                check_latex(span, f"{self.name}: {where}")
+        return text
 
     def strings(self, data: dict, key: str, sub: str, default=None) -> list[str]:
         if sub not in data:

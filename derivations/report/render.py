@@ -129,6 +129,8 @@ def latex_environment() -> jinja2.Environment:
     env.filters["breakable"] = lambda text: markupsafe.Markup(
         text.tex if isinstance(text, Transcribed) else escape_latex(text).replace(".", r".\allowbreak{}"))
     env.filters["display"] = _tex_display
+    # the PDF's metadata are text: a title's formulas as their LaTeX source
+    env.filters["plain"] = lambda text: text.plain if isinstance(text, Prose) else str(text)
     env.filters["breakwords"] = _break_long_words
     _anchors(env)
     # a transcribed formula shown as code may break after its braces and operators

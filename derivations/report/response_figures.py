@@ -25,7 +25,7 @@ import math
 import numpy as np
 
 from ..core.errors import InputError
-from ..core.printing import Prose
+from ..core.printing import Prose, configured
 from ..responses import fidelity as F
 from ..responses.hybrid import HybridModel, hybrid_model
 from ..responses.intersample import intersample_model
@@ -301,7 +301,9 @@ def system_data(cfg, model: HybridModel, translation, label: str, stem: str | tu
     An unstable loop gets its metrics (poles, margins) and no figure.
     """
     stems = (f"{stem}_frequency", f"{stem}_sinusoid") if isinstance(stem, str) else tuple(stem)
-    data = {"label": label, "output": model.output, "input": model.input, "hold": model.hold,
+    # a configuration's title may carry $...$ formulas (validated when read): set as mathematics in
+    # the text and by matplotlib's mathtext in the figures' titles
+    data = {"label": configured(label), "output": model.output, "input": model.input, "hold": model.hold,
             "hold_note": HOLD_NOTES[model.hold], "T": f"{model.T:g}", "figures": [],
             # a multirate loop's T is its common period, the period of its aliases
             "T_name": "frame time" if cfg is not None else "common period"}
@@ -318,7 +320,7 @@ def system_data(cfg, model: HybridModel, translation, label: str, stem: str | tu
     title = f"{label}\nd/d_c = {model.output}/{model.input} with aliases"
     f, arts = figure_with_csv(frequency_plot(fd, title), stems[0], header, columns,
                               frequency_caption or Prose(f"Frequency response $d/d_c$ = {model.output}/{model.input} "
-                                                         f"with aliases (Eqs. 16-17): {Prose.quote(label)}"))
+                                                         f"with aliases (Eqs. 16-17): {label}"))
     data["figures"].append(f)
     artifacts += arts
     if model.hold != "impulse":
@@ -326,8 +328,8 @@ def system_data(cfg, model: HybridModel, translation, label: str, stem: str | tu
         title = f"{label}\n{model.output} for {model.input} = sin({b_sin:.4g} t), steady state"
         f, arts = figure_with_csv(sinusoid_plot(sd, title), stems[1], ["t_s", "input", "output"],
                                   [sd["t"], sd["input"], sd["output"]],
-                                  sinusoid_caption or f"{title.replace(chr(10), ': ')}, exact at t = kT/{sd['N']} "
-                                                      "(Eqs. 18-19)")
+                                  sinusoid_caption or configured(f"{title.replace(chr(10), ': ')}, exact at t = "
+                                                                 f"kT/{sd['N']} (Eqs. 18-19)"))
         data["figures"].append(f)
         artifacts += arts
     data["sinusoid_b"] = f"{b_sin:.4g}"

@@ -18,7 +18,7 @@ import sympy as sp
 
 from ..program.model import Configuration
 from ..core.errors import UnshowableResult
-from ..core.printing import Math, escape_latex, to_latex
+from ..core.printing import Math, configured, escape_latex, to_latex
 from .render import FRACTION_CHARS, Section, TeX, widest_fraction
 from ..core.notation import seed_form
 from ..core.numeric import coefficients
@@ -68,7 +68,7 @@ def _computer_data(tr: Translation, ct) -> dict:
         rows.append({"where": a.where, "file": a.file, "line": a.line, "subroutine": a.subroutine,
                      "fortran": " ".join(a.text.split()), "fortran_tex": _tt_statement(" ".join(a.text.split())),
                      "difference": Math.of(q.equation), "z": zq.math})
-    return {"name": c.name, "title": c.title if c.title != c.name else "", "frame_time": Math.of(cfg.timing.schedules[c.name].symbol),
+    return {"name": c.name, "title": configured(c.title) if c.title != c.name else "", "frame_time": Math.of(cfg.timing.schedules[c.name].symbol),
             "frame_time_fortran": c.frame_time, "calls": [s_.name for s_ in c.calls], "reads": reads,
             "writes": writes, "rows": rows}
 
@@ -190,7 +190,7 @@ def _figure(H, cfg: Configuration, name: str, label: str, stem: str):
     if at_values == 0:
         return None, []
     form = seed_form(*coefficients(at_values))
-    return pole_zero_artifacts(form, [], name, f"{label}: poles and zeros at the parameter values",
+    return pole_zero_artifacts(form, [], name, configured(f"{label}: poles and zeros at the parameter values"),
                                stem, short_title=label, compare=False)
 
 
@@ -210,7 +210,7 @@ def case_data(tr: Translation, key: str | None = None, figures: bool = False) ->
         from ..transforms.zoh import zoh_partial_fractions
 
         P = plant_symbol(k, len(cfg.plant))
-        plant.append({"title": p.title, "input": p.input, "output": p.output,
+        plant.append({"title": configured(p.title), "input": p.input, "output": p.output,
                       "G": Math.of(sp.Eq(sp.Symbol("G(s)"), _decimals(sp.factor(p.G)), evaluate=False)),
                       "GM0": Math.of(sp.Eq(P, sp.Add(*zoh_partial_fractions(p.G, s, z, cfg.timing.frame_time),
                                                      evaluate=False), evaluate=False)),
@@ -234,22 +234,22 @@ def case_data(tr: Translation, key: str | None = None, figures: bool = False) ->
                                    f"{base}_{name}_pole_zero")
             artifacts += arts
             figure = dict(figure, width="0.5")
-        tfs.append({"name": name, "title": w.title if w.title != name else "",
+        tfs.append({"name": name, "title": configured(w.title) if w.title != name else "",
                     "math": [Math.of(q) for q in _shown(label, compact) if not _trivial(q)],
                     "explicit": explicit, "numeric": None if zero else _numeric(H, cfg, w.key),
                     "zero": zero, "causes": (causes or []) if zero else [], "figure": figure})
     corrections = [{"file": p.name, "text": t} for p in cfg.programs for t in p.corrections]
     return {
-        "key": base, "title": cfg.title, "artifacts": artifacts,
+        "key": base, "title": configured(cfg.title), "artifacts": artifacts,
         "program_notes": [_program_note(q) for p in cfg.programs for q in p.notes], "cite": cfg.cite,
-        "description": " ".join(cfg.description.split()), "config_name": cfg.name,
+        "description": configured(" ".join(cfg.description.split())), "config_name": cfg.name,
         "config": _listing(cfg.name, _source(cfg)) if _source(cfg) else None,
         "tables": dict(cfg.tables), "parameters": params,
         "computers": [_computer_data(tr, ct) for ct in tr.computers],
         "plant": plant, "transfer": tfs,
         "listings": [_listing(p.name, p.text) for p in cfg.programs],
         "corrections": corrections, "notes": [_note(tr, q) for q in cfg.notes],
-        "ledgers": [dict(l.to_data(), group=cfg.title) for l in tr.ledgers],
+        "ledgers": [dict(l.to_data(), group=configured(cfg.title)) for l in tr.ledgers],
     }
 
 
@@ -282,7 +282,7 @@ def translation_section(translations, keys=None, extra_ledgers=None, figures: bo
         data = case_data(tr, keys[k] if keys else None, figures)
         artifacts += data.pop("artifacts")
         if extra_ledgers and extra_ledgers[k]:
-            data["ledgers"] += [dict(l.to_data(), group=tr.configuration.title) for l in extra_ledgers[k]]
+            data["ledgers"] += [dict(l.to_data(), group=configured(tr.configuration.title)) for l in extra_ledgers[k]]
         cases.append(data)
     # the ledgers follow the results (Section.ledgers), grouped by configuration
     ledgers = [l for case in cases for l in case.pop("ledgers")]

@@ -13,6 +13,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Callable
 
+from ..core.printing import configured
 from ..program.config import load_configuration
 from .output import Artifact
 from .render import Section
@@ -33,12 +34,12 @@ def user_sections(path: Path, progress: Callable[[str], None],
 
     progress(f"reading {path}")
     configuration = load_configuration(path, allow_outside=allow_outside, multirate=True)
-    meta = {"title": configuration.title,
+    meta = {"title": configured(configuration.title),
             "subtitle": f"Configuration {Path(path).name}, analysed by the procedure of NASA CR-152340, Sec. II.D",
-            "abstract": configuration.description or "",
+            "abstract": configured(configuration.description or ""),
             # the PDF's metadata (hyperref) and the page's <meta>: what the document is, not who wrote the simulator
             "author": f"delay-analysis, from the configuration {Path(path).name}",
-            "subject": f"{configuration.title}: transfer functions derived from the programs by the procedure "
+            "subject": f"{configured(configuration.title)}: transfer functions derived from the programs by the procedure "
                        "of NASA CR-152340 (Sec. II.D), verified against a frame-by-frame run, and their "
                        "hybrid frequency responses",
             "keywords": ["simulator", "time delay", "z-transform", "zero-order hold", Path(path).stem]}
