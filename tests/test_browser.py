@@ -69,6 +69,18 @@ def test_a_folded_ledger_opens(page):
     assert details.get_attribute("open") is not None and first_step.is_displayed()
 
 
+def test_a_check_row_opens_the_folded_step_that_computed_it(page):
+    driver, _ = page
+    link = driver.find_element("css selector", "#errata-table a.target[href^='#ledger-']")
+    step = driver.find_element("id", link.get_attribute("href").split("#", 1)[1])
+    assert not step.is_displayed()          # folded
+    driver.execute_script("arguments[0].scrollIntoView()", link)
+    link.click()
+    # the browser opens the <details> that holds a fragment's target (no script in the page)
+    assert step.is_displayed() and step.find_element("xpath", "./ancestor::details").get_attribute("open") is not None
+    driver.execute_script("document.querySelectorAll('details').forEach(d => d.open = false); location.hash = ''")
+
+
 def test_every_figure_loads(page):
     driver, _ = page
     images = driver.execute_script(

@@ -396,3 +396,16 @@ def test_a_users_formulas_in_titles_are_typeset(tmp_path):
     assert _ascii_math(_html_prose(html)) == {} and _ascii_math(_tex_prose(tex)) == {}
     assert r"closed loop \(y/y_c\)" in tex and "closed loop <math" in html
     assert "$" not in _html_prose(html) and "$y" not in tex
+
+
+@pytest.mark.slow  # a full report build
+def test_the_errata_fit_one_page(built):
+    from pypdf import PdfReader
+
+    reader = PdfReader(built / "report.pdf")
+    top = [o for o in reader.outline if not isinstance(o, list)]
+    assert "Errata" in top[0].title
+    first, after = (reader.get_destination_page_number(o) for o in top[:2])
+    assert after - first in (0, 1)
+    if after == first + 1:  # the next section opens the next page: no errata row ran onto it
+        assert reader.pages[after].extract_text().strip().startswith(top[1].title)

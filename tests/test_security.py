@@ -121,8 +121,11 @@ def test_html_holds_the_text_escaped(built):
     assert "script" not in parser.tags and parser.tags.count("math") == page.count("<math")
     shown = "".join(parser.text)
     for field, text in texts.items():
-        # what the reader sees is the text itself, entities and all (its & escaped once more)
-        assert text in shown or " ".join(text.split()) in " ".join(shown.split()), f"{field} not shown verbatim"
+        # what the reader sees is the text itself, entities and all (its & escaped once more); a
+        # title's (and the description's) $x$ is a formula, checked when read: MathML whose text is x
+        seen = [t for t in (text, text.replace("$x$", "x"))
+                if t in shown or " ".join(t.split()) in " ".join(shown.split())]
+        assert seen, f"{field} not shown verbatim"
     assert html.escape("&amp;") in page
 
 
