@@ -46,7 +46,7 @@ def test_the_longest_prefix_decides_and_places_say_what_they_are():
     assert rows["c", "c.x"]["anchor"] == "ledger-c-2-2"            # rows nested anywhere in the data
     assert rows["errata", "c.x.1"] == rows["c", "c.x.1"]
     assert rows["c", "t.1"] == {"kind": "place", "anchor": "table-t", "summary_anchor": "table-t",
-                                "label": "Sec. 3 Table T", "about": "a scan, not a ledger step"}
+                                "label": "Sec. 3, Table T", "about": "a scan, not a ledger step"}
 
 
 def test_a_row_without_a_target_is_refused_by_name():

@@ -55,7 +55,7 @@ def targets(sections: list[Section], places: dict[str, dict] | None = None) -> d
         if spec["section"] not in numbers:
             continue  # a report without that section (``--only``) has no row to link either
         out[prefix] = {"kind": "place", "anchor": spec["anchor"], "summary_anchor": spec["anchor"],
-                       "label": f"Sec. {numbers[spec['section']]} {spec['what']}", "about": spec["about"]}
+                       "label": f"Sec. {numbers[spec['section']]}, {spec['what']}", "about": spec["about"]}
     return out
 
 
