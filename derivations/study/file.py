@@ -49,7 +49,6 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..core.errors import InputError
-from ..core.printing import Prose
 from ..core.text import check_text
 from ..program.config import check_latex
 from .axes import apply, axis_changes, expand
@@ -146,7 +145,7 @@ def _reference(r: _Keys, data: dict, base: Path, allow_outside: bool) -> Referen
         r.fail("reference", "expected exactly one of configuration = \"...\" or transfer = { numerator, denominator }")
     if "configuration" in spec:
         variant = _configuration(r, spec, "reference", base, allow_outside)
-        return Reference(r.string(spec, "reference", "name", default="") or Prose.quote(variant.configuration().title),
+        return Reference(r.string(spec, "reference", "name", default="") or variant.configuration().title,
                          variant)
     tf = r.table(spec["transfer"], "reference.transfer", {"numerator", "denominator"}, {"numerator", "denominator"})
     num = _numbers(r, tf["numerator"], "reference.transfer.numerator")
@@ -222,7 +221,7 @@ def load_study(path, allow_outside: bool = False) -> Study:
         key = f"candidate[{i}]"
         r.table(spec, key, {"name", "configuration"}, {"configuration"})
         variant = _configuration(r, spec, key, base, allow_outside)
-        candidates.append(Candidate(r.string(spec, key, "name", default="") or Prose.quote(variant.configuration().title),
+        candidates.append(Candidate(r.string(spec, key, "name", default="") or variant.configuration().title,
                                     variant))
     for i, spec in enumerate(_list(r, data, "sweep")):
         key = f"sweep[{i}]"
@@ -237,7 +236,7 @@ def load_study(path, allow_outside: bool = False) -> Study:
             size *= len(changes)
         if size > MAX_CANDIDATES:
             r.fail(key, f"{size} variants: more than {MAX_CANDIDATES}; split the sweep")
-        prefix = r.string(spec, key, "name", default="") or Prose.quote(variant.configuration().title)
+        prefix = r.string(spec, key, "name", default="") or variant.configuration().title
         expanded = expand(prefix, named)
         # each axis's first value is applied once here: a target the programs lack fails now, in one line
         for _, changes in named:
