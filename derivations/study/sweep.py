@@ -1,25 +1,45 @@
-"""Running a study's candidates: in this process, on a local process pool, or on a Dask cluster.
+"""Running a study's candidates: in this process, on a local process pool, or on a Dask cluster
+(issue 13, item 5: "sweeps that outgrow one machine"; the seed's Sec. IV.B comparison of
+competing implementations, thousands of them).
 
 The same function (:func:`~derivations.study.measure.measure`) runs everywhere, and the rows
-come back in the study's order whatever finishes first, so the three give identical results.
-A candidate that fails reports it in its row (the measure never raises for it).
+come back in the study's order whatever finishes first, so the three give identical rows.
+A candidate that fails reports it in its row (the measure never raises for it); the sweep goes on.
 
-* ``workers=1``: in this process (no pickling), the default for one candidate.
-* ``workers=N``: :class:`concurrent.futures.ProcessPoolExecutor` with N spawned processes.
+* ``workers=1`` (or one candidate): in this process, nothing pickled.
+* ``workers=N``: :class:`concurrent.futures.ProcessPoolExecutor` with N *spawned* processes
+  (never forked: the parent may hold threads, and a Dask client always does).
 * ``scheduler="tcp://host:8786"``: a ``dask.distributed`` cluster (``pip install distributed``);
-  a :class:`distributed.Client` object is accepted too (tests pass a ``LocalCluster``'s).
+  a :class:`distributed.Client` is accepted too (the tests pass a ``LocalCluster``'s).  The
+  reference, the comparison and each distinct base configuration are scattered once, not sent
+  with every candidate.
+
+Every worker, a spawned process or a Dask worker on another machine, checks that it runs the
+same toolkit as the caller (:func:`fingerprint`: the package's files, hashed) before it
+measures: a spawned process started from a work tree imports ``derivations`` from the caller's
+``sys.path`` (``multiprocessing`` hands it over), but a cluster's workers import whatever is
+installed there, and rows measured by other code would not be the caller's.
 """
 from __future__ import annotations
 
+import dataclasses
+import functools
+import hashlib
 import multiprocessing
 import os
-from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from pathlib import Path
 from typing import Callable, Sequence
 
 from ..core.errors import InputError
 from .measure import Candidate, Comparison, Reference, measure
 
-__all__ = ["run", "default_workers"]
+__all__ = ["run", "default_workers", "fingerprint", "CONNECT_TIMEOUT_S"]
+
+#: How long to try to reach a Dask scheduler, and to wait for its first worker, seconds.
+CONNECT_TIMEOUT_S = 10.0
+_PACKAGE = Path(__file__).resolve().parents[1]
+_FINGERPRINTED = {".py", ".toml", ".f"}
 
 
 def default_workers() -> int:
@@ -30,42 +50,153 @@ def default_workers() -> int:
         return os.cpu_count() or 1
 
 
-def _dask_client(scheduler):
+def fingerprint() -> str:
+    """SHA-256 of the ``derivations`` package's code and data (its ``.py``, ``.toml`` and ``.f``
+    files: paths and bytes) as this process finds them on disk: two processes with equal
+    fingerprints measure with the same code.  (Other files, such as the templates a wheel
+    carries inside the package, do not change a row.)"""
+    digest = hashlib.sha256()
+    for path in sorted(p for p in _PACKAGE.rglob("*") if p.suffix in _FINGERPRINTED and p.is_file()
+                       and "__pycache__" not in p.parts):
+        digest.update(path.relative_to(_PACKAGE).as_posix().encode() + b"\0")
+        digest.update(hashlib.sha256(path.read_bytes()).digest())
+    return digest.hexdigest()
+
+
+class _OtherToolkit(Exception):
+    """A worker runs another copy of the toolkit (one plain message, so that it pickles back)."""
+
+
+@functools.lru_cache(maxsize=1)
+def _worker_fingerprint() -> str:
+    # a worker's own, once: its files do not change under a sweep it runs
+    return fingerprint()
+
+
+def _measure(candidate: Candidate, base, reference: Reference, comparison: Comparison, only, expected: str) -> dict:
+    """One row, in a worker: ``base`` travels apart from the candidate (scattered once on Dask)."""
+    if _worker_fingerprint() != expected:
+        raise _OtherToolkit(f"a worker imports derivations from {_PACKAGE} on {os.uname().nodename}, "
+                            f"whose files differ from the caller's: install the same toolkit there")
+    return measure(dataclasses.replace(candidate, base=base), reference, comparison, only)
+
+
+def _dask_client(scheduler, timeout: float):
     try:
         from distributed import Client
     except ImportError:
         raise InputError("--scheduler", "dask.distributed is not installed (pip install distributed)") from None
     if isinstance(scheduler, Client):
         return scheduler, False
+    if not isinstance(scheduler, str) or not scheduler.strip():
+        raise InputError("--scheduler", f"expected a scheduler address such as tcp://host:8786, got {scheduler!r}")
     try:
-        return Client(scheduler, timeout="10s", set_as_default=False), True
-    except (OSError, TimeoutError, ValueError) as exc:
+        client = Client(scheduler, timeout=f"{timeout}s", set_as_default=False)
+    except (OSError, TimeoutError, ValueError, TypeError) as exc:
         raise InputError("--scheduler", f"cannot reach the Dask scheduler at {scheduler}: {exc}") from None
+    return client, True
+
+
+def _check_workers(client) -> None:
+    """Every worker imports the caller's toolkit, or the sweep does not start.  (A worker that
+    joins later is checked by its first task, as a pool's processes are.)"""
+    def probe():
+        # a local function, so pickled by value: it runs where derivations cannot be imported
+        try:
+            from derivations.study import sweep
+        except ImportError as exc:
+            return f"cannot import derivations ({exc})"
+        return sweep._worker_fingerprint()
+
+    expected = fingerprint()
+    found_on = client.run(probe)
+    bad = sorted((address, found) for address, found in found_on.items() if found != expected)
+    if bad:
+        address, found = bad[0]
+        what = found if found.startswith("cannot import") else "runs another copy of the toolkit (its files differ)"
+        raise InputError("--scheduler", f"the Dask worker {address} {what}: install the caller's toolkit on "
+                                        f"every worker ({len(bad)} of {len(found_on)} differ)")
+
+
+def _on_dask(candidates, reference, comparison, only, client, timeout, progress) -> list[dict]:
+    from distributed import as_completed as dask_completed
+    try:
+        client.wait_for_workers(1, timeout=timeout)
+    except TimeoutError:
+        raise InputError("--scheduler", f"the Dask scheduler at {client.scheduler.address} has no workers "
+                                        f"(waited {timeout:g} s)") from None
+    _check_workers(client)
+    n = len(candidates)
+    progress(f"measuring {n} candidates on the Dask cluster {client.scheduler.address}")
+    # hash=True: one copy of each distinct base, under a key its contents name
+    shared = client.scatter([reference, comparison], broadcast=True, hash=True)
+    bases = {}
+    for c in candidates:
+        bases.setdefault(id(c.base), c.base)
+    scattered = dict(zip(bases, client.scatter(list(bases.values()), hash=True)))
+    futures = client.map(_measure, [dataclasses.replace(c, base=None) for c in candidates],
+                         [scattered[id(c.base)] for c in candidates], reference=shared[0], comparison=shared[1],
+                         only=only, expected=fingerprint(), pure=False)
+    try:
+        for k, _ in enumerate(dask_completed(futures), start=1):
+            _report(progress, k, n)
+        return client.gather(futures)
+    except _OtherToolkit as exc:
+        raise InputError("--scheduler", str(exc)) from None
+    finally:
+        client.cancel(futures)
+
+
+def _on_pool(candidates, reference, comparison, only, workers, progress) -> list[dict]:
+    n = len(candidates)
+    progress(f"measuring {n} candidates on {workers} worker processes")
+    expected = fingerprint()
+    with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn")) as pool:
+        # one candidate a task: their costs differ by orders (an unstable loop stops at its poles)
+        futures = [pool.submit(_measure, dataclasses.replace(c, base=None), c.base, reference, comparison,
+                               only, expected) for c in candidates]
+        try:
+            for k, _ in enumerate(as_completed(futures), start=1):
+                _report(progress, k, n)
+            return [f.result() for f in futures]
+        except _OtherToolkit as exc:
+            raise InputError("--workers", str(exc)) from None
+        finally:
+            for f in futures:
+                f.cancel()
+
+
+def _report(progress, k: int, n: int) -> None:
+    if k % 10 == 0 or k == n:
+        progress(f"measured {k}/{n} candidates")
 
 
 def run(candidates: Sequence[Candidate], reference: Reference, comparison: Comparison, *,
-        workers: int | None = None, scheduler=None, progress: Callable[[str], None] = lambda s: None) -> list[dict]:
-    """Every candidate's row (:func:`~derivations.study.measure.measure`), in order."""
+        workers: int | None = None, scheduler=None, only: str | None = None,
+        connect_timeout: float = CONNECT_TIMEOUT_S, progress: Callable[[str], None] = lambda s: None) -> list[dict]:
+    """Every candidate's row (:func:`~derivations.study.measure.measure`, ``only`` passed on), in order.
+
+    ``scheduler`` (an address or a ``distributed.Client``) runs them on a Dask cluster, else
+    ``workers`` processes (default: the cores this process may use) do; an unreachable
+    scheduler, a cluster without workers, or workers with another toolkit is an
+    :class:`InputError` naming ``--scheduler`` (``--workers`` for the pool's).
+    """
+    candidates = list(candidates)
     n = len(candidates)
     if scheduler is not None:
-        client, own = _dask_client(scheduler)
+        client, own = _dask_client(scheduler, connect_timeout)
         try:
-            progress(f"measuring {n} candidates on the Dask cluster {client.scheduler.address}")
-            futures = client.map(measure, list(candidates), reference=reference, comparison=comparison,
-                                 pure=False)
-            return client.gather(futures)
+            return _on_dask(candidates, reference, comparison, only, client, connect_timeout, progress)
         finally:
             if own:
                 client.close()
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
+        raise InputError("--workers", f"expected a number of processes >= 1, got {workers!r}")
     workers = min(workers or default_workers(), n)
     if workers <= 1:
         rows = []
         for k, c in enumerate(candidates, start=1):
-            rows.append(measure(c, reference, comparison))
-            if k % 10 == 0 or k == n:
-                progress(f"measured {k}/{n} candidates")
+            rows.append(measure(c, reference, comparison, only))
+            _report(progress, k, n)
         return rows
-    progress(f"measuring {n} candidates on {workers} worker processes")
-    with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn")) as pool:
-        chunk = max(1, n // (4 * workers))
-        return list(pool.map(measure, candidates, [reference] * n, [comparison] * n, chunksize=chunk))
+    return _on_pool(candidates, reference, comparison, only, workers, progress)

@@ -1,0 +1,207 @@
+"""Sweeps in this process, on a spawned process pool and on a Dask LocalCluster (derivations.study.sweep;
+issue 13 item 5, the seed's Sec. IV.B comparison of competing implementations).
+
+One small sweep of Case 3 against Case 1: two integration algorithms of Table 1's family, a frame
+time that makes the loop unstable, a calls assignment that leaves a subroutine unrun (a failure),
+and Case 2 as it is (a second base configuration).  The three ways of running it must give the
+same bytes (the rows as JSON, where NaN is a token and compares equal) in the study's order.
+"""
+import json
+import logging
+import math
+import os
+import socket
+import subprocess
+import sys
+import textwrap
+import time
+from pathlib import Path
+
+import pytest
+
+from derivations.core.errors import InputError
+from derivations.study import sweep
+from derivations.study.measure import Candidate, Comparison, Reference
+from derivations.study.variation import load_variant
+
+ROOT = Path(__file__).resolve().parents[1]
+CONFIGS = ROOT / "derivations" / "seed" / "configs"
+# 40 points and the mismatch alone: the fast tests measure in about a second a candidate
+FAST = Comparison("D", "DC", (0.01, 3.0), points=40)
+EXPECTED = ["ok", "ok", "unstable", "failed", "ok"]
+
+
+def _candidates():
+    case3 = load_variant(CONFIGS / "case3.toml", "case3", True)
+    case2 = load_variant(CONFIGS / "case2.toml", "case2", True)
+    integrate = lambda a: (("integration", "test", ("SMART:DDOT",), (a,)),)  # noqa: E731
+    return [
+        Candidate("case3 euler", case3, integrate("euler"), (("integration", "euler"),)),
+        Candidate("case3 adams", case3, integrate("adams"), (("integration", "adams"),)),
+        # T = 3 s: the closed loop's largest pole leaves the unit circle
+        Candidate("case3 T=3 s", case3, (("frame_time", "test", None, 3.0),)),
+        # SMART runs nowhere: the configuration is refused, in its row
+        Candidate("case3 no SMART", case3, (("calls", "test", {"FCC": ["CONTROL"], "SIM": ["ENGINE", "AERO"]}),)),
+        Candidate("case2", case2),
+    ]
+
+
+@pytest.fixture(scope="module")
+def study():
+    return _candidates(), Reference("Case 1", load_variant(CONFIGS / "case1.toml", "case1", True))
+
+
+@pytest.fixture(scope="module")
+def in_process(study):
+    candidates, reference = study
+    return sweep.run(candidates, reference, FAST, workers=1, only="fidelity")
+
+
+@pytest.fixture(scope="module")
+def client():
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None,
+                                  silence_logs=logging.ERROR) as cluster, distributed.Client(cluster) as c:
+        yield c
+
+
+def _bytes(rows):
+    return json.dumps(rows, sort_keys=True)
+
+
+def test_in_process_rows_keep_the_order_and_the_failure(in_process, study):
+    assert [r["name"] for r in in_process] == [c.name for c in study[0]]
+    assert [r["status"] for r in in_process] == EXPECTED
+    failed = in_process[3]
+    assert "exactly one computer" in failed["error"] and math.isnan(failed["fidelity"])
+    assert in_process[2]["max_pole"] > 1
+    # the measured ones measured: finite, different mismatches (the algorithms differ)
+    ok = [r for r in in_process if r["status"] == "ok"]
+    assert all(math.isfinite(r["fidelity"]) and r["curves"]["omega"] for r in ok)
+    assert len({r["fidelity"] for r in ok}) == len(ok)
+    assert in_process[0]["labels"] == {"integration": "euler"}
+
+
+def test_a_process_pool_gives_the_same_rows(in_process, study):
+    candidates, reference = study
+    said = []
+    rows = sweep.run(candidates, reference, FAST, workers=2, only="fidelity", progress=said.append)
+    assert _bytes(rows) == _bytes(in_process)
+    assert said[0] == "measuring 5 candidates on 2 worker processes" and said[-1] == "measured 5/5 candidates"
+
+
+def test_a_dask_cluster_gives_the_same_rows(in_process, study, client):
+    candidates, reference = study
+    said = []
+    rows = sweep.run(candidates, reference, FAST, scheduler=client, only="fidelity", progress=said.append)
+    assert _bytes(rows) == _bytes(in_process)
+    assert said[-1] == "measured 5/5 candidates"
+    # the caller's client stays open, and the sweep's tasks are released
+    assert client.submit(sum, [1, 2]).result() == 3
+
+
+def test_a_dask_scheduler_given_by_address(in_process, study, client):
+    candidates, reference = study
+    rows = sweep.run(candidates[2:4], reference, FAST, scheduler=client.scheduler.address, only="fidelity")
+    assert _bytes(rows) == _bytes(in_process[2:4])
+
+
+@pytest.mark.slow
+def test_every_metric_is_the_same_on_a_pool_and_on_dask(study, client):
+    candidates, reference = study
+    full = Comparison("D", "DC", (0.01, 3.0))
+    here = sweep.run(candidates, reference, full, workers=1)
+    assert [r["status"] for r in here] == EXPECTED
+    assert all(math.isfinite(r["band_rad_s"]) and math.isfinite(r["excess_delay_s"])
+               for r in here if r["status"] == "ok")
+    assert _bytes(sweep.run(candidates, reference, full, workers=2)) == _bytes(here)
+    assert _bytes(sweep.run(candidates, reference, full, scheduler=client)) == _bytes(here)
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def test_an_unreachable_scheduler_is_an_input_error(study):
+    candidates, reference = study
+    address = f"tcp://127.0.0.1:{_free_port()}"   # bound and released: nothing listens there
+    with pytest.raises(InputError, match=r"^--scheduler: cannot reach the Dask scheduler at tcp://127\.0\.0\.1:"):
+        sweep.run(candidates, reference, FAST, scheduler=address, connect_timeout=1.0)
+
+
+def test_a_scheduler_that_is_not_an_address(study):
+    with pytest.raises(InputError, match=r"^--scheduler: expected a scheduler address"):
+        sweep.run(study[0], study[1], FAST, scheduler=8786)
+
+
+def test_a_bad_number_of_workers(study):
+    with pytest.raises(InputError, match=r"^--workers: expected a number of processes >= 1, got 0"):
+        sweep.run(study[0], study[1], FAST, workers=0)
+
+
+def test_workers_running_another_toolkit_are_refused(study, client, monkeypatch):
+    # the caller's fingerprint differs from what the workers find on disk: another copy of the code
+    monkeypatch.setattr(sweep, "fingerprint", lambda: "another toolkit")
+    cheap = study[0][2:4]
+    with pytest.raises(InputError, match=r"^--workers: a worker imports derivations from .* differ"):
+        sweep.run(cheap, study[1], FAST, workers=2)
+    with pytest.raises(InputError, match=r"^--scheduler: the Dask worker tcp://\S+ runs another copy of the "
+                                         r"toolkit .*\(2 of 2 differ\)"):
+        sweep.run(cheap, study[1], FAST, scheduler=client)
+
+
+@pytest.mark.slow
+def test_a_dask_worker_without_the_toolkit_is_refused(study, tmp_path):
+    # a scheduler and a worker started as a cluster's are, where derivations is not installed
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+    file = tmp_path / "scheduler.json"
+    started = []
+    try:
+        for args in (["distributed.cli.dask_scheduler", "--host", "127.0.0.1", "--port", "0"],
+                     ["distributed.cli.dask_worker", "--nworkers", "1", "--nthreads", "1"]):
+            started.append(subprocess.Popen([sys.executable, "-m", *args, "--scheduler-file", str(file),
+                                             "--no-dashboard"], cwd=tmp_path, env=env,
+                                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
+            for _ in range(300):
+                if file.exists() and file.stat().st_size:
+                    break
+                time.sleep(0.1)
+        address = json.loads(file.read_text())["address"]
+        with pytest.raises(InputError, match=r"^--scheduler: the Dask worker tcp://\S+ cannot import derivations "
+                                             r"\(No module named 'derivations'\): install"):
+            sweep.run(study[0][2:4], study[1], FAST, scheduler=address, connect_timeout=30.0)
+    finally:
+        for process in reversed(started):
+            process.terminate()
+            process.wait(timeout=30)
+
+
+def test_the_fingerprint_names_the_files_read():
+    assert sweep.fingerprint() == sweep.fingerprint() and len(sweep.fingerprint()) == 64
+    assert sweep._PACKAGE == Path(sweep.__file__).resolve().parents[1]
+
+
+def test_a_spawned_pool_imports_the_callers_work_tree(tmp_path):
+    # the toolkit found through PYTHONPATH alone (not installed, run from elsewhere): the spawned
+    # processes must import this work tree's derivations, or the fingerprint check refuses them
+    script = tmp_path / "sweep_here.py"
+    script.write_text(textwrap.dedent(f"""
+        import json, sys
+        if __name__ == "__main__":
+            from derivations.study import sweep
+            sys.path.insert(0, {str(Path(__file__).parent)!r})
+            from test_sweep import FAST, _candidates
+            from derivations.study.measure import Reference
+            from derivations.study.variation import load_variant
+            ref = Reference("Case 1", load_variant({str(CONFIGS / "case1.toml")!r}, "case1", True))
+            rows = sweep.run(_candidates()[2:4], ref, FAST, workers=2)
+            print(json.dumps([sweep.__file__, [r["status"] for r in rows]]))
+    """))
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    done = subprocess.run([sys.executable, str(script)], cwd=tmp_path, env=env, capture_output=True, text=True,
+                          timeout=300)
+    assert done.returncode == 0, done.stderr
+    where, statuses = json.loads(done.stdout)
+    assert Path(where).resolve() == Path(sweep.__file__).resolve() and statuses == ["unstable", "failed"]
