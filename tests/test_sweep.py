@@ -6,6 +6,7 @@ time that makes the loop unstable, a calls assignment that leaves a subroutine u
 and Case 2 as it is (a second base configuration).  The three ways of running it must give the
 same bytes (the rows as JSON, where NaN is a token and compares equal) in the study's order.
 """
+import dataclasses
 import json
 import logging
 import math
@@ -60,7 +61,7 @@ def in_process(study):
 @pytest.fixture(scope="module")
 def client():
     distributed = pytest.importorskip("distributed")
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None,
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0",
                                   silence_logs=logging.ERROR) as cluster, distributed.Client(cluster) as c:
         yield c
 
@@ -116,6 +117,44 @@ def test_every_metric_is_the_same_on_a_pool_and_on_dask(study, client):
                for r in here if r["status"] == "ok")
     assert _bytes(sweep.run(candidates, reference, full, workers=2)) == _bytes(here)
     assert _bytes(sweep.run(candidates, reference, full, scheduler=client)) == _bytes(here)
+
+
+@dataclasses.dataclass(frozen=True)
+class _Crash(Candidate):
+    """A candidate that kills the process measuring it (as the kernel's OOM killer would)."""
+
+    def variant(self):
+        os._exit(3)
+
+
+def _with_a_crash(study):
+    candidates = study[0]
+    return [candidates[3], _Crash("crash", candidates[0].base), candidates[2], candidates[0]]
+
+
+def _check_crash_rows(rows, in_process, what):
+    assert [r["name"] for r in rows] == ["case3 no SMART", "crash", "case3 T=3 s", "case3 euler"]
+    assert rows[1]["status"] == "failed"
+    assert rows[1]["error"] == f"candidate crash: the {what} measuring it died (killed, or out of memory)"
+    assert _bytes([rows[0], rows[2], rows[3]]) == _bytes([in_process[3], in_process[2], in_process[0]])
+
+
+def test_a_process_that_dies_fails_its_row_and_the_pool_goes_on(in_process, study):
+    rows = sweep.run(_with_a_crash(study), study[1], FAST, workers=2, only="fidelity")
+    _check_crash_rows(rows, in_process, "worker process")
+
+
+@pytest.mark.slow
+def test_a_dask_worker_that_dies_fails_its_row_and_the_sweep_goes_on(in_process, study):
+    distributed = pytest.importorskip("distributed")
+    import dask
+
+    # the scheduler gives up on a task at the first worker it kills (by default at the fourth)
+    with dask.config.set({"distributed.scheduler.allowed-failures": 0}), \
+            distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0",
+                                     silence_logs=logging.CRITICAL) as cluster, distributed.Client(cluster) as c:
+        rows = sweep.run(_with_a_crash(study), study[1], FAST, scheduler=c, only="fidelity")
+    _check_crash_rows(rows, in_process, "Dask worker")
 
 
 def _free_port() -> int:

@@ -11,8 +11,14 @@ A candidate that fails reports it in its row (the measure never raises for it); 
   (never forked: the parent may hold threads, and a Dask client always does).
 * ``scheduler="tcp://host:8786"``: a ``dask.distributed`` cluster (``pip install distributed``);
   a :class:`distributed.Client` is accepted too (the tests pass a ``LocalCluster``'s).  The
-  reference, the comparison and each distinct base configuration are scattered once, not sent
-  with every candidate.
+  reference, the comparison and each distinct base configuration go to the cluster once (as
+  tasks' results, which a cluster can compute again), not with every candidate.
+
+A worker process that dies measuring a candidate (killed, out of memory) fails that candidate's
+row too: the pool finds which one it was by measuring the candidates it may have held again, one
+at a time (:func:`_on_pool`); Dask retries a task on other workers until it has killed
+``distributed.scheduler.allowed-failures`` + 1 of them (a task queued on a worker that dies counts
+too), then gives it up (``KilledWorker``), and that is its failed row.
 
 Every worker, a spawned process or a Dask worker on another machine, checks that it runs the
 same toolkit as the caller (:func:`fingerprint`: the package's files, hashed) before it
@@ -28,10 +34,11 @@ import hashlib
 import multiprocessing
 import os
 from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures.process import BrokenProcessPool
 from pathlib import Path
 from typing import Callable, Sequence
 
-from ..core.errors import InputError
+from ..core.errors import DerivationError, InputError
 from .measure import Candidate, Comparison, Reference, measure
 
 __all__ = ["run", "default_workers", "fingerprint", "CONNECT_TIMEOUT_S"]
@@ -97,9 +104,13 @@ def _dask_client(scheduler, timeout: float):
     return client, True
 
 
+def _itself(x):
+    return x
+
+
 def _check_workers(client) -> None:
     """Every worker imports the caller's toolkit, or the sweep does not start.  (A worker that
-    joins later is checked by its first task, as a pool's processes are.)"""
+    joins later is checked by its first task, as a pool's processes are, for its fingerprint.)"""
     def probe():
         # a local function, so pickled by value: it runs where derivations cannot be imported
         try:
@@ -119,7 +130,7 @@ def _check_workers(client) -> None:
 
 
 def _on_dask(candidates, reference, comparison, only, client, timeout, progress) -> list[dict]:
-    from distributed import as_completed as dask_completed
+    from distributed import KilledWorker, as_completed as dask_completed, wait as distributed_wait
     try:
         client.wait_for_workers(1, timeout=timeout)
     except TimeoutError:
@@ -128,42 +139,109 @@ def _on_dask(candidates, reference, comparison, only, client, timeout, progress)
     _check_workers(client)
     n = len(candidates)
     progress(f"measuring {n} candidates on the Dask cluster {client.scheduler.address}")
-    # hash=True: one copy of each distinct base, under a key its contents name
-    shared = client.scatter([reference, comparison], broadcast=True, hash=True)
+    # one copy of each, held by tasks rather than scattered: a worker that dies holding it (a
+    # candidate killed it) loses scattered data for good, a task's result is computed again
+    shared = [client.submit(_itself, x, pure=False) for x in (reference, comparison)]
     bases = {}
     for c in candidates:
         bases.setdefault(id(c.base), c.base)
-    scattered = dict(zip(bases, client.scatter(list(bases.values()), hash=True)))
+    scattered = {key: client.submit(_itself, base, pure=False) for key, base in bases.items()}
     futures = client.map(_measure, [dataclasses.replace(c, base=None) for c in candidates],
                          [scattered[id(c.base)] for c in candidates], reference=shared[0], comparison=shared[1],
                          only=only, expected=fingerprint(), pure=False)
     try:
         for k, _ in enumerate(dask_completed(futures), start=1):
             _report(progress, k, n)
-        return client.gather(futures)
-    except _OtherToolkit as exc:
-        raise InputError("--scheduler", str(exc)) from None
+        killed = [i for i, f in enumerate(futures) if f.status == "error" and _killed(f, KilledWorker)]
+        ok = [i for i in range(n) if i not in set(killed)]
+        rows = dict(zip(ok, client.gather([futures[i] for i in ok])))
+        # a task given up on may have been queued on the workers another one killed: each alone again
+        for i in killed:
+            again = client.submit(_measure, dataclasses.replace(candidates[i], base=None), scattered[id(candidates[i].base)],
+                                  shared[0], shared[1], only, fingerprint(), pure=False)
+            distributed_wait(again)
+            rows[i] = (_died(candidates[i], reference, comparison, "Dask worker")
+                       if _killed(again, KilledWorker) else again.result())
+        return [rows[i] for i in range(n)]
     finally:
-        client.cancel(futures)
+        client.cancel(futures + shared + list(scattered.values()))
 
 
-def _on_pool(candidates, reference, comparison, only, workers, progress) -> list[dict]:
-    n = len(candidates)
-    progress(f"measuring {n} candidates on {workers} worker processes")
-    expected = fingerprint()
+def _killed(future, KilledWorker) -> bool:
+    """The task was given up on: the workers running it died ``allowed-failures`` + 1 times.
+    (Any other error is the caller's: another toolkit, an :class:`InputError`; anything else raised.)"""
+    if future.status != "error":
+        return False
+    exc = future.exception()
+    if isinstance(exc, _OtherToolkit):
+        raise InputError("--scheduler", str(exc))
+    if isinstance(exc, KilledWorker):
+        return True
+    raise exc
+
+
+def _pool_round(candidates, indices, args, workers, rows, done) -> list[int]:
+    """Measure ``indices`` on a fresh pool, filling ``rows``; the ones left when a process died,
+    in order ([] if none did)."""
     with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn")) as pool:
         # one candidate a task: their costs differ by orders (an unstable loop stops at its poles)
-        futures = [pool.submit(_measure, dataclasses.replace(c, base=None), c.base, reference, comparison,
-                               only, expected) for c in candidates]
+        futures = {pool.submit(_measure, dataclasses.replace(candidates[i], base=None), candidates[i].base,
+                               *args): i for i in indices}
         try:
-            for k, _ in enumerate(as_completed(futures), start=1):
-                _report(progress, k, n)
-            return [f.result() for f in futures]
-        except _OtherToolkit as exc:
-            raise InputError("--workers", str(exc)) from None
+            for f in as_completed(futures):
+                if f.exception() is None:
+                    rows[futures[f]] = f.result()
+                    done()
+                elif isinstance(f.exception(), _OtherToolkit):
+                    raise InputError("--workers", str(f.exception())) from None
+                elif not isinstance(f.exception(), BrokenProcessPool):
+                    raise f.exception()
         finally:
             for f in futures:
                 f.cancel()
+    return [i for i in indices if rows[i] is None]
+
+
+def _on_pool(candidates, reference, comparison, only, workers, progress) -> list[dict]:
+    """The rows from ``workers`` spawned processes.  A process that dies (killed, out of memory)
+    takes the pool with it: the candidates it may have been measuring, the first ``2 workers + 1``
+    unfinished (those a pool hands out: one running and one queued a process, and one more), are
+    measured again one at a time, and the one that kills its process alone gets a failed row; the
+    rest go on on a fresh pool."""
+    n = len(candidates)
+    progress(f"measuring {n} candidates on {workers} worker processes")
+    args = (reference, comparison, only, fingerprint())
+    rows: list[dict | None] = [None] * n
+    count = iter(range(1, n + 1))
+    done = lambda: _report(progress, next(count), n)  # noqa: E731
+    left = list(range(n))
+    while left:
+        left = _pool_round(candidates, left, args, workers, rows, done)
+        suspects, left = left[:2 * workers + 1], left[2 * workers + 1:]
+        while suspects:
+            suspects = _pool_round(candidates, suspects, args, 1, rows, done)
+            if suspects:    # one process, in order: the first unfinished is the one it was measuring
+                rows[suspects[0]] = _died(candidates[suspects[0]], reference, comparison, "worker process")
+                done()
+                suspects = suspects[1:]
+    return rows
+
+
+@dataclasses.dataclass(frozen=True)
+class _Died(Candidate):
+    """A candidate whose worker died: measured, it fails with ``why`` (in the row :func:`measure` makes)."""
+
+    why: str = ""
+
+    def variant(self):
+        raise DerivationError(f"candidate {self.name}", self.why)
+
+
+def _died(candidate: Candidate, reference, comparison, what: str) -> dict:
+    """The failed row of a candidate whose ``what`` died measuring it."""
+    why = f"the {what} measuring it died (killed, or out of memory)"
+    return measure(_Died(candidate.name, candidate.base, candidate.changes, candidate.labels, why),
+                   reference, comparison)
 
 
 def _report(progress, k: int, n: int) -> None:
