@@ -144,7 +144,6 @@ def test_a_process_that_dies_fails_its_row_and_the_pool_goes_on(in_process, stud
     _check_crash_rows(rows, in_process, "worker process")
 
 
-@pytest.mark.slow
 def test_a_dask_worker_that_dies_fails_its_row_and_the_sweep_goes_on(in_process, study):
     distributed = pytest.importorskip("distributed")
     import dask
@@ -191,7 +190,6 @@ def test_workers_running_another_toolkit_are_refused(study, client, monkeypatch)
         sweep.run(cheap, study[1], FAST, scheduler=client)
 
 
-@pytest.mark.slow
 def test_a_dask_worker_without_the_toolkit_is_refused(study, tmp_path):
     # a scheduler and a worker started as a cluster's are, where derivations is not installed
     env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
