@@ -9,13 +9,21 @@ trapezoidal, rectangular and adams: 24 variants, built by :func:`derivations.stu
 as a study's ``[[sweep.axis]]`` tables are.  Each is measured in full (every metric of
 :func:`derivations.study.measure.measure`) unless ``--only`` names one criterion.
 
-It is run by :func:`derivations.study.sweep.run` in this process (``--workers 1``), on a spawned
-process pool of each other ``--workers`` count (its start-up included: a user waits for it),
-and on a ``distributed.LocalCluster`` of ``--dask`` single-threaded worker processes (started
-before the clock, as a cluster is; its start-up printed apart).  Every run's rows must be the
-same bytes as the first's (JSON, NaN a token); the ratios are variants per second against
-the first run's.  BLAS is held to one thread in every process, as Dask's workers hold it,
-so that processes, not threads, are what is counted.
+It is run by :func:`derivations.study.sweep.run` in this process (``--workers 1``), on a
+spawned process pool of each other ``--workers`` count (its start-up included: a user waits
+for it), and on a ``distributed.LocalCluster`` of ``--dask`` single-threaded worker processes
+(started before the clock, as a cluster is; its start-up printed apart), once with Dask's
+default configuration and once with its statistical profiler off
+(``distributed.worker.profile.enabled``; ``DASK_DISTRIBUTED__WORKER__PROFILE__ENABLED=False``
+where a cluster's workers start).  Each cluster runs the sweep twice: its workers import the
+toolkit in the first, and the second shows a standing cluster's rate.
+
+Every run's rows must be the same bytes as the first's (JSON, NaN a token; exit 1 if not).
+The ratios are variants per second against the first run's.  CPU seconds a variant are those
+of the processes that measured (this one; the pool's, their start included; the Dask
+workers'), a number the machine's other load changes less than it does the rates.  BLAS is
+held to one thread in every process, as Dask's workers hold it, so that processes, not
+threads, are what is counted.
 """
 from __future__ import annotations
 
@@ -49,6 +57,16 @@ def candidates() -> list[Candidate]:
     return [Candidate(name, base, changes, labels) for name, changes, labels in axes.expand("case3", table)]
 
 
+def _own_cpu() -> float:
+    t = os.times()
+    return t.user + t.system
+
+
+def _children_cpu() -> float:
+    t = os.times()
+    return t.children_user + t.children_system
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--workers", type=int, nargs="+", default=[1, 2], help="process counts (1: in this process)")
@@ -61,44 +79,43 @@ def main(argv=None) -> int:
     comparison = Comparison("D", "DC", (0.01, 3.0))
     print(f"{len(cands)} Case 3 integration variants against Case 1, {'only ' + args.only if args.only else 'every metric'}; "
           f"{sweep.default_workers()} cores, load average {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
-    runs = []   # (label, seconds, rows)
+    runs = []   # (label, seconds, CPU seconds of the processes that measured, rows)
 
-    def timed(label, **how):
-        start = time.perf_counter()
+    def timed(label, measured_cpu, **how):
+        before, start = measured_cpu(), time.perf_counter()
         rows = sweep.run(cands, reference, comparison, only=args.only, **how)
-        runs.append((label, time.perf_counter() - start, rows))
+        runs.append((label, time.perf_counter() - start, measured_cpu() - before, rows))
         print(f"  {label:<28s} {runs[-1][1]:8.2f} s", flush=True)
 
-    def cpu() -> float:
-        # this process and its reaped children (a pool's processes, a LocalCluster's after it closes)
-        t = os.times()
-        return t.user + t.system + t.children_user + t.children_system
-
-    cpus = []   # CPU seconds of every process a run used (contention on a shared machine aside)
     for n in args.workers:
-        before = cpu()
-        timed("in this process" if n == 1 else f"process pool, {n} workers", workers=n)
-        cpus.append(cpu() - before)
-    if args.dask:
+        # in this process: its own CPU; a pool's processes are reaped when it closes, inside run()
+        timed("in this process" if n == 1 else f"process pool, {n} workers", _own_cpu if n == 1 else _children_cpu,
+              workers=n)
+    for profile in (True, False) if args.dask else ():
+        import dask
         from distributed import Client, LocalCluster
-        before = cpu()
         start = time.perf_counter()
-        with LocalCluster(n_workers=args.dask, threads_per_worker=1, processes=True, dashboard_address=":0",
-                          silence_logs=logging.ERROR) as cluster, Client(cluster) as client:
+        # Dask's statistical profiler samples each worker's stack (every 10 ms by default)
+        with dask.config.set({"distributed.worker.profile.enabled": profile}), \
+                LocalCluster(n_workers=args.dask, threads_per_worker=1, processes=True, dashboard_address=":0",
+                             silence_logs=logging.ERROR) as cluster, Client(cluster) as client:
             client.wait_for_workers(args.dask)
-            print(f"  (LocalCluster of {args.dask} started in {time.perf_counter() - start:.2f} s)")
-            timed(f"Dask LocalCluster, {args.dask} workers", scheduler=client)
-        cpus.append(cpu() - before)   # the cluster's start and close included
+            print(f"  (LocalCluster of {args.dask}, profiler {'on' if profile else 'off'}, started in "
+                  f"{time.perf_counter() - start:.2f} s)")
+            workers_cpu = lambda: sum(client.run(_own_cpu).values())  # noqa: E731
+            timed(f"Dask, {args.dask} workers, profiler {'on' if profile else 'off'}", workers_cpu, scheduler=client)
+            # again on the same workers: their imports and caches are warm, as a standing cluster's are
+            timed("  the same, again", workers_cpu, scheduler=client)
 
-    first = json.dumps(runs[0][2], sort_keys=True)
-    statuses = {r["status"] for r in runs[0][2]}
-    print(f"\n{'run':<28s} {'variants/s':>10s} {'ratio':>6s} {'CPU s':>7s}  rows as the first run's")
-    for (label, seconds, rows), used in zip(runs, cpus):
+    first = json.dumps(runs[0][3], sort_keys=True)
+    statuses = {r["status"] for r in runs[0][3]}
+    print(f"\n{'run':<28s} {'variants/s':>10s} {'ratio':>6s} {'CPU s/variant':>13s}  rows as the first run's")
+    for label, seconds, used, rows in runs:
         same = json.dumps(rows, sort_keys=True) == first
-        print(f"{label:<28s} {len(cands) / seconds:10.3f} {runs[0][1] / seconds:6.2f} {used:7.1f}  "
+        print(f"{label:<28s} {len(cands) / seconds:10.3f} {runs[0][1] / seconds:6.2f} {used / len(cands):13.3f}  "
               f"{'identical' if same else 'DIFFERENT'}")
     print(f"statuses: {', '.join(sorted(statuses))}")
-    return 0 if all(json.dumps(rows, sort_keys=True) == first for _, _, rows in runs) else 1
+    return 0 if all(json.dumps(rows, sort_keys=True) == first for *_, rows in runs) else 1
 
 
 if __name__ == "__main__":
