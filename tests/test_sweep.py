@@ -11,6 +11,7 @@ import json
 import logging
 import math
 import os
+import re
 import socket
 import subprocess
 import sys
@@ -169,6 +170,15 @@ def test_an_unreachable_scheduler_is_an_input_error(study):
         sweep.run(candidates, reference, FAST, scheduler=address, connect_timeout=1.0)
 
 
+def test_a_cluster_without_workers_is_an_input_error(study):
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(n_workers=0, processes=True, dashboard_address=":0",
+                                  silence_logs=logging.ERROR) as cluster, distributed.Client(cluster) as c:
+        with pytest.raises(InputError, match=r"^--scheduler: the Dask scheduler at tcp://\S+ has no workers "
+                                             r"\(waited 1 s\)"):
+            sweep.run(study[0], study[1], FAST, scheduler=c, connect_timeout=1.0)
+
+
 def test_a_scheduler_that_is_not_an_address(study):
     with pytest.raises(InputError, match=r"^--scheduler: expected a scheduler address"):
         sweep.run(study[0], study[1], FAST, scheduler=8786)
@@ -215,18 +225,30 @@ def test_a_dask_worker_without_the_toolkit_is_refused(study, tmp_path):
             process.wait(timeout=30)
 
 
+def test_pool_processes_finding_derivations_elsewhere_are_refused(study, monkeypatch, tmp_path):
+    # as if this process had imported another copy: the processes find this work tree's
+    monkeypatch.setattr(sweep, "_PACKAGE", tmp_path / "derivations")
+    with pytest.raises(InputError, match=r"^--workers: the worker processes import derivations from "
+                                         + re.escape(f"{ROOT / 'derivations'}, not from the caller's {tmp_path}")):
+        sweep.run(study[0][2:4], study[1], FAST, workers=2)
+
+
 def test_the_fingerprint_names_the_files_read():
     assert sweep.fingerprint() == sweep.fingerprint() and len(sweep.fingerprint()) == 64
     assert sweep._PACKAGE == Path(sweep.__file__).resolve().parents[1]
 
 
-def test_a_spawned_pool_imports_the_callers_work_tree(tmp_path):
-    # the toolkit found through PYTHONPATH alone (not installed, run from elsewhere): the spawned
-    # processes must import this work tree's derivations, or the fingerprint check refuses them
+@pytest.mark.parametrize("found_by", ["PYTHONPATH", "sys.path"])
+def test_a_spawned_pool_imports_the_callers_work_tree(tmp_path, found_by):
+    # the toolkit not installed, run from elsewhere, found through PYTHONPATH or a script's own
+    # sys.path.insert (as benchmarks/ do): the spawned processes must import this work tree's
+    # derivations, or the fingerprint check refuses them
     script = tmp_path / "sweep_here.py"
     script.write_text(textwrap.dedent(f"""
         import json, sys
         if __name__ == "__main__":
+            if {found_by == "sys.path"}:
+                sys.path.insert(0, {str(ROOT)!r})
             from derivations.study import sweep
             sys.path.insert(0, {str(Path(__file__).parent)!r})
             from test_sweep import FAST, _candidates
@@ -236,7 +258,9 @@ def test_a_spawned_pool_imports_the_callers_work_tree(tmp_path):
             rows = sweep.run(_candidates()[2:4], ref, FAST, workers=2)
             print(json.dumps([sweep.__file__, [r["status"] for r in rows]]))
     """))
-    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+    if found_by == "PYTHONPATH":
+        env["PYTHONPATH"] = str(ROOT)
     done = subprocess.run([sys.executable, str(script)], cwd=tmp_path, env=env, capture_output=True, text=True,
                           timeout=300)
     assert done.returncode == 0, done.stderr

@@ -22,15 +22,18 @@ too), then gives it up (``KilledWorker``), and that is its failed row.
 
 Every worker, a spawned process or a Dask worker on another machine, checks that it runs the
 same toolkit as the caller (:func:`fingerprint`: the package's files, hashed) before it
-measures: a spawned process started from a work tree imports ``derivations`` from the caller's
-``sys.path`` (``multiprocessing`` hands it over), but a cluster's workers import whatever is
-installed there, and rows measured by other code would not be the caller's.
+measures, and a sweep does not start on workers that cannot import it: a spawned process
+started from a work tree finds ``derivations`` on the caller's ``sys.path`` (``multiprocessing``
+hands it over, PYTHONPATH or a script's own ``sys.path.insert`` alike; the pool checks that it
+is the caller's directory), but a cluster's workers import whatever is installed there, and
+rows measured by other code would not be the caller's.
 """
 from __future__ import annotations
 
 import dataclasses
 import functools
 import hashlib
+import importlib.util
 import multiprocessing
 import os
 from concurrent.futures import ProcessPoolExecutor, as_completed
@@ -180,10 +183,23 @@ def _killed(future, KilledWorker) -> bool:
     raise exc
 
 
+def _check_processes(pool) -> None:
+    """The pool's processes find ``derivations`` where this process found it (``multiprocessing``
+    hands them its ``sys.path``), or the sweep does not start: otherwise a process that cannot
+    import it would die on its first task, and its rows would read as candidates that killed it."""
+    spec = pool.submit(importlib.util.find_spec, "derivations").result()
+    theirs = Path(spec.origin).resolve() if spec is not None and spec.origin else None
+    if theirs != _PACKAGE / "__init__.py":
+        found = f"import derivations from {theirs.parent}" if theirs else "cannot import derivations"
+        raise InputError("--workers", f"the worker processes {found}, not from the caller's {_PACKAGE}: "
+                                      f"install the toolkit, or put it on PYTHONPATH")
+
+
 def _pool_round(candidates, indices, args, workers, rows, done) -> list[int]:
     """Measure ``indices`` on a fresh pool, filling ``rows``; the ones left when a process died,
     in order ([] if none did)."""
     with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn")) as pool:
+        _check_processes(pool)
         # one candidate a task: their costs differ by orders (an unstable loop stops at its poles)
         futures = {pool.submit(_measure, dataclasses.replace(candidates[i], base=None), candidates[i].base,
                                *args): i for i in indices}
