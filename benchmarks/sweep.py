@@ -77,7 +77,8 @@ def main(argv=None) -> int:
     cands = candidates()
     reference = Reference("Case 1", load_variant(CONFIGS / "case1.toml", "case1", True))
     comparison = Comparison("D", "DC", (0.01, 3.0))
-    print(f"{len(cands)} Case 3 integration variants against Case 1, {'only ' + args.only if args.only else 'every metric'}; "
+    measured = f"only {args.only}" if args.only else "every metric"
+    print(f"{len(cands)} Case 3 integration variants against Case 1, {measured}; "
           f"{sweep.default_workers()} cores, load average {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
     runs = []   # (label, seconds, CPU seconds of the processes that measured, rows)
 

@@ -149,19 +149,20 @@ def _on_dask(candidates, reference, comparison, only, client, timeout, progress)
     for c in candidates:
         bases.setdefault(id(c.base), c.base)
     scattered = {key: client.submit(_itself, base, pure=False) for key, base in bases.items()}
+    args = (shared[0], shared[1], only, fingerprint())
     futures = client.map(_measure, [dataclasses.replace(c, base=None) for c in candidates],
-                         [scattered[id(c.base)] for c in candidates], reference=shared[0], comparison=shared[1],
-                         only=only, expected=fingerprint(), pure=False)
+                         [scattered[id(c.base)] for c in candidates], *[[a] * n for a in args], pure=False)
     try:
         for k, _ in enumerate(dask_completed(futures), start=1):
             _report(progress, k, n)
         killed = [i for i, f in enumerate(futures) if f.status == "error" and _killed(f, KilledWorker)]
-        ok = [i for i in range(n) if i not in set(killed)]
+        ok = sorted(set(range(n)) - set(killed))
         rows = dict(zip(ok, client.gather([futures[i] for i in ok])))
         # a task given up on may have been queued on the workers another one killed: each alone again
         for i in killed:
-            again = client.submit(_measure, dataclasses.replace(candidates[i], base=None), scattered[id(candidates[i].base)],
-                                  shared[0], shared[1], only, fingerprint(), pure=False)
+            c = candidates[i]
+            again = client.submit(_measure, dataclasses.replace(c, base=None), scattered[id(c.base)], *args,
+                                  pure=False)
             distributed_wait(again)
             rows[i] = (_died(candidates[i], reference, comparison, "Dask worker")
                        if _killed(again, KilledWorker) else again.result())
