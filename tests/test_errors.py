@@ -69,3 +69,15 @@ def test_the_report_shows_a_zero_ratio_and_refuses_what_it_cannot_show():
     assert _numeric(1 / (z - sp.Rational(1, 2)), cfg, "transfer.C") is not None
     with pytest.raises(UnshowableResult, match=r"^system\.toml: transfer\.C: .* no factored form in z"):
         _numeric(sp.sin(z), cfg, "transfer.C")
+
+
+def test_errors_pickle_back_from_a_worker():
+    """A sweep's worker process or Dask worker sends exceptions back pickled (study/sweep.py)."""
+    import pickle
+
+    from derivations.core.errors import DerivationError, InputError, NoUniqueSolution
+
+    for e in (InputError("s.toml: sweep[0]", "empty"), NoUniqueSolution("solve", "singular"),
+              DerivationError("ledger: step 3 (x) does not verify")):
+        back = pickle.loads(pickle.dumps(e))
+        assert type(back) is type(e) and str(back) == str(e) and (back.where, back.what) == (e.where, e.what)

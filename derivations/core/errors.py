@@ -18,6 +18,8 @@ mistaken for the user's mistake.
 >>> e = NoUniqueSolution("solve", "singular")
 >>> isinstance(e, DerivationError), isinstance(e, ValueError)
 (True, False)
+>>> import pickle; str(pickle.loads(pickle.dumps(InputError("a.toml: key", "bad"))))
+'a.toml: key: bad'
 """
 __all__ = ["ToolkitError", "InputError", "DerivationError", "NoUniqueSolution", "UnshowableResult"]
 
@@ -28,6 +30,10 @@ class ToolkitError(Exception):
     def __init__(self, where: str, what: str):
         self.where, self.what = where, what
         super().__init__(f"{where}: {what}")
+
+    def __reduce__(self):
+        # rebuilt from (where, what), so that one raised in a worker process pickles back
+        return type(self), (self.where, self.what)
 
 
 class InputError(ToolkitError):
@@ -51,6 +57,9 @@ class DerivationError(ToolkitError):
             self.where, self.what = where, ""
         else:
             super().__init__(where, what)
+
+    def __reduce__(self):
+        return type(self), ((self.where,) if not self.what else (self.where, self.what))
 
 
 class NoUniqueSolution(DerivationError):
