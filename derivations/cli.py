@@ -478,11 +478,11 @@ def _compare(args) -> int:
 
 
 def _compare_text(results) -> str:
-    from .report.study import COLUMNS, conclusion, table_rows
+    from .report.study import columns, conclusion, table_rows
 
-    rows = results.rows
-    head = ["rank", "candidate"] + [h for _, h, _ in COLUMNS]
-    table = [[r["rank"], r["name"]] + r["cells"] for r in table_rows(rows)]
+    rows, shown = results.rows, columns(results.study)
+    head = ["rank", "candidate"] + [h for _, h, _ in shown]
+    table = [[r["rank"], r["name"].source] + r["cells"] for r in table_rows(rows, shown)]
     widths = [max(len(str(x[i])) for x in [head] + table) for i in range(len(head))]
     lines = ["  ".join(str(x).ljust(w) if i < 2 else str(x).rjust(w) for i, (x, w) in enumerate(zip(row, widths)))
              for row in [head] + table]

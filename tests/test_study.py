@@ -108,3 +108,18 @@ def test_users_study_and_its_report(tmp_path, capsys):
     text = capsys.readouterr().out
     assert "PI: Euler, 100 ms" in text and "Correction" in text
     assert (out / "report.html").is_file() and (out / "figures" / "study_study_table.csv").is_file()
+
+
+def test_margins_of_the_declared_open_loop(folder):
+    """``margins = true``: Case 3 as printed (SMART's D is trapezoidal already) has the margins of
+    the seed's own Case 3 loop G, from its cached translation."""
+    import hybrid_cache
+    from derivations.responses.fidelity import loop_margins
+
+    study = load_study(_study(folder, GOOD.replace('band = [0.01, 3.0]', 'band = [0.01, 3.0]\nmargins = true')))
+    results = study_results(study, workers=1)
+    row = next(r for r in results.rows if r["name"] == "C3: trapezoidal")
+    (m,) = loop_margins(hybrid_cache.configuration("case3"), hybrid_cache.translation("case3"))
+    assert row["gain_margin_db"] == pytest.approx(m.gain_margin_db, rel=1e-9)
+    assert row["phase_margin_deg"] == pytest.approx(m.phase_margin_deg, rel=1e-9)
+    assert "gain margin (dB)" in study_section(results).data["columns"]

@@ -26,12 +26,14 @@ from .render import Section
 from .response_figures import figure_with_csv, pyplot
 
 __all__ = ["StudyResults", "study_results", "study_section", "study_json", "study_csv", "conclusion", "table_rows",
-           "COLUMNS", "OVERLAY_MAX", "LEDGER_MAX"]
+           "COLUMNS", "MARGIN_COLUMNS", "OVERLAY_MAX", "LEDGER_MAX", "columns"]
 
 #: The table's columns: (row key, heading, format).
 COLUMNS = (("amplitude_db", "amplitude (dB)", "{:+.3f}"), ("phase_deg", "phase (deg)", "{:+.2f}"),
            ("excess_delay_s", "excess delay (ms)", "ms"), ("alias_db", "first alias (dB down)", "{:.1f}"),
            ("band_wT", "Table 2 band (ωT)", "{:.3f}"), ("max_pole", "largest |p|", "{:.5f}"))
+#: With ``margins = true``, also these columns.
+MARGIN_COLUMNS = (("gain_margin_db", "gain margin (dB)", "{:.2f}"), ("phase_margin_deg", "phase margin (deg)", "{:.1f}"))
 #: Curves on the overlay figure at most: the best ones, and the worst for contrast.
 OVERLAY_MAX = 6
 #: A study with more candidates carries no rewrite ledgers in its section (``audit STUDY
@@ -109,10 +111,15 @@ def _score(row, key: str) -> str:
     return f"{row[key]:.4g}{unit}"
 
 
-def table_rows(rows) -> list[dict]:
-    """The ranked rows as the table shows them (formatted cells)."""
+def columns(study: Study) -> tuple:
+    """The table's columns for ``study``: :data:`COLUMNS`, and the margins when it asks for them."""
+    return COLUMNS + (MARGIN_COLUMNS if study.comparison.margins else ())
+
+
+def table_rows(rows, shown=COLUMNS) -> list[dict]:
+    """The ranked rows as the table shows them (formatted cells of the columns ``shown``)."""
     return [{"rank": _rank(r), "name": Prose(r["name"]),
-             "cells": [("≥ " if k == "band_wT" and r.get("band_capped") else "") + _fmt(r[k], f) for k, _, f in COLUMNS],
+             "cells": [("≥ " if k == "band_wT" and r.get("band_capped") else "") + _fmt(r[k], f) for k, _, f in shown],
              "status": r["status"], "error": r["error"], "rewrites": r["rewrites"],
              "score": _fmt(r["score"], "{:.4g}")} for r in rows]
 
@@ -159,8 +166,8 @@ def study_section(results: StudyResults, key: str = "study", stem: str | None = 
         "compared": f"{comparison.output}/{comparison.input}",
         "band": f"{comparison.band[0]:g} to {comparison.band[1]:g} rad/s",
         "criterion": CRITERIA[comparison.criterion][3],
-        "columns": [h for _, h, _ in COLUMNS],
-        "rows": table_rows(results.rows),
+        "columns": [h for _, h, _ in columns(study)],
+        "rows": table_rows(results.rows, columns(study)),
         "corrections": [_correction_row(c) for c in results.corrections],
         "conclusion": Prose(conclusion(results)),
         "findings": Prose(findings),
@@ -210,7 +217,8 @@ def study_json(results: StudyResults) -> str:
 
 
 CSV_FIELDS = ("rank", "name", "status", "score", "amplitude_db", "phase_deg", "fidelity", "excess_delay_s",
-              "alias_db", "band_rad_s", "band_wT", "max_pole", "T", "rewrites", "error")
+              "alias_db", "band_rad_s", "band_wT", "max_pole", "gain_margin_db", "phase_margin_deg", "T",
+              "rewrites", "error")
 
 
 def study_csv(results: StudyResults) -> str:

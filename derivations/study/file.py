@@ -19,6 +19,8 @@ Layout (TOML; paths relative to the study file)::
     alias_frequency = 0.3                  # optional: rad/s for the first-alias attenuation
     band_limit_wT = 3.14159                # optional: where Table 2's band scan ends (omega T;
                                            # default pi held, 10 sampled as the seed's Table 2)
+    margins = true                         # optional: the declared open loop's gain and phase
+                                           # margins (single-rate candidates; by the translator)
 
     [[candidate]]                          # a configuration as it is
     name = "Case 2"
@@ -157,7 +159,7 @@ def _reference(r: _Keys, data: dict, base: Path, allow_outside: bool) -> Referen
 
 def _comparison(r: _Keys, data: dict) -> Comparison:
     spec = r.table(data.get("compare"), "compare",
-                   {"output", "input", "band", "criterion", "signal", "alias_frequency", "points", "band_limit_wT"},
+                   {"output", "input", "band", "criterion", "signal", "alias_frequency", "points", "band_limit_wT", "margins"},
                    {"output", "input", "band"})
     band = _numbers(r, spec["band"], "compare.band")
     if len(band) != 2 or not 0 < band[0] < band[1]:
@@ -177,9 +179,12 @@ def _comparison(r: _Keys, data: dict) -> Comparison:
     limit = spec.get("band_limit_wT")
     if limit is not None and (isinstance(limit, bool) or not isinstance(limit, (int, float)) or limit <= 0):
         r.fail("compare.band_limit_wT", "expected omega T > 0 (where Table 2's scan ends)")
+    margins = spec.get("margins", False)
+    if not isinstance(margins, bool):
+        r.fail("compare.margins", "expected true or false")
     return Comparison(r.string(spec, "compare", "output").upper(), r.string(spec, "compare", "input").upper(),
                       (band[0], band[1]), criterion, signal, float(alias) if alias else None, points,
-                      float(limit) if limit else None)
+                      float(limit) if limit else None, margins)
 
 
 def _list(r: _Keys, data: dict, key: str) -> list:

@@ -12,7 +12,9 @@ metrics of Sec. IV.A (:mod:`derivations.responses.fidelity`):
 * the first-alias attenuation at a stated frequency;
 * the Table 2 band: the largest omega below which the mismatch stays within 6 dB and 45 deg
   (the seed's "performance" of an integration algorithm, Table 2's footnotes);
-* the closed-loop poles (largest |p|).
+* the closed-loop poles (largest |p|);
+* with ``margins = true``, the gain and phase margins of the configuration's declared open loop
+  (a single-rate candidate: by the translator, seconds each, so not the default).
 
 ``signal = "held"`` compares the continuous output (the fundamental A_0 + jB_0 of Eq. 16, the
 DAC's hold included); ``"sampled"`` the output at the frame starts, as the seed compares the
@@ -33,7 +35,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..core.errors import InputError, ToolkitError
-from ..responses.fidelity import alias_attenuation, continuous_reference, effective_delay, mismatch
+from ..responses.fidelity import alias_attenuation, continuous_reference, effective_delay, loop_margins, mismatch
 from ..responses.hybrid import HybridResponse, UnstableLoopError
 from ..responses.integration_response import SCAN_POINTS, THETA_MAX, amplitude_db, first_limit, phase_deg
 from ..responses.transition import TransitionModel, transition_model
@@ -70,6 +72,7 @@ class Comparison:
     alias_frequency: float | None = None   # rad/s; default the band's geometric middle
     points: int = 200
     band_limit_wT: float | None = None     # Table 2's scan ends here (default: pi held, 10 sampled)
+    margins: bool = False                  # the gain and phase margins of the declared open loop
 
     @property
     def scan_end_wT(self) -> float:
@@ -222,6 +225,8 @@ class _Row:
     band_rad_s: float = math.nan
     band_wT: float = math.nan
     band_capped: bool = False   # within 6 dB and 45 deg to the end of the scan
+    gain_margin_db: float = math.nan
+    phase_margin_deg: float = math.nan
     curves: dict = field(default_factory=dict)
 
 
@@ -254,6 +259,8 @@ def measure(candidate: Candidate, reference: Reference, comparison: Comparison, 
         if wanted() and comparison.signal == "held":
             b = comparison.alias_frequency or math.sqrt(comparison.band[0] * comparison.band[1])
             row.alias_db = float(alias_attenuation(base, [b]).attenuation_db[0])
+        if wanted() and comparison.margins:
+            _margins(row, variant.configuration())
         if wanted("band"):
             row.band_wT = table2_band(model, ref, row.T, comparison.scan_end_wT)
             row.band_rad_s = row.band_wT / row.T
@@ -266,6 +273,16 @@ def measure(candidate: Candidate, reference: Reference, comparison: Comparison, 
         row.status = "failed"
         row.error = f"{type(exc).__name__}: {exc} ({traceback.extract_tb(exc.__traceback__)[-1].name})"
     return row.__dict__
+
+
+def _margins(row: _Row, cfg) -> None:
+    """The first declared open loop's gain and phase margins (Sec. IV.A; ``fidelity.loop_margins``,
+    by the translator: a single-rate candidate without data skew only, else left as nan)."""
+    if not cfg.timing.synchronous or cfg.skewed:
+        return
+    found = loop_margins(cfg)
+    if found:
+        row.gain_margin_db, row.phase_margin_deg = found[0].gain_margin_db, found[0].phase_margin_deg
 
 
 def score(row: dict, criterion: str) -> float:
