@@ -89,9 +89,9 @@ def conclusion(results: StudyResults) -> str:
     unstable = [r["name"] for r in bad if r["status"] == "unstable"]
     failed = [r["name"] for r in bad if r["status"] == "failed"]
     if unstable:
-        parts.append(f"Unstable (no steady state; not ranked): {', '.join(unstable)}.")
+        parts.append(f"Unstable (no steady state; not ranked): {_some(unstable)}.")
     if failed:
-        parts.append(f"Failed (the error is in the row): {', '.join(failed)}.")
+        parts.append(f"Failed (the error is in the row): {_some(failed)}.")
     for c in results.corrections:
         if c.status != "ok":
             parts.append(f"The correction of {c.name} failed.")
@@ -102,6 +102,11 @@ def conclusion(results: StudyResults) -> str:
                      f"{', '.join(c.targets)} gives {c.shown(c.value)} ({moved}); the statement to use: "
                      f"{'; '.join(c.statements)}.{bound}")
     return " ".join(parts)
+
+
+def _some(names: list[str], most: int = 8) -> str:
+    """Names, the first ``most`` of a long list (a sweep of thousands)."""
+    return ", ".join(names[:most]) + (f" and {len(names) - most} more" if len(names) > most else "")
 
 
 def _score(row, key: str) -> str:
