@@ -424,8 +424,6 @@ def _response(args) -> int:
     return _guard(run, "response")
 
 
-# --- parser ------------------------------------------------------------------------------
-
 # --- compare -----------------------------------------------------------------------------
 
 def _workers(text: str) -> int:
@@ -462,15 +460,14 @@ def _compare(args) -> int:
             sys.stdout.write(_compare_text(results))
         if args.out:
             from .report.publish import normalize
-            from .report.render import build_report, latexmk_available
+            from .report.render import build_report
             section = study_section(results)
             meta = {"title": study.title, "subtitle": f"Study {args.study.name}: problem detection and correction "
-                    "by the procedure of NASA CR-152340 (Sec. IV.B)", "abstract": results.rows and
-                    section.data["conclusion"], "author": f"delay-analysis, from the study {args.study.name}",
-                    "subject": study.title, "keywords": ["simulator", "time delay", "fidelity", args.study.stem],
-                    "full": False}
-            formats = ("pdf", "html") if latexmk_available() else ("html",)
-            build_report([section], meta, normalize(args.out), [], progress=say, formats=formats, warn=_error)
+                    "by the procedure of NASA CR-152340 (Sec. IV.B)", "abstract": section.data["conclusion"],
+                    "author": f"delay-analysis, from the study {args.study.name}", "subject": study.title,
+                    "keywords": ["simulator", "time delay", "fidelity", args.study.stem], "full": False}
+            # without latexmk the HTML is written and one line says the PDF is not (as build does)
+            build_report([section], meta, normalize(args.out), [], progress=say, warn=_error)
             say(f"wrote the study's report to {args.out}")
         return 0
 
@@ -489,6 +486,8 @@ def _compare_text(results) -> str:
     errors = [f"  {r['name']}: {r['error']}" for r in rows if r["error"]]
     return "\n".join(lines + (["failed:"] + errors if errors else []) + ["", conclusion(results), ""])
 
+
+# --- parser ------------------------------------------------------------------------------
 
 class _Parser(argparse.ArgumentParser):
     """argparse whose usage errors are one line (``build.py build: --format: ...``), exit 2."""
