@@ -46,7 +46,6 @@ def test_two_free_ratios(double):
     found = correct(study, c)
     assert len(found.deltas) == 2 and found.status == "ok"
     assert all(q["worse_by"] >= -1e-12 for q in found.sensitivity)
-    from derivations.study.correction import _candidate
     from derivations.study.measure import measure, score
     seed = score(measure(candidate_at(c, (1.0, 0.81831)), study.reference, study.comparison), "fidelity")
     assert found.value <= seed

@@ -201,15 +201,19 @@ def test_workers_running_another_toolkit_are_refused(study, client, monkeypatch)
 
 
 def test_a_dask_worker_without_the_toolkit_is_refused(study, tmp_path):
-    # a scheduler and a worker started as a cluster's are, where derivations is not installed
+    # a scheduler and a worker started as a cluster's are, on a machine where derivations cannot
+    # be imported: the worker runs in its own process (no nanny) with the package blocked, since
+    # here it is installed (pip install -e .) and a plain environment would find it
     env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
     file = tmp_path / "scheduler.json"
+    blocked = ("import sys; sys.modules['derivations'] = None; "
+               "from distributed.cli.dask_worker import main; main()")
     started = []
     try:
-        for args in (["distributed.cli.dask_scheduler", "--host", "127.0.0.1", "--port", "0"],
-                     ["distributed.cli.dask_worker", "--nworkers", "1", "--nthreads", "1"]):
-            started.append(subprocess.Popen([sys.executable, "-m", *args, "--scheduler-file", str(file),
-                                             "--no-dashboard"], cwd=tmp_path, env=env,
+        for command in ([sys.executable, "-m", "distributed.cli.dask_scheduler", "--host", "127.0.0.1",
+                         "--port", "0", "--no-dashboard"],
+                        [sys.executable, "-c", blocked, "--no-nanny", "--nthreads", "1", "--no-dashboard"]):
+            started.append(subprocess.Popen([*command, "--scheduler-file", str(file)], cwd=tmp_path, env=env,
                                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
             for _ in range(300):
                 if file.exists() and file.stat().st_size:
@@ -217,7 +221,7 @@ def test_a_dask_worker_without_the_toolkit_is_refused(study, tmp_path):
                 time.sleep(0.1)
         address = json.loads(file.read_text())["address"]
         with pytest.raises(InputError, match=r"^--scheduler: the Dask worker tcp://\S+ cannot import derivations "
-                                             r"\(No module named 'derivations'\): install"):
+                                             r"\(.*derivations.*\): install"):
             sweep.run(study[0][2:4], study[1], FAST, scheduler=address, connect_timeout=30.0)
     finally:
         for process in reversed(started):

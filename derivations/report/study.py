@@ -20,6 +20,7 @@ from ..study.file import Study
 from ..study.measure import CRITERIA
 from ..study.ranking import rank
 from ..study.sweep import run
+from ..study.variation import spaced
 from ..core.printing import Prose
 from .output import Artifact
 from .render import Section
@@ -100,7 +101,7 @@ def conclusion(results: StudyResults) -> str:
         bound = (" It lies on a bound of the search: the criterion may improve beyond it." if c.at_bound else "")
         parts.append(f"Correction ({c.name}): Δ = {', '.join(f'{d:.6f}' for d in c.deltas)} for "
                      f"{', '.join(c.targets)} gives {c.shown(c.value)} ({moved}); the statement to use: "
-                     f"{'; '.join(c.statements)}.{bound}")
+                     f"{'; '.join(spaced(q) for q in c.statements)}.{bound}")
     return " ".join(parts)
 
 

@@ -41,7 +41,7 @@ from ..program.fortran import FortranName, parse_program
 from ..responses.integration import DELTA_EQ13, Recursion, fortran_statement, integration_recursion, integrator_z
 
 __all__ = ["Rewrite", "Variant", "load_variant", "integrate", "frame_time", "frame", "calls",
-           "ALGORITHMS", "advance_ratio", "algorithm_label"]
+           "ALGORITHMS", "advance_ratio", "algorithm_label", "spaced"]
 
 #: Table 1's family by name (and Eq. 13's fifth value); any number is an advance ratio too.
 ALGORITHMS = {"euler": sp.Integer(0), "trapezoidal": sp.Rational(1, 2), "rectangular": sp.Integer(1),
@@ -91,7 +91,7 @@ class Variant:
         """Each rewrite as a step; an integration's new statement verified against Eq. 9."""
         ledger = Ledger(f"variant {self.name} of {self.label}", "Sec. IV.B; Table 1; Eqs. 9-10")
         for q in self.rewrites:
-            ledger.given(f"{q.axis} at {q.where}: {q.before} to {q.after}", "rewrite",
+            ledger.given(f"{q.axis} at {q.where}: {spaced(q.before)} to {spaced(q.after)}", "rewrite",
                          q.equation if q.equation is not None else ())
             if q.axis == "integration":
                 ledger.step(f"the new statement's $Y/X$ in $z$ (its past value $X/z$) is $G(z, \\Delta)$ "
@@ -110,6 +110,12 @@ class Variant:
         return replace(self, name=name, data=data,
                        sources=self.sources if sources is None else sources,
                        rewrites=self.rewrites + ((rewrite,) if rewrite else ()))
+
+
+def spaced(statement: str) -> str:
+    """A statement with spaces around = and the binary + and -, so that a line can break there
+    (``X=X+DT*(V/2+VP/2)`` as ``X = X + DT*(V/2 + VP/2)``)."""
+    return re.sub(r"\s*(=|(?<=[\w)])[+-])\s*", r" \1 ", statement)
 
 
 def load_variant(path, where: str, allow_outside: bool = False) -> Variant:
