@@ -122,9 +122,8 @@ def test_unknown_section_lists_the_keys(tmp_path):
     result = run("--quiet", "--only", "case9", "--out", str(tmp_path / "r"))
     assert result.returncode == 2
     assert one_line(result) == ("--only: no section 'case9' (sections: errata, algorithmic_delay, formulation, "
-                                "translation, parameters, case1, case2, case3, responses, case4, beyond, "
-                                "study-double-integration, study-cases-integration, study-case3-frame-times, "
-                                "study-case4-vs-case3, checks)")
+                                "translation, parameters, case1, case2, case3, responses, case4, beyond, studies, "
+                                "checks)")
     assert not (tmp_path / "r").exists()
 
 

@@ -165,6 +165,8 @@ def study_section(results: StudyResults, key: str = "study", stem: str | None = 
     table_csv = Artifact(f"figures/{stem}_table.csv", study_csv(results).encode("utf-8"))
     comparison = study.comparison
     data = {
+        "title": study.title,
+        "key": key,
         "description": Prose(study.description),
         "reference": Prose(study.reference.name),
         "signal": "the continuous (held) output, the fundamental of Eq. 16" if comparison.signal == "held"

@@ -84,8 +84,7 @@ META = {
 }
 #: The sections' keys, in the report's order (``build.py --only KEY``): the errata lead.
 SECTION_KEYS = ("errata", "algorithmic_delay", "formulation", "translation", "parameters", "case1", "case2", "case3",
-                "responses", "case4", "beyond", "study-double-integration", "study-cases-integration",
-                "study-case3-frame-times", "study-case4-vs-case3", "checks")
+                "responses", "case4", "beyond", "studies", "checks")
 
 
 def _case_section(result: CaseResult, title: str, cite: str, checks: list[CheckResult], intro: str,

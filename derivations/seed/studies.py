@@ -18,6 +18,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from ..core.printing import Prose
 from ..report.render import Section
 from ..report.study import StudyResults, study_results, study_section
 from ..responses.integration import DELTA_EQ13
@@ -109,13 +110,24 @@ def findings(name: str, results: StudyResults) -> str:
     return FINDINGS[name](results)
 
 
+INTRO = ("The seed closes (Sec. IV.B) by asking for software for problem detection and correction: "
+         "the frequency response of an implementation against the system it simulates, stability by the "
+         "transition matrix, and the comparison of competing implementations (algorithms, timing, fast and slow "
+         "loops). Each study below names a reference and its candidates, rewrites the programs or their timing "
+         "mechanically for each variation, measures every candidate by the transition matrix with the metrics "
+         "of Sec. IV.A, ranks them, and states its conclusion (python build.py compare runs any study).")
+
+
 def study_sections(progress=lambda s: None, workers: int | None = 1) -> list[Section]:
-    """One section per shipped study, in :data:`STUDIES` order."""
-    out = []
+    """The section of the shipped studies, one subsection each, in :data:`STUDIES` order."""
+    parts = []
     for name in STUDIES:
         progress(f"study {name}: comparing its candidates (Sec. IV.B)")
         study = load_study(STUDIES_DIR / f"{name}.toml", allow_outside=True)
         results = study_results(study, workers=workers, progress=progress)
-        out.append(study_section(results, key=f"study-{name.replace('_', '-')}", stem=f"study_{name}",
-                                 findings=findings(name, results)))
-    return out
+        parts.append(study_section(results, key=f"study-{name.replace('_', '-')}", stem=f"study_{name}",
+                                   findings=findings(name, results)))
+    ledgers = [dict(L, group=Prose(f"{Prose.quote(part.title)}: {L['group'].source}")) for part in parts for L in part.ledgers]
+    return [Section("studies", "Problem detection and correction (Sec. IV.B)", "Sec. IV.B",
+                    {"intro": INTRO, "studies": [part.data for part in parts]},
+                    [a for part in parts for a in part.artifacts], template="studies", ledgers=ledgers)]
