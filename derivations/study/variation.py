@@ -37,7 +37,7 @@ from ..core.errors import InputError
 from ..core.ledger import Ledger
 from ..core.symbols import T as _T, z as _z
 from ..program.config import Configuration, configuration_from_data
-from ..program.fortran import FortranName, parse_program
+from ..program.fortran import FREE_FORM_SUFFIXES, FortranName, parse_program
 from ..responses.integration import DELTA_EQ13, Recursion, fortran_statement, integration_recursion, integrator_z
 
 __all__ = ["Rewrite", "Variant", "load_variant", "integrate", "frame_time", "frame", "calls",
@@ -217,7 +217,7 @@ def _statement_transfer(sub, rw_names: tuple[str, ...]) -> sp.Expr:
 
 # --------------------------------------------------------------------------- rewrites
 
-def _source_path(cfg: Configuration, file_name: str, variant: Variant) -> Path:
+def _source_path(file_name: str, variant: Variant) -> Path:
     for c in variant.data.get("computer", {}).values():
         for rel in c.get("programs", []):
             path = (variant.base / rel).resolve()
@@ -251,13 +251,13 @@ def integrate(variant: Variant, target: str, algorithm, where: str) -> Variant:
     delta = advance_ratio(algorithm, where)
     cfg = variant.configuration()
     owner, sub, q, X, XP, DT = _integration(cfg, target, where)
-    path = _source_path(cfg, q.file, variant)
+    path = _source_path(q.file, variant)
     text = variant.sources[path]
     lines = text.split("\n")
     new_past = XP is None and delta != 1
     XP = str(XP) if XP is not None else (_fresh_name(cfg, str(X)) if new_past else "")
     statement = _statement(q.target, str(X), XP, str(DT), delta)
-    indent = "      " if not q.file.lower().endswith(tuple(".f90 .f95 .f03 .f08".split())) else "  "
+    indent = "  " if Path(q.file).suffix.lower() in FREE_FORM_SUFFIXES else "      "
     replacement = [f"{indent}{statement}"] + ([f"{indent}{XP}={X}"] if new_past else [])
     lines[q.line - 1:q.last_line] = replacement
     new = "\n".join(lines)
@@ -295,11 +295,7 @@ def frame_time(variant: Variant, computer: str | None, seconds, where: str) -> V
         if len(used) != 1:
             raise InputError(where, f"the computers have frame times {', '.join(used)}: name the computer")
         name = _parameter_key(params, used[0], where)
-        before = f"{name} = {params[name]['value']}"
-        params[name] = {**params[name], "value": value}
-        rw = Rewrite("frame time", f"parameters.{name}", before, f"{name} = {value} s",
-                     equation=sp.Eq(FortranName(name.upper()), sp.Rational(value)))
-        return variant.with_rewrite(variant.name, data=data, rewrite=rw)
+        return variant.with_rewrite(variant.name, data=data, rewrite=_set_frame_time(params, name, value))
     key = next((k for k in comps if k.upper() == computer.upper()), None)
     if key is None:
         raise InputError(where, f"unknown computer {computer!r}: expected one of {', '.join(comps)}")
@@ -307,11 +303,7 @@ def frame_time(variant: Variant, computer: str | None, seconds, where: str) -> V
     old = _parameter_key(params, str(spec.get("frame_time", "")).upper(), where)
     shared = [k for k, c in comps.items() if k != key and str(c.get("frame_time", "")).upper() == old.upper()]
     if not shared:
-        before = f"{old} = {params[old]['value']}"
-        params[old] = {**params[old], "value": value}
-        return variant.with_rewrite(variant.name, data=data, rewrite=Rewrite(
-            "frame time", f"parameters.{old}", before, f"{old} = {value} s",
-            equation=sp.Eq(FortranName(old.upper()), sp.Rational(value))))
+        return variant.with_rewrite(variant.name, data=data, rewrite=_set_frame_time(params, old, value))
     # Case 4's convention: the frame time is no parameter of its own; each computer has one,
     # which its programs read for the shared name (bind)
     elsewhere = _references(data, old)
@@ -347,6 +339,14 @@ def _references(data: dict, name: str) -> str:
     found += [f"plant[{i}]" for i, p in enumerate(data.get("plant", []))
               if word.search(str(p.get("numerator", ""))) or word.search(str(p.get("denominator", "")))]
     return ", ".join(found)
+
+
+def _set_frame_time(params: dict, name: str, value: str) -> Rewrite:
+    """Parameter ``name`` set to ``value`` seconds, and the rewrite that says so."""
+    before = f"{name} = {params[name]['value']}"
+    params[name] = {**params[name], "value": value}
+    return Rewrite("frame time", f"parameters.{name}", before, f"{name} = {value} s",
+                   equation=sp.Eq(FortranName(name.upper()), sp.Rational(value)))
 
 
 def _parameter_key(params: dict, name: str, where: str) -> str:
