@@ -14,11 +14,13 @@ Ctrl-C/SIGTERM.  A failed or interrupted build leaves an existing report untouch
 from __future__ import annotations
 
 import argparse
+import errno
 import json
 import os
 import re
 import signal
 import sys
+import tempfile
 import threading
 import time
 import traceback
@@ -31,6 +33,7 @@ __all__ = ["main", "ROOT", "Terminated"]
 ROOT = Path(__file__).resolve().parents[1]
 _COMMANDS = ("build", "audit", "check", "response", "compare")
 _LINE_LIMIT = 2000
+_NO_SPACE = (errno.ENOSPC, errno.EDQUOT)
 
 
 class Terminated(KeyboardInterrupt):
@@ -78,12 +81,11 @@ def _sigterm_raises():
 
 
 def _log_traceback(name: str) -> str:
-    from .report.scratch import log_path
+    """Save the current traceback to a new log (one per run) and say where, or why not."""
+    from .report.scratch import write_log
 
     try:
-        path = log_path(f"{name}-failure")
-        path.write_text(traceback.format_exc(), encoding="utf-8")
-        return f"traceback: {path}"
+        return f"traceback: {write_log(f'{name}-failure', traceback.format_exc())}"
     except OSError as exc:
         return f"traceback not saved: {exc.strerror or exc}"
 
@@ -111,6 +113,10 @@ def _guard(action: Callable[[], int], name: str, state: Callable[[], str] = lamb
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 128 + signal.SIGPIPE
     except Exception as exc:  # noqa: BLE001 - anything else is a bug: one line and a log, no traceback
+        if isinstance(exc, OSError) and exc.errno in _NO_SPACE:
+            # a full disk ($TMPDIR, the output's, the cache's) is the user's to fix, not a bug
+            _error(f"{exc.filename or tempfile.gettempdir()}: {os.strerror(exc.errno)}: {name} stopped{state()}")
+            return 2
         where = _log_traceback(name)
         _error(f"{name} failed{state()}: {type(exc).__name__}: {exc} ({where})")
         return 1
@@ -134,26 +140,32 @@ def _build(args) -> int:
 
     def run() -> int:
         from .core.errors import InputError
-        from .report.render import TEX_INSTALL_HINT, build_report, latexmk_available
+        from .core.files import check_input
 
         say = _progress(not args.quiet and (args.progress or sys.stderr.isatty()))
+        # what can be refused without the derivations is refused first, before their imports
         inputs = [ROOT]
         if args.config:
+            check_input(args.config, str(args.config), "configuration")
             inputs += [args.config, args.config.parent]
+        else:
+            from .seed.outline import SECTION_KEYS
+            _known_section(args.only, SECTION_KEYS)
         check_output(args.out, inputs)
+        cache = _cache(args)
+        from .report.render import TEX_INSTALL_HINT, build_report, latexmk_available
+
         before[0] = current_version(out) or "absent"
         formats = ("pdf", "html") if args.format == "all" else (args.format,)
         if "html" not in formats and not latexmk_available():
             raise InputError("--format pdf", f"latexmk not found (install: {TEX_INSTALL_HINT})")
-        cache = _cache(args)
         if args.config:
             from .report.user import user_sections
             name, inputs, extra_key = _user_unit(args)
             sections, extra, meta = cache.memo(name, lambda: user_sections(
                 args.config, say, allow_outside=args.allow_outside), inputs, extra_key)
         else:
-            from .seed.contents import META, SECTION_KEYS, seed_sections
-            _known_section(args.only, SECTION_KEYS)
+            from .seed.contents import META, seed_sections
             sections, extra = seed_sections(say, cache)
             meta = META
         meta = dict(meta, full=args.full)
@@ -176,14 +188,19 @@ def _cache(args):
     holds the configuration's path and contents, so one directory serves them all, and the
     toolkit writes nothing beside a user's files or into the swapped output directory."""
     from .report.cache import OFF, Cache
-    from .seed.contents import SEED_SOURCES
+    from .seed.sources import SEED_SOURCES
 
     installed = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "delay-report"
-    where = (args.cache_dir or os.environ.get("DERIVATIONS_CACHE")
-             or (ROOT / ".cache" if (ROOT / "build.py").is_file() else installed))
+    if args.cache_dir:
+        where, named = args.cache_dir, "--cache-dir"
+    elif os.environ.get("DERIVATIONS_CACHE"):
+        where, named = os.environ["DERIVATIONS_CACHE"], "$DERIVATIONS_CACHE"
+    else:
+        where = ROOT / ".cache" if (ROOT / "build.py").is_file() else installed
+        named = f"{where} (the default cache directory; --cache-dir names another)"
     if args.no_cache or str(where) == "off":
         return OFF
-    return Cache(Path(where), per_unit=SEED_SOURCES)
+    return Cache(Path(where), per_unit=SEED_SOURCES, where=named)
 
 
 def _user_unit(args) -> tuple[str, list[Path], bytes]:
@@ -314,7 +331,10 @@ def _check(args) -> int:
         from .seed.sources import BUILTIN
         from .seed.translation import seed_comparison, seed_translations
 
+        from .seed.pinned import PINNED_FILE
+
         say = _progress(not args.quiet and (args.progress or sys.stderr.isatty()))
+        args.pinned = args.pinned or PINNED_FILE
         pinned = load_pinned(args.pinned)
         # every ledger step verifies when it is recorded (exact, numeric at seeded points, or a
         # numeric route against the symbolic one); a step that does not raises DerivationError
@@ -433,11 +453,17 @@ def _workers(text: str) -> int:
     return value
 
 
+_workers.__name__ = "number of processes >= 1"  # argparse names the type in its message
+
+
 def _compare(args) -> int:
     def state() -> str:
         return f", {args.out} left untouched" if args.out else ""
 
     def run() -> int:
+        from .core.files import check_input
+
+        check_input(args.study, str(args.study), "study")   # a FIFO or /dev/zero: before any import
         from .report.study import study_csv, study_json, study_results, study_section
         from .study.file import load_study
 
@@ -451,7 +477,7 @@ def _compare(args) -> int:
         study = load_study(args.study, allow_outside=args.allow_outside or own)
         say(f"{study.title}: {len(study.candidates)} candidates, {len(study.corrections)} corrections")
         results = study_results(study, workers=args.workers, scheduler=args.scheduler, progress=say,
-                                corrections=not args.no_correction)
+                                corrections=not args.no_correction, yes=args.yes)
         if args.format == "json":
             sys.stdout.write(study_json(results))
         elif args.format == "csv":
@@ -498,8 +524,7 @@ class _Parser(argparse.ArgumentParser):
 
 
 def _parser() -> argparse.ArgumentParser:
-    from .seed.contents import SECTION_KEYS
-    from .seed.pinned import PINNED_FILE
+    from .seed.outline import SECTION_KEYS
 
     top = _Parser(prog="build.py", formatter_class=argparse.RawDescriptionHelpFormatter,
                   description="Regenerate NASA CR-152340 (1980): derive, check and publish the report.",
@@ -569,7 +594,7 @@ def _parser() -> argparse.ArgumentParser:
                     "verified step (symbolic results against exact, seeded-numeric and numeric routes,\n"
                     "the translations against frame-by-frame execution); exit 1 if any status moved\n"
                     "against the pinned statuses, listing each change on stdout.")
-    check.add_argument("--pinned", type=Path, default=PINNED_FILE, metavar="FILE",
+    check.add_argument("--pinned", type=Path, metavar="FILE",
                        help="the pinned statuses (default: derivations/seed/data/pinned_statuses.toml)")
     check.add_argument("--quiet", "-q", action="store_true", help="no progress lines")
     check.add_argument("--progress", action="store_true", help="progress lines even when stderr is not a terminal")
@@ -614,13 +639,17 @@ def _parser() -> argparse.ArgumentParser:
     compare.add_argument("study", type=Path, metavar="STUDY", help="the study file (TOML)")
     compare.add_argument("--format", choices=("text", "json", "csv"), default="text",
                          help="text (default): a table and the conclusion; json or csv for scripts")
-    compare.add_argument("--workers", type=_workers, metavar="N",
-                         help="worker processes for the candidates (default: the number of cores)")
-    compare.add_argument("--scheduler", metavar="ADDRESS",
-                         help="run the candidates on a Dask cluster (dask.distributed) at ADDRESS instead")
+    where = compare.add_mutually_exclusive_group()
+    where.add_argument("--workers", type=_workers, metavar="N",
+                       help="worker processes for the candidates (default: the number of cores)")
+    where.add_argument("--scheduler", metavar="ADDRESS",
+                       help="run the candidates on a Dask cluster (dask.distributed) at ADDRESS instead")
     compare.add_argument("--out", type=Path, metavar="DIR",
                          help="also write the study's report (report.html, report.pdf with LaTeX, the CSVs) to DIR")
     compare.add_argument("--no-correction", action="store_true", help="skip the study's [[correction]] tables")
+    compare.add_argument("--yes", action="store_true",
+                         help="run a sweep whatever its estimated time (without it, a sweep estimated beyond an "
+                              "hour is refused; the estimate times its first candidates)")
     compare.add_argument("--allow-outside", action="store_true",
                          help="let the study name configurations (and their programs) outside their directories")
     compare.add_argument("--quiet", "-q", action="store_true", help="no progress lines")

@@ -1,6 +1,5 @@
 """The content cache (derivations/report/cache.py): keys, atomic entries, and a warm build
 whose every output byte equals the cold build's."""
-import pickle
 import shutil
 from pathlib import Path
 
@@ -42,7 +41,7 @@ def test_an_input_file_is_part_of_the_key(tmp_path):
     source.write_text("C     a comment\n      X=Y\n")
     assert c.memo("unit", compute, [source]) == {"value": 3}
     # one entry per unit: the changed input replaced the old one
-    assert sorted(p.name.split("--")[0] for p in (tmp_path / "c").glob("*.pickle")) == ["other", "unit"]
+    assert sorted(p.name.split("--")[0] for p in (tmp_path / "c").glob("*.entry")) == ["other", "unit"]
     c.memo("other", compute)
     assert len(calls) == 3 and c.reused == ["other"]
 
@@ -51,8 +50,8 @@ def test_a_corrupt_entry_is_recomputed(tmp_path):
     compute, calls = _counter()
     c = Cache(tmp_path / "c")
     c.memo("unit", compute)
-    (entry,) = (tmp_path / "c").glob("unit--*.pickle")
-    entry.write_bytes(pickle.dumps({"value": 1})[:5])
+    (entry,) = (tmp_path / "c").glob("unit--*.entry")
+    entry.write_bytes(entry.read_bytes()[:40])
     assert Cache(tmp_path / "c").memo("unit", compute) == {"value": 2}
     assert not list((tmp_path / "c").glob(".tmp-*")), "no temporary left behind"
 

@@ -98,7 +98,7 @@ def test_bad_input_is_one_line_exit_2_and_the_report_unchanged(report, tmp_path)
     bad = tmp_path / "bad.toml"
     bad.write_text('title = "x"\n[computer\n')
     result = run("--quiet", "--config", str(bad), "--out", str(out))
-    assert result.returncode == 2 and one_line(result).startswith("bad.toml: not valid TOML")
+    assert result.returncode == 2 and re.match(r"bad\.toml:2:1: not valid TOML", one_line(result))
     assert snapshot(out.parent) == before
 
 
@@ -363,6 +363,59 @@ def test_audit_json_of_a_builtin_case(capsys):
     assert {q["check"] for q in steps} <= {"exact", "numeric", "cross-check", "given"}
     assert any("hand derivation" in L["title"] for L in data["ledgers"])
     assert all(q["tex"] and q["result"] for q in steps)
+
+
+_BOOM = ("import derivations.loops.translate as t\n"
+         "def boom(cfg):\n    raise RuntimeError('boom')\n"
+         "t.translate = boom\n")
+
+
+def test_each_failing_run_names_its_own_log(report, tmp_path):
+    out, before = report
+    logs = []
+    for _ in range(2):
+        line = one_line(run("--quiet", "--config", str(EXAMPLE), "--out", str(out), tmp=tmp_path, prelude=_BOOM))
+        logs.append(Path(re.search(r"\(traceback: (.+)\)$", line).group(1)))
+    assert logs[0] != logs[1] and all("RuntimeError: boom" in log.read_text() for log in logs)
+    assert snapshot(out.parent) == before
+
+
+@pytest.mark.skipif(os.geteuid() != 0, reason="a directory owned by another user needs root (chown)")
+def test_a_log_directory_planted_by_another_user_is_not_written(report, tmp_path):
+    """Issue 20, item 2: nobody's $TMPDIR/delay-analysis-<uid>/ with a link at the log's old name."""
+    out, before = report
+    victim = tmp_path / "victim"
+    victim.write_text("precious")
+    shared = tmp_path / "tmp"
+    planted = shared / f"delay-analysis-{os.getuid()}"
+    planted.mkdir(parents=True)
+    planted.chmod(0o777)
+    (planted / "build-failure.log").symlink_to(victim)
+    os.chown(planted, 65534, 65534)
+    line = one_line(run("--quiet", "--config", str(EXAMPLE), "--out", str(out), tmp=shared, prelude=_BOOM))
+    assert re.search(r"RuntimeError: boom \(traceback not saved: .*delay-analysis-0 is owned by uid 65534, not by "
+                     r"you", line), line
+    assert victim.read_text() == "precious" and snapshot(out.parent) == before
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(os.geteuid() != 0 or not HAS_LATEXMK, reason="mounting a small tmpfs needs root; the PDF latexmk")
+def test_a_full_tmpdir_is_exit_2_in_one_line(report, tmp_path):
+    out, before = report
+    full = tmp_path / "full"
+    full.mkdir()
+    if subprocess.run(["mount", "-t", "tmpfs", "-o", "size=16k", "tmpfs", str(full)]).returncode != 0:
+        pytest.skip("cannot mount a tmpfs here")
+    try:
+        # one page left: Python's tempfile still takes the directory (a full one it would pass over
+        # for /tmp), and the build's first file larger than a page fails
+        (full / "filler").write_bytes(b"\0" * 12288)
+        result = run("--quiet", "--config", str(EXAMPLE), "--out", str(out), "--no-cache", tmp=full)
+        line = one_line(result)
+        assert result.returncode == 2 and re.search(r"No space left on device: build stopped", line), line
+    finally:
+        subprocess.run(["umount", str(full)])
+    assert snapshot(out.parent) == before
 
 
 def test_audit_of_a_missing_target_is_one_line(capsys):

@@ -170,7 +170,7 @@ def test_multirate_is_refused(tmp_path):
 
 
 def test_not_toml(tmp_path):
-    with pytest.raises(InputError, match=r"^system\.toml: not valid TOML"):
+    with pytest.raises(InputError, match=r"^system\.toml:1:9: not valid TOML"):
         load_configuration(write(tmp_path, "title = \n"))
 
 

@@ -28,7 +28,7 @@ def test_changes_name_each_moved_new_and_missing_status():
 @pytest.mark.parametrize("text, message", [
     ('[status]\n"x" = "fine"\n', r"p\.toml: status\.x: 'fine' is not one of agrees, transcription, disagrees"),
     ('status = 3\n', r"p\.toml: status: missing"),
-    ('[status\n', r"p\.toml: cannot read the pinned statuses"),
+    ('[status\n', r"p\.toml:1:8: not valid TOML"),
 ])
 def test_a_bad_pinned_file_names_the_key(tmp_path, text, message):
     (tmp_path / "p.toml").write_text(text)

@@ -75,7 +75,6 @@ from __future__ import annotations
 
 import copy
 import re
-import tomllib
 from dataclasses import replace
 from decimal import Decimal
 from pathlib import Path
@@ -84,6 +83,7 @@ from typing import Mapping
 import sympy as sp
 
 from ..core.errors import InputError
+from ..core.files import read_toml
 from ..core.numeric import coefficients_at
 from ..core.text import check_text
 from .fortran import FREE_FORM_SUFFIXES, FortranName, ProgramFile, load_program, parse_expression, parse_program
@@ -807,19 +807,6 @@ def load_configuration(path, allow_outside: bool = False, multirate: bool = Fals
         for a program it names.
     """
     path = Path(path)
-    try:
-        raw = path.read_bytes()
-    except OSError as exc:
-        raise InputError(path.name, f"cannot read configuration: {exc.strerror}") from None
-    try:
-        text = raw.decode("utf-8")
-    except UnicodeDecodeError as exc:
-        line = raw[:exc.start].count(b"\n") + 1
-        raise InputError(path.name, f"not UTF-8 text (byte 0x{raw[exc.start]:02x} on line {line}); "
-                                    "TOML files are UTF-8") from None
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise InputError(path.name, f"not valid TOML: {exc}") from None
+    data, _ = read_toml(path, path.name, "configuration")
     return _parse(data, path.name, path, path.resolve().parent, allow_outside, multirate)
 

@@ -42,6 +42,7 @@ from pathlib import Path
 import sympy as sp
 
 from ..core.errors import InputError
+from ..core.files import read_input
 from ..core.text import check_text
 
 __all__ = ["FortranName", "Assignment", "Subroutine", "ProgramFile", "parse_program",
@@ -429,10 +430,7 @@ def load_program(path: Path, name: str | None = None) -> ProgramFile:
     """Read and parse a program file; errors name it by ``name`` (default: its file name)."""
     path = Path(path)
     label = name or path.name
-    try:
-        data = path.read_bytes()
-    except OSError as exc:
-        raise InputError(label, f"cannot read program file: {exc.strerror}") from None
+    data = read_input(path, label, "program")
     try:
         text = data.decode("utf-8")
     except UnicodeDecodeError as exc:

@@ -9,24 +9,33 @@ A value is stored under the SHA-256 of everything that determines it:
 - the unit's name and the path and bytes of each of its own input files;
 - for the PDF: the .tex, every artifact it includes, and the TeX programs' versions.
 
-A hit returns the unpickled value of the cold computation, so a warm build renders the
-same objects and writes the same bytes (``tests/test_cache.py`` compares every byte).
-An entry is written to a temporary file and renamed into place (``os.replace``), so a
-killed build leaves either no entry or a whole one; a corrupt entry is recomputed.  One
-entry per unit name is kept (writing a new key removes the old), so the cache holds
-about one build's worth and never grows.  A cache that cannot be written (read-only, full)
-only makes the build cold: the cache is never a reason for a build to fail.
+An entry is data, never code (issue 20, item 1): the value as a JSON tree with typed nodes,
+numpy arrays and files as binary parts (:mod:`~derivations.report.cache_codec`: sympy
+expressions as ``srepr`` text read back by a restricted reader, never ``eval``), in a file
+with a small typed header and the SHA-256 of its contents (:mod:`~derivations.report.cache_entry`).
+Every read checks the digest, the format, and the unit and key the entry was written for; an
+entry that fails any of them (corrupt, truncated, foreign, an old pickle) is computed again
+and replaced.  A value that cannot be stored as data is not stored.  A hit builds the same
+objects the cold computation returned, so a warm build writes the same bytes
+(``tests/test_cache.py`` compares every byte).
 
-The cache directory is the user's own (pickles are code: do not point it at files
-others can write).  :data:`OFF` is the cache that stores nothing (``--no-cache``).
+An entry is written to a temporary file and renamed into place (``os.replace``), so a
+killed build leaves either no entry or a whole one.  One entry per unit name is kept
+(writing a new key removes the old), so the cache holds about one build's worth and never
+grows.  A cache that cannot be written (read-only, full) only makes the build cold: the
+cache is never a reason for a build to fail.  A cache directory that another user owns, or
+that others may write to, is refused (:func:`check_directory`), as ssh refuses a key file
+others can read: whoever can write the entries decides what the report says.
+:data:`OFF` is the cache that stores nothing (``--no-cache``).
 """
 from __future__ import annotations
 
 import hashlib
+import json
 import os
-import pickle
 import platform
 import re
+import stat
 import subprocess
 import tempfile
 import time
@@ -34,7 +43,10 @@ from importlib import metadata
 from pathlib import Path
 from typing import Callable, Iterable, TypeVar
 
-__all__ = ["Cache", "OFF", "code_digest", "LIBRARIES"]
+from ..core.errors import InputError
+from . import cache_codec, cache_entry
+
+__all__ = ["Cache", "OFF", "code_digest", "check_directory", "LIBRARIES", "SUFFIX"]
 
 T = TypeVar("T")
 PACKAGE = Path(__file__).resolve().parents[1]
@@ -42,6 +54,10 @@ PACKAGE = Path(__file__).resolve().parents[1]
 LIBRARIES = ("sympy", "mpmath", "numpy", "scipy", "matplotlib", "jinja2", "markupsafe", "latex2mathml",
              "fparser")
 _STALE_TEMPORARY = 3600.0
+#: An entry's file name: ``<unit>--<key>.entry``.
+SUFFIX = ".entry"
+#: Entries of the toolkit before issue 20 (pickles): never read, removed when their unit is stored.
+_LEGACY = re.compile(r"[\w.]+--[0-9a-f]{64}\.pickle")
 
 
 def _hash_files(digest, files: Iterable[Path], root: Path | None = None) -> None:
@@ -94,8 +110,10 @@ class Cache:
     benchmark reports them).
     """
 
-    def __init__(self, directory: Path | None, per_unit: Iterable[Path] = ()):
+    def __init__(self, directory: Path | None, per_unit: Iterable[Path] = (), where: str = "--cache-dir"):
         self.directory = Path(directory) if directory is not None else None
+        if self.directory is not None:
+            check_directory(self.directory, where)
         self._per_unit = tuple(per_unit)
         self._code: str | None = None
         self.computed: list[str] = []
@@ -121,19 +139,23 @@ class Cache:
         if not self.enabled:
             return compute()
         key = self.key(name, inputs, extra)
-        path = self.directory / f"{_safe(name)}--{key}.pickle"
+        path = self.directory / f"{_safe(name)}--{key}{SUFFIX}"
         try:
-            value = pickle.loads(path.read_bytes())
+            value = _load(path, name, key)
         except FileNotFoundError:
             pass
-        except Exception:  # noqa: BLE001 - a truncated or foreign entry is recomputed
+        except Exception:  # noqa: BLE001 - a corrupt, truncated or foreign entry is computed again
             pass
         else:
             self.reused.append(name)
             return value
         value = compute()
         self.computed.append(name)
-        self._store(name, path, pickle.dumps(value, protocol=pickle.HIGHEST_PROTOCOL))
+        try:
+            data = _dump(value, name, key)
+        except (cache_codec.Unencodable, ValueError, RecursionError):
+            return value   # not storable as data: this unit stays cold, and right
+        self._store(name, path, data)
         return value
 
     def pdf(self, tex: str, artifacts, compile_pdf: Callable) -> bytes:
@@ -150,14 +172,14 @@ class Cache:
     def _store(self, name: str, path: Path, data: bytes) -> None:
         temporary = None
         try:
-            self.directory.mkdir(parents=True, exist_ok=True)
+            self.directory.mkdir(mode=0o700, parents=True, exist_ok=True)
             fd, temporary = tempfile.mkstemp(dir=self.directory, prefix=".tmp-")
             with os.fdopen(fd, "wb") as f:
                 f.write(data)
             os.replace(temporary, path)
             temporary = None
-            for old in self.directory.glob(f"{_safe(name)}--*.pickle"):
-                if old != path:
+            for old in self.directory.glob(f"{_safe(name)}--*"):
+                if old != path and (old.name.endswith(SUFFIX) or _LEGACY.fullmatch(old.name)):
                     old.unlink(missing_ok=True)
         except OSError:
             pass  # a cache that cannot be written only costs time
@@ -173,6 +195,46 @@ class Cache:
                     temporary.unlink(missing_ok=True)
         except OSError:
             pass
+
+
+def check_directory(directory: Path, where: str) -> None:
+    """Refuse a cache directory that another user owns or that group or others may write to
+    (:class:`InputError` at ``where``, the option or variable that named it).  A directory that
+    does not exist yet is created by the first entry, mode 0700."""
+    try:
+        info = os.stat(directory)
+    except OSError:
+        return   # absent, or not reachable: the cache only stays cold
+    if not stat.S_ISDIR(info.st_mode):
+        return
+    if info.st_uid != os.getuid():
+        raise InputError(where, f"the cache directory {directory} is owned by uid {info.st_uid}, not by you "
+                                f"(uid {os.getuid()}): its entries would decide what the report says; "
+                                "use a directory of your own")
+    if info.st_mode & (stat.S_IWGRP | stat.S_IWOTH):
+        who = " and ".join(w for bit, w in ((stat.S_IWGRP, "its group"), (stat.S_IWOTH, "others"))
+                           if info.st_mode & bit)
+        raise InputError(where, f"the cache directory {directory} is writable by {who} (mode "
+                                f"{stat.S_IMODE(info.st_mode):04o}): its entries would decide what the report "
+                                f"says; chmod go-w {directory}")
+
+
+def _refuse_constant(name):
+    raise ValueError(f"{name} is not JSON")
+
+
+def _dump(value, unit: str, key: str) -> bytes:
+    tree, parts = cache_codec.encode(value)
+    text = json.dumps(tree, ensure_ascii=False, separators=(",", ":"), allow_nan=False)
+    return cache_entry.entry_bytes(unit, key, [("json", text.encode("utf-8")), *parts])
+
+
+def _load(path: Path, unit: str, key: str):
+    parts = cache_entry.read_entry(path, unit, key)
+    if not parts or parts[0][0] != "json":
+        raise cache_entry.BadEntry("the first part is the value's tree")
+    tree = json.loads(parts[0][1].decode("utf-8"), parse_constant=_refuse_constant)
+    return cache_codec.decode(tree, parts[1:])
 
 
 def _safe(name: str) -> str:

@@ -24,7 +24,7 @@ import markupsafe
 
 from .output import Artifact
 from .publish import publish
-from .scratch import log_path, scratch_directory
+from .scratch import scratch_directory, write_log
 from ..core.printing import Math, Prose, Transcribed, escape_latex
 
 __all__ = ["Section", "TeX", "latex_environment", "html_environment", "render", "build_report",
@@ -299,10 +299,12 @@ def _compile_pdf(tex: str, artifacts: list[Artifact]) -> bytes:
         if run.returncode == 0:
             run = _settle(scratch, env)
         if run.returncode != 0:
-            kept = log_path("latex-failure")
-            if (scratch / "report.log").exists():
-                shutil.copy(scratch / "report.log", kept)
-            raise ReportBuildError(f"LaTeX failed: {_first_error(scratch / 'report.log')} (log: {kept})")
+            log = scratch / "report.log"
+            try:
+                kept = f"log: {write_log('latex-failure', log.read_text(errors='replace') if log.exists() else run.stdout)}"
+            except OSError as exc:
+                kept = f"log not saved: {exc.strerror or exc}"
+            raise ReportBuildError(f"LaTeX failed: {_first_error(log)} ({kept})")
         return (scratch / "report.pdf").read_bytes()
 
 

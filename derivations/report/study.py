@@ -50,10 +50,11 @@ class StudyResults:
 
 
 def study_results(study: Study, *, workers: int | None = 1, scheduler=None, progress=lambda s: None,
-                  corrections: bool = True) -> StudyResults:
-    """Every candidate measured and ranked, and every correction found."""
+                  corrections: bool = True, yes: bool = False) -> StudyResults:
+    """Every candidate measured and ranked, and every correction found (``yes``: run a sweep
+    whatever its estimate, :func:`~derivations.study.sweep.run`)."""
     rows = run(study.candidates, study.reference, study.comparison, workers=workers, scheduler=scheduler,
-               progress=progress)
+               progress=progress, yes=yes)
     found = [correct(study, c, progress) for c in study.corrections] if corrections else []
     return StudyResults(study, rank(rows, study.comparison.criterion), found)
 

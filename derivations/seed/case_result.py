@@ -6,6 +6,7 @@ from dataclasses import dataclass, field
 from ..checks.registry import CheckResult
 from ..core.ledger import Ledger
 from ..core.notation import SeedForm, seed_form
+from ..report.cache_codec import register
 
 __all__ = ["CaseResult", "computed_from_form"]
 
@@ -33,6 +34,9 @@ class CaseResult:
         if closed_loop:
             self.closed_loop = (name, label)
         self.computed.update(computed_from_form(f"{self.key}.{name}", form, num, den))
+
+
+register(CaseResult)   # cached as data (report.cache_codec)
 
 
 def computed_from_form(prefix: str, form: SeedForm, num=None, den=None) -> dict:

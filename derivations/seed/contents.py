@@ -47,8 +47,9 @@ from . import studies
 from . import translation as seed_translation
 from .case_result import CaseResult
 from .display import displayed
+from .outline import SECTION_KEYS
 from .table2 import transcribed
-from .sources import BUILTIN, CONFIGS_DIR, PROGRAMS_DIR, REGISTRY_DIR
+from .sources import BUILTIN, REGISTRY_DIR, SEED_SOURCES
 from ..checks.registry import CheckResult, check_all, load_registry
 from ..checks.status import Status, count_statuses
 from .formulation import control_ledger
@@ -82,9 +83,6 @@ META = {
     "keywords": ["simulator", "digital computing", "time delay", "z-transform", "zero-order hold",
                  "numerical integration", "NASA CR-152340", "errata"],
 }
-#: The sections' keys, in the report's order (``build.py --only KEY``): the errata lead.
-SECTION_KEYS = ("errata", "algorithmic_delay", "formulation", "translation", "parameters", "case1", "case2", "case3",
-                "responses", "case4", "beyond", "studies", "checks")
 
 
 def _case_section(result: CaseResult, title: str, cite: str, checks: list[CheckResult], intro: str,
@@ -186,12 +184,6 @@ def _formulation_section() -> Section:
 
 def _algorithmic_delay():
     return algorithmic_delay.section(), algorithmic_delay.computed_values(), algorithmic_delay.extra_checks()
-
-
-#: The seed's FORTRAN and configurations: inputs of the units that read them (the translation,
-#: the parameters and the cases, which load the configurations for their parameter values),
-#: kept out of the other units' cache keys (:mod:`derivations.report.cache`).
-SEED_SOURCES = (PROGRAMS_DIR, CONFIGS_DIR, studies.STUDIES_DIR)
 
 
 def _sources() -> list:

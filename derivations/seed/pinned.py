@@ -5,12 +5,12 @@ status that moves is a decision, made by editing the file.
 """
 from __future__ import annotations
 
-import tomllib
 from pathlib import Path
 
 from ..checks.registry import CheckResult
 from ..checks.status import Status
 from ..core.errors import InputError
+from ..core.files import read_toml
 from .sources import SEED_DIR
 
 __all__ = ["PINNED_FILE", "STATUSES", "load_pinned", "status_changes"]
@@ -23,10 +23,7 @@ STATUSES = tuple(Status)
 def load_pinned(path: Path = PINNED_FILE) -> dict[str, str]:
     """Check id -> pinned status."""
     path = Path(path)
-    try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:
-        raise InputError(str(path), f"cannot read the pinned statuses: {exc}") from exc
+    data, _ = read_toml(path, str(path), "pinned statuses")
     pinned = data.get("status")
     if not isinstance(pinned, dict):
         raise InputError(f"{path}: status", "missing (a table of check id = status)")

@@ -16,7 +16,6 @@ The studies run through the toolkit's own :mod:`derivations.study` and
 """
 from __future__ import annotations
 
-from pathlib import Path
 
 from ..core.printing import Prose
 from ..report.render import Section
@@ -24,10 +23,11 @@ from ..report.study import StudyResults, study_results, study_section
 from ..responses.integration import DELTA_EQ13
 from ..study.correction import folding_match
 from ..study.file import load_study
+from . import sources
 
 __all__ = ["STUDIES_DIR", "STUDIES", "study_sections", "findings"]
 
-STUDIES_DIR = Path(__file__).with_name("studies")
+STUDIES_DIR = sources.STUDIES_DIR
 STUDIES = ("double_integration", "cases_integration", "case3_frame_times", "case4_vs_case3")
 
 

@@ -46,11 +46,11 @@ Every error names the study file and the key (``study.toml: sweep[0].axis[1].kin
 from __future__ import annotations
 
 import re
-import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
 from ..core.errors import InputError
+from ..core.files import read_toml
 from ..core.text import check_text
 from ..program.config import check_latex
 from .axes import apply, axis_changes, expand
@@ -204,14 +204,7 @@ def load_study(path, allow_outside: bool = False) -> Study:
     """
     path = Path(path)
     r = _Keys(path.name)
-    try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except OSError as exc:
-        raise InputError(path.name, f"cannot read study: {exc.strerror}") from None
-    except UnicodeDecodeError:
-        raise InputError(path.name, "not UTF-8 text; TOML files are UTF-8") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise InputError(path.name, f"not valid TOML: {exc}") from None
+    data, _ = read_toml(path, path.name, "study")
     r.table(data, "", {"title", "description", "reference", "compare", "candidate", "sweep", "correction"},
             {"title", "reference", "compare"})
     base = path.resolve().parent

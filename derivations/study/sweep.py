@@ -12,7 +12,15 @@ A candidate that fails reports it in its row (the measure never raises for it); 
 * ``scheduler="tcp://host:8786"``: a ``dask.distributed`` cluster (``pip install distributed``);
   a :class:`distributed.Client` is accepted too (the tests pass a ``LocalCluster``'s).  The
   reference, the comparison and each distinct base configuration go to the cluster once (as
-  tasks' results, which a cluster can compute again), not with every candidate.
+  tasks' results, which a cluster can compute again), not with every candidate.  Every wait
+  on the cluster before the candidates run is bounded by ``connect_timeout``: reaching it, its
+  handshake (a listener that is not a Dask scheduler, an HTTP server, never sends one:
+  :func:`_probe`), its first worker, the workers' check.
+
+Before a sweep starts, its work is estimated (:func:`_estimate`: the first candidates are measured
+here, their seconds each times the candidates left, over the workers); a sweep estimated beyond
+:data:`MAX_ESTIMATE_S` is refused unless ``yes`` (``--yes``).  Progress lines give the count
+and the time left at the rate so far.
 
 A worker process that dies measuring a candidate (killed, out of memory) fails that candidate's
 row too: the pool finds which one it was by measuring the candidates it may have held again, one
@@ -36,6 +44,10 @@ import hashlib
 import importlib.util
 import multiprocessing
 import os
+import socket
+import struct
+import threading
+import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from concurrent.futures.process import BrokenProcessPool
 from pathlib import Path
@@ -44,10 +56,15 @@ from typing import Callable, Sequence
 from ..core.errors import DerivationError, InputError
 from .measure import Candidate, Comparison, Reference, measure
 
-__all__ = ["run", "default_workers", "fingerprint", "CONNECT_TIMEOUT_S"]
+__all__ = ["run", "default_workers", "fingerprint", "CONNECT_TIMEOUT_S", "MAX_ESTIMATE_S"]
 
-#: How long to try to reach a Dask scheduler, and to wait for its first worker, seconds.
+#: How long to try to reach a Dask scheduler, for its handshake, for its first worker and for
+#: the workers' check, seconds (each).
 CONNECT_TIMEOUT_S = 10.0
+#: A sweep estimated to take longer than this (seconds) runs only with ``yes`` (``--yes``).
+MAX_ESTIMATE_S = 3600.0
+#: Sweeps of at most this many candidates are not estimated: they start at once.
+_SMALL = 24
 _PACKAGE = Path(__file__).resolve().parents[1]
 _FINGERPRINTED = {".py", ".toml", ".f"}
 
@@ -91,6 +108,56 @@ def _measure(candidate: Candidate, base, reference: Reference, comparison: Compa
     return measure(dataclasses.replace(candidate, base=base), reference, comparison, only)
 
 
+def _bounded(call: Callable, timeout: float, what: str):
+    """``call()``, or an :class:`InputError` naming ``--scheduler`` when it has not returned in
+    ``timeout`` seconds (it goes on in a daemon thread, which ends with the process)."""
+    box: dict = {}
+
+    def target():
+        try:
+            box["value"] = call()
+        except BaseException as exc:  # noqa: BLE001 - handed to the caller's thread
+            box["error"] = exc
+    thread = threading.Thread(target=target, name=f"bounded: {what}", daemon=True)
+    thread.start()
+    thread.join(timeout)
+    if thread.is_alive():
+        raise InputError("--scheduler", f"{what}: no answer within {timeout:g} s")
+    if "error" in box:
+        raise box["error"]
+    return box["value"]
+
+
+def _probe(address: str, timeout: float) -> None:
+    """Refuse a ``tcp://`` listener that is not a Dask scheduler before a client waits on it.
+
+    A Dask server speaks first: it sends its handshake as soon as it accepts (``distributed.comm``:
+    a frame whose first 8 bytes are its length, a little-endian unsigned integer); an HTTP server
+    waits for a request and sends nothing, another service sends a banner that is no such length.
+    """
+    scheme, _, rest = address.rpartition("://")
+    host, _, port = rest.rpartition(":")
+    if scheme not in ("", "tcp") or not port.isdigit():
+        return   # another transport (tls, ucx): the bounded client is the only check
+    deadline = time.monotonic() + timeout
+    try:
+        with socket.create_connection((host.strip("[]") or "127.0.0.1", int(port)), timeout=timeout) as s:
+            head = b""
+            while len(head) < 8:
+                s.settimeout(max(deadline - time.monotonic(), 0.001))
+                chunk = s.recv(8 - len(head))
+                if not chunk:
+                    break
+                head += chunk
+    except socket.timeout:
+        raise InputError("--scheduler", f"{address} is not a Dask scheduler: it sent no handshake within "
+                                        f"{timeout:g} s") from None
+    except OSError as exc:
+        raise InputError("--scheduler", f"cannot reach the Dask scheduler at {address}: {exc}") from None
+    if len(head) < 8 or not 0 < struct.unpack("<Q", head)[0] <= 1 << 20:
+        raise InputError("--scheduler", f"{address} is not a Dask scheduler: what it sent is no Dask handshake")
+
+
 def _dask_client(scheduler, timeout: float):
     try:
         from distributed import Client
@@ -100,8 +167,10 @@ def _dask_client(scheduler, timeout: float):
         return scheduler, False
     if not isinstance(scheduler, str) or not scheduler.strip():
         raise InputError("--scheduler", f"expected a scheduler address such as tcp://host:8786, got {scheduler!r}")
+    _probe(scheduler, timeout)
     try:
-        client = Client(scheduler, timeout=f"{timeout}s", set_as_default=False)
+        client = _bounded(lambda: Client(scheduler, timeout=f"{timeout}s", set_as_default=False), 2 * timeout,
+                          f"the Dask scheduler at {scheduler}")
     except (OSError, TimeoutError, ValueError, TypeError) as exc:
         raise InputError("--scheduler", f"cannot reach the Dask scheduler at {scheduler}: {exc}") from None
     return client, True
@@ -111,7 +180,7 @@ def _itself(x):
     return x
 
 
-def _check_workers(client) -> None:
+def _check_workers(client, timeout: float = CONNECT_TIMEOUT_S) -> None:
     """Every worker imports the caller's toolkit, or the sweep does not start.  (A worker that
     joins later is checked by its first task, as a pool's processes are, for its fingerprint.)"""
     def probe():
@@ -123,7 +192,7 @@ def _check_workers(client) -> None:
         return sweep._worker_fingerprint()
 
     expected = fingerprint()
-    found_on = client.run(probe)
+    found_on = _bounded(lambda: client.run(probe), timeout, f"the Dask workers of {client.scheduler.address}")
     bad = sorted((address, found) for address, found in found_on.items() if found != expected)
     if bad:
         address, found = bad[0]
@@ -132,14 +201,19 @@ def _check_workers(client) -> None:
                                         f"every worker ({len(bad)} of {len(found_on)} differ)")
 
 
-def _on_dask(candidates, reference, comparison, only, client, timeout, progress) -> list[dict]:
-    from distributed import KilledWorker, as_completed as dask_completed, wait as distributed_wait
+def _ready(client, timeout) -> int:
+    """Wait (bounded) for a worker and check every worker; the number of threads they have."""
     try:
         client.wait_for_workers(1, timeout=timeout)
     except TimeoutError:
         raise InputError("--scheduler", f"the Dask scheduler at {client.scheduler.address} has no workers "
                                         f"(waited {timeout:g} s)") from None
-    _check_workers(client)
+    _check_workers(client, timeout)
+    return max(sum(client.nthreads().values()), 1)
+
+
+def _on_dask(candidates, reference, comparison, only, client, meter, progress) -> list[dict]:
+    from distributed import KilledWorker, as_completed as dask_completed, wait as distributed_wait
     n = len(candidates)
     progress(f"measuring {n} candidates on the Dask cluster {client.scheduler.address}")
     # one copy of each, held by tasks rather than scattered: a worker that dies holding it (a
@@ -153,8 +227,8 @@ def _on_dask(candidates, reference, comparison, only, client, timeout, progress)
     futures = client.map(_measure, [dataclasses.replace(c, base=None) for c in candidates],
                          [scattered[id(c.base)] for c in candidates], *[[a] * n for a in args], pure=False)
     try:
-        for k, _ in enumerate(dask_completed(futures), start=1):
-            _report(progress, k, n)
+        for _ in dask_completed(futures):
+            meter()
         killed = [i for i, f in enumerate(futures) if f.status == "error" and _killed(f, KilledWorker)]
         ok = sorted(set(range(n)) - set(killed))
         rows = dict(zip(ok, client.gather([futures[i] for i in ok])))
@@ -219,7 +293,7 @@ def _pool_round(candidates, indices, args, workers, rows, done) -> list[int]:
     return [i for i in indices if rows[i] is None]
 
 
-def _on_pool(candidates, reference, comparison, only, workers, progress) -> list[dict]:
+def _on_pool(candidates, reference, comparison, only, workers, meter, progress) -> list[dict]:
     """The rows from ``workers`` spawned processes.  A process that dies (killed, out of memory)
     takes the pool with it: the candidates it may have been measuring, the first ``2 workers + 1``
     unfinished (those a pool hands out: one running and one queued a process, and one more), are
@@ -229,8 +303,7 @@ def _on_pool(candidates, reference, comparison, only, workers, progress) -> list
     progress(f"measuring {n} candidates on {workers} worker processes")
     args = (reference, comparison, only, fingerprint())
     rows: list[dict | None] = [None] * n
-    count = iter(range(1, n + 1))
-    done = lambda: _report(progress, next(count), n)  # noqa: E731
+    done = meter
     left = list(range(n))
     while left:
         left = _pool_round(candidates, left, args, workers, rows, done)
@@ -261,37 +334,82 @@ def _died(candidate: Candidate, reference, comparison, what: str) -> dict:
                    reference, comparison)
 
 
-def _report(progress, k: int, n: int) -> None:
-    if k % 10 == 0 or k == n:
-        progress(f"measured {k}/{n} candidates")
+def _duration(seconds: float) -> str:
+    if seconds < 90:
+        return f"{seconds:.0f} s"
+    if seconds < 5400:
+        return f"{seconds / 60:.0f} min"
+    return f"{seconds / 3600:.1f} h"
+
+
+class _Meter:
+    """Progress: every 10th candidate measured and the last, with the time left at the rate so far."""
+
+    def __init__(self, progress: Callable[[str], None], n: int, done: int = 0):
+        self.progress, self.n, self.k, self.first, self.start = progress, n, done, done, time.monotonic()
+
+    def __call__(self) -> None:
+        self.k += 1
+        if self.k % 10 and self.k != self.n:
+            return
+        elapsed = time.monotonic() - self.start
+        rate = (self.k - self.first) / elapsed if elapsed > 0 else 0.0
+        left = f", about {_duration((self.n - self.k) / rate)} left" if rate and self.k < self.n else ""
+        self.progress(f"measured {self.k}/{self.n} candidates{left}")
+
+
+def _estimate(candidates, reference, comparison, only, parallel: int, where: str, yes: bool, progress):
+    """The first rows, measured here to time them (up to 3 candidates, or 2 s), and the refusal of
+    a sweep whose estimate (their mean seconds each, times the candidates left, over ``parallel``
+    workers) is beyond :data:`MAX_ESTIMATE_S` unless ``yes``."""
+    n, rows, start = len(candidates), [], time.monotonic()
+    while len(rows) < min(3, n) and (not rows or time.monotonic() - start < 2.0):
+        rows.append(measure(candidates[len(rows)], reference, comparison, only))
+    each = (time.monotonic() - start) / len(rows)
+    estimate = each * (n - len(rows)) / parallel
+    said = (f"{n} candidates, about {_duration(estimate)} at {each:.2g} s each (measured on the first "
+            f"{len(rows)}) on {parallel} worker{'s' if parallel > 1 else ''}")
+    if estimate > MAX_ESTIMATE_S and not yes:
+        raise InputError(where, f"{said}: more than the {_duration(MAX_ESTIMATE_S)} a sweep runs without --yes; "
+                                "pass --yes to run it, or split the sweep")
+    progress(said)
+    return rows
 
 
 def run(candidates: Sequence[Candidate], reference: Reference, comparison: Comparison, *,
         workers: int | None = None, scheduler=None, only: str | None = None,
-        connect_timeout: float = CONNECT_TIMEOUT_S, progress: Callable[[str], None] = lambda s: None) -> list[dict]:
+        connect_timeout: float = CONNECT_TIMEOUT_S, progress: Callable[[str], None] = lambda s: None,
+        yes: bool = False, where: str = "compare") -> list[dict]:
     """Every candidate's row (:func:`~derivations.study.measure.measure`, ``only`` passed on), in order.
 
     ``scheduler`` (an address or a ``distributed.Client``) runs them on a Dask cluster, else
     ``workers`` processes (default: the cores this process may use) do; an unreachable
     scheduler, a cluster without workers, or workers with another toolkit is an
-    :class:`InputError` naming ``--scheduler`` (``--workers`` for the pool's).
+    :class:`InputError` naming ``--scheduler`` (``--workers`` for the pool's).  A sweep of more
+    than a few candidates is estimated first, and refused (an :class:`InputError` at ``where``)
+    when the estimate is beyond :data:`MAX_ESTIMATE_S`, unless ``yes``.
     """
     candidates = list(candidates)
     n = len(candidates)
-    if scheduler is not None:
-        client, own = _dask_client(scheduler, connect_timeout)
-        try:
-            return _on_dask(candidates, reference, comparison, only, client, connect_timeout, progress)
-        finally:
-            if own:
-                client.close()
     if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
         raise InputError("--workers", f"expected a number of processes >= 1, got {workers!r}")
-    workers = min(workers or default_workers(), n)
-    if workers <= 1:
-        rows = []
-        for k, c in enumerate(candidates, start=1):
-            rows.append(measure(c, reference, comparison, only))
-            _report(progress, k, n)
-        return rows
-    return _on_pool(candidates, reference, comparison, only, workers, progress)
+    client, own = _dask_client(scheduler, connect_timeout) if scheduler is not None else (None, False)
+    try:
+        parallel = _ready(client, connect_timeout) if client is not None else min(workers or default_workers(), n)
+        head = (_estimate(candidates, reference, comparison, only, parallel, where, yes, progress)
+                if n > _SMALL else [])
+        rest, meter = candidates[len(head):], _Meter(progress, n, len(head))
+        if not rest:
+            return head
+        if client is not None:
+            return head + _on_dask(rest, reference, comparison, only, client, meter, progress)
+        if min(parallel, len(rest)) <= 1:
+            rows = list(head)
+            for c in rest:
+                rows.append(measure(c, reference, comparison, only))
+                meter()
+            return rows
+        return head + _on_pool(rest, reference, comparison, only, min(parallel, len(rest)), meter, progress)
+    finally:
+        if own:
+            client.close()

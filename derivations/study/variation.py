@@ -26,7 +26,6 @@ from __future__ import annotations
 
 import copy
 import re
-import tomllib
 from dataclasses import dataclass, field, replace
 from fractions import Fraction
 from pathlib import Path
@@ -34,6 +33,7 @@ from pathlib import Path
 import sympy as sp
 
 from ..core.errors import InputError
+from ..core.files import read_toml
 from ..core.ledger import Ledger
 from ..core.symbols import T as _T, z as _z
 from ..program.config import Configuration, configuration_from_data
@@ -121,12 +121,7 @@ def spaced(statement: str) -> str:
 def load_variant(path, where: str, allow_outside: bool = False) -> Variant:
     """A configuration file as the unrewritten variant (``where`` names the study's key on error)."""
     path = Path(path)
-    try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except OSError as exc:
-        raise InputError(where, f"cannot read configuration {path.name}: {exc.strerror}") from None
-    except (UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:
-        raise InputError(where, f"{path.name} is not valid TOML: {exc}") from None
+    data, _ = read_toml(path, path.name, "configuration", where)
     base = path.resolve().parent
     # the program texts travel with the variant, so that a worker on another machine needs no files
     sources = {}
