@@ -90,10 +90,16 @@ def _log_traceback(name: str) -> str:
         return f"traceback not saved: {exc.strerror or exc}"
 
 
+def _latex_failed(exc: Exception) -> bool:
+    """A :class:`~derivations.report.render.ReportBuildError`; the renderer (Jinja2, sympy's
+    printing) is not imported to ask: a run that never imported it raised none."""
+    render = sys.modules.get(f"{__package__}.report.render")
+    return render is not None and isinstance(exc, render.ReportBuildError)
+
+
 def _guard(action: Callable[[], int], name: str, state: Callable[[], str] = lambda: "") -> int:
     """Run ``action``; turn every failure into one line and an exit status."""
     from .core.errors import DerivationError, InputError
-    from .report.render import ReportBuildError
 
     try:
         with _sigterm_raises():
@@ -105,7 +111,7 @@ def _guard(action: Callable[[], int], name: str, state: Callable[[], str] = lamb
         terminated = isinstance(exc, Terminated)
         _error(f"interrupted ({'SIGTERM' if terminated else 'SIGINT'}): {name} stopped{state()}")
         return 143 if terminated else 130
-    except (DerivationError, ReportBuildError) as exc:
+    except DerivationError as exc:
         _error(f"{name} failed{state()}: {exc}")
         return 1
     except BrokenPipeError:
@@ -113,6 +119,9 @@ def _guard(action: Callable[[], int], name: str, state: Callable[[], str] = lamb
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 128 + signal.SIGPIPE
     except Exception as exc:  # noqa: BLE001 - anything else is a bug: one line and a log, no traceback
+        if _latex_failed(exc):
+            _error(f"{name} failed{state()}: {exc}")
+            return 1
         if isinstance(exc, OSError) and exc.errno in _NO_SPACE:
             # a full disk ($TMPDIR, the output's, the cache's) is the user's to fix, not a bug
             _error(f"{exc.filename or tempfile.gettempdir()}: {os.strerror(exc.errno)}: {name} stopped{state()}")
@@ -301,7 +310,7 @@ def _audit(args) -> int:
     def run() -> int:
         configuration, ledgers = _audit_ledgers(args.target, args.allow_outside, args.candidate)
         if args.json:
-            print(json.dumps(_audit_json(configuration, ledgers), indent=1, ensure_ascii=False))
+            print(json.dumps(_audit_json(configuration, ledgers), indent=1, ensure_ascii=False, allow_nan=False))
             return 0
         print(f"{configuration.title} ({configuration.path or args.target})")
         for number, ledger in enumerate(ledgers, 1):
@@ -390,11 +399,39 @@ def _aliases(text: str) -> int:
 _aliases.__name__ = "alias count >= 0"
 
 
+#: At most this many rows (frequencies x (2K + 1) aliases): each costs about 500 bytes while it is
+#: computed and printed (340 B at the peak of the computation, 150 B of JSON: Case 2, 2 x 20001 rows).
+MAX_RESPONSE_ROWS = 1_000_000
+_ROW_BYTES = 500
+#: Beyond this b T (rad) double precision no longer resolves the phase of e^{j b T} to 1e-6 rad.
+MAX_OMEGA_T = 1e9
+
+
+def _response_size(omega, aliases: int | None) -> None:
+    """Refuse, before computing, a response larger than :data:`MAX_RESPONSE_ROWS` rows."""
+    from .core.errors import InputError
+
+    rows = len(omega) * (2 * (aliases or 0) + 1)
+    if rows > MAX_RESPONSE_ROWS:
+        most = (MAX_RESPONSE_ROWS // len(omega) - 1) // 2
+        raise InputError("--aliases", f"{aliases} aliases at {len(omega)} frequenc{'y' if len(omega) == 1 else 'ies'} "
+                                      f"are {rows} rows, about {rows * _ROW_BYTES / 2**30:.3g} GiB of memory; at most "
+                                      f"{MAX_RESPONSE_ROWS} rows (K <= {most} here)")
+
+
 def _response_rows(model, omega, aliases: int | None) -> list[dict]:
-    """Rows of the fundamental (and with ``aliases`` each alias i = -K..K) of Eqs. 16-17."""
+    """Rows of the fundamental (and with ``aliases`` each alias i = -K..K) of Eqs. 16-17; an
+    :class:`InputError` for a frequency whose response double precision cannot represent."""
     import numpy as np
 
-    r = model.response(omega, aliases or 0)
+    from .core.errors import InputError
+
+    for b in omega:
+        if b * model.T > MAX_OMEGA_T:
+            raise InputError("--omega", f"{b:g} rad/s: b T = {b * model.T:.3g} rad, beyond {MAX_OMEGA_T:g}, where "
+                                        "double precision no longer resolves the phase")
+    with np.errstate(all="ignore"):   # a value that over- or underflows is refused below, by name
+        r = model.response(omega, aliases or 0)
     rows = []
     for k, b in enumerate(r.omega):
         for i in (r.aliases if aliases is not None else [0]):
@@ -406,12 +443,20 @@ def _response_rows(model, omega, aliases: int | None) -> list[dict]:
             if aliases is not None:
                 row = {"alias": int(i), "omega": float(b), "omega_alias": float(b + 2 * np.pi * i / r.T),
                        "magnitude_db": row["magnitude_db"], "phase_deg": phase}
+            if not all(np.isfinite(v) for v in row.values()):
+                raise InputError("--omega", f"{b:g} rad/s: the response is not representable in double precision "
+                                            f"(|d/d_c| = {abs(value):.3g}, alias {int(i)})")
             rows.append(row)
     return rows
 
 
 def _response(args) -> int:
     def run() -> int:
+        from .core.files import check_input
+
+        _response_size(args.omega, args.aliases)   # before the imports and the loop's derivation
+        if args.config:
+            check_input(args.config, str(args.config), "configuration")
         from .program.config import load_configuration
         from .responses.hybrid import UnstableLoopError, hybrid_model
         from .seed.sources import builtin_configuration
@@ -434,7 +479,7 @@ def _response(args) -> int:
             _error(exc)
             return 3
         if args.format == "json":
-            print(json.dumps(rows, indent=1))
+            print(json.dumps(rows, indent=1, allow_nan=False))
         else:
             header = list(rows[0])
             print(",".join(header))
@@ -484,6 +529,11 @@ def _compare(args) -> int:
             sys.stdout.write(study_csv(results))
         else:
             sys.stdout.write(_compare_text(results))
+        if not any(r["status"] == "ok" for r in results.rows):   # an empty ranking is no result
+            errors = [r["error"] for r in results.rows if r["error"]]
+            _error(f"compare failed{state()}: no candidate could be measured ("
+                   + (f"{len(errors)} failed, the first: {errors[0]}" if errors else "every one is unstable") + ")")
+            return 1
         if args.out:
             from .report.publish import normalize
             from .report.render import build_report

@@ -294,6 +294,19 @@ class _Walker:
         return FortranName(upper)
 
 
+#: A configuration's value nests at most this many parentheses (the seed's deepest: 2); fparser's
+#: recursive matcher would exhaust Python's stack on a few hundred.
+MAX_NESTING = 100
+
+
+def _nesting(text: str) -> int:
+    depth = deepest = 0
+    for c in text:
+        depth += (c == "(") - (c == ")")
+        deepest = max(deepest, depth)
+    return deepest
+
+
 def parse_expression(text: str, where: str, integer_division: str = "truncate") -> sp.Expr:
     """One FORTRAN expression (a configuration's coefficient or value) parsed to sympy.
 
@@ -307,10 +320,15 @@ def parse_expression(text: str, where: str, integer_division: str = "truncate") 
     from fparser.two.utils import FparserException
 
     _parser()  # the class tables must be set up before Expr can match
+    depth = _nesting(str(text))
+    if depth > MAX_NESTING:
+        raise InputError(where, f"the expression nests {depth} parentheses deep, more than {MAX_NESTING}")
     try:
         node = F.Expr(str(text).strip())
     except (FparserException, ValueError, TypeError):
         node = None
+    except RecursionError:
+        raise InputError(where, "the expression nests too deeply") from None
     if node is None:
         raise InputError(where, f"not a FORTRAN expression: {text!r}")
     walker = _Walker(where)

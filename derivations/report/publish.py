@@ -226,7 +226,7 @@ def _manifest_bytes(files: dict[str, bytes], not_produced: dict[str, str]) -> by
     data = {"toolkit": TOOLKIT, "format": 1,
             "files": {name: hashlib.sha256(files[name]).hexdigest() for name in sorted(files)},
             "not_produced": dict(sorted(not_produced.items()))}
-    return (json.dumps(data, indent=1, sort_keys=True) + "\n").encode()
+    return (json.dumps(data, indent=1, sort_keys=True, allow_nan=False) + "\n").encode()
 
 
 def _write_tree(directory: Path, files: dict[str, bytes], manifest: bytes) -> None:

@@ -375,4 +375,4 @@ def build_report(sections: list[Section], meta: dict, out_dir: Path, extra: list
 
 def json_bytes(obj) -> bytes:
     """Deterministic JSON (sorted keys, fixed separators)."""
-    return (json.dumps(obj, indent=2, sort_keys=True, ensure_ascii=False) + "\n").encode()
+    return (json.dumps(obj, indent=2, sort_keys=True, ensure_ascii=False, allow_nan=False) + "\n").encode()

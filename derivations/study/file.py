@@ -45,6 +45,7 @@ Every error names the study file and the key (``study.toml: sweep[0].axis[1].kin
 """
 from __future__ import annotations
 
+import math
 import re
 from dataclasses import dataclass
 from pathlib import Path
@@ -57,13 +58,16 @@ from .axes import apply, axis_changes, expand
 from .measure import CRITERIA, Candidate, Comparison, Reference, compared_model
 from .variation import Variant, advance_ratio, load_variant
 
-__all__ = ["Study", "Correction", "load_study", "MAX_CANDIDATES"]
+__all__ = ["Study", "Correction", "load_study", "MAX_CANDIDATES", "BAND_LIMITS"]
 
 #: Keys whose text may carry formulas between $ signs (shown typeset: core.printing.Prose).
 _PROSE = {"description", "name"}
 
 #: A sweep larger than this is refused (a typo in an axis should not start a day's run).
 MAX_CANDIDATES = 100_000
+#: The band's bounds, rad/s: twelve decades around the seed's 0.01-3 rad/s, within which every
+#: metric of a loop sampled at 1 us to 1000 s is a finite double (1e300 rad/s overflows them).
+BAND_LIMITS = (1e-6, 1e6)
 
 
 @dataclass(frozen=True)
@@ -90,8 +94,8 @@ class Study:
 
 
 class _Keys:
-    def __init__(self, name: str):
-        self.name = name
+    def __init__(self, name: str, path: Path | None = None):
+        self.name, self.path = name, path
 
     def fail(self, key: str, what: str):
         raise InputError(f"{self.name}: {key}" if key else self.name, what)
@@ -129,6 +133,8 @@ def _configuration(r: _Keys, spec: dict, key: str, base: Path, allow_outside: bo
         r.fail(f"{key}.configuration", f"{rel} is outside the study's directory; move it there, or pass --allow-outside")
     if not path.is_file():
         r.fail(f"{key}.configuration", f"no such configuration file: {rel}")
+    if r.path is not None and path == r.path.resolve():
+        r.fail(f"{key}.configuration", f"{rel} is this study itself: expected a configuration file")
     variant = load_variant(path, f"{r.name}: {key}.configuration", allow_outside)
     variant.configuration()   # a bad configuration fails here, named as its own file names it
     return variant
@@ -138,7 +144,13 @@ def _numbers(r: _Keys, value, key: str) -> tuple[float, ...]:
     if not isinstance(value, list) or not value or not all(
             isinstance(q, (int, float)) and not isinstance(q, bool) for q in value):
         r.fail(key, "expected a list of numbers")
-    return tuple(float(q) for q in value)
+    try:
+        numbers = tuple(float(q) for q in value)
+    except OverflowError:   # a TOML integer beyond a float
+        r.fail(key, "a number too large for double precision")
+    if not all(math.isfinite(q) for q in numbers):
+        r.fail(key, "expected finite numbers (not inf or nan)")
+    return numbers
 
 
 def _reference(r: _Keys, data: dict, base: Path, allow_outside: bool) -> Reference:
@@ -162,8 +174,9 @@ def _comparison(r: _Keys, data: dict) -> Comparison:
                    {"output", "input", "band", "criterion", "signal", "alias_frequency", "points", "band_limit_wT", "margins"},
                    {"output", "input", "band"})
     band = _numbers(r, spec["band"], "compare.band")
-    if len(band) != 2 or not 0 < band[0] < band[1]:
-        r.fail("compare.band", "expected [low, high] rad/s with 0 < low < high")
+    if len(band) != 2 or not BAND_LIMITS[0] <= band[0] < band[1] <= BAND_LIMITS[1]:
+        r.fail("compare.band", f"expected [low, high] rad/s with {BAND_LIMITS[0]:g} <= low < high <= "
+                               f"{BAND_LIMITS[1]:g}")
     criterion = spec.get("criterion", "fidelity")
     if criterion not in CRITERIA:
         r.fail("compare.criterion", f"unknown criterion {criterion!r}: expected one of {', '.join(CRITERIA)}")
@@ -203,7 +216,7 @@ def load_study(path, allow_outside: bool = False) -> Study:
         ``study.toml: key: what is wrong`` (or the configuration's own ``file: key``).
     """
     path = Path(path)
-    r = _Keys(path.name)
+    r = _Keys(path.name, path)
     data, _ = read_toml(path, path.name, "study")
     r.table(data, "", {"title", "description", "reference", "compare", "candidate", "sweep", "correction"},
             {"title", "reference", "compare"})

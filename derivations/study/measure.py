@@ -34,7 +34,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..core.errors import InputError, ToolkitError
+from ..core.errors import DerivationError, InputError, ToolkitError
 from ..responses.fidelity import alias_attenuation, continuous_reference, effective_delay, loop_margins, mismatch
 from ..responses.hybrid import HybridResponse, UnstableLoopError
 from ..responses.integration_response import SCAN_POINTS, THETA_MAX, amplitude_db, first_limit, phase_deg
@@ -247,24 +247,13 @@ def measure(candidate: Candidate, reference: Reference, comparison: Comparison, 
             return row.__dict__
         ref = reference_function(reference, comparison)
         wanted = lambda *names: only is None or only in names  # noqa: E731
-        if wanted("fidelity", "amplitude", "phase"):
-            m = mismatch(model, ref, comparison.band, comparison.points)
-            row.amplitude_db, row.phase_deg = m.max_amplitude_db, m.max_phase_deg
-            row.fidelity = float(np.max(np.maximum(np.abs(m.amplitude_db) / AMPLITUDE_DB,
-                                                    np.abs(m.phase_deg) / PHASE_DEG)))
-            row.curves = {"omega": m.omega.tolist(), "amplitude_db": m.amplitude_db.tolist(),
-                          "phase_deg": m.phase_deg.tolist()}
-        if wanted("delay"):
-            row.excess_delay_s = effective_delay(model, ref).delay
-        if wanted() and comparison.signal == "held":
-            b = comparison.alias_frequency or math.sqrt(comparison.band[0] * comparison.band[1])
-            row.alias_db = float(alias_attenuation(base, [b]).attenuation_db[0])
-        if wanted() and comparison.margins:
-            _margins(row, variant.configuration())
-        if wanted("band"):
-            row.band_wT = table2_band(model, ref, row.T, comparison.scan_end_wT)
-            row.band_rad_s = row.band_wT / row.T
-            row.band_capped = row.band_wT >= comparison.scan_end_wT * (1 - 1e-12)
+        with np.errstate(all="ignore"):   # an overflow is refused below, by name, not warned about
+            _metrics(row, model, base, ref, variant, comparison, wanted)
+        bad = [k for k, by in _METRICS.items() if wanted(*by) and not math.isfinite(getattr(row, k))]
+        if bad:
+            raise DerivationError(f"candidate {candidate.name}", f"{', '.join(bad)} not finite over the band "
+                                  f"[{comparison.band[0]:g}, {comparison.band[1]:g}] rad/s: double precision "
+                                  "cannot represent the response there")
     except UnstableLoopError:
         row.status = "unstable"
     except ToolkitError as exc:
@@ -273,6 +262,33 @@ def measure(candidate: Candidate, reference: Reference, comparison: Comparison, 
         row.status = "failed"
         row.error = f"{type(exc).__name__}: {exc} ({traceback.extract_tb(exc.__traceback__)[-1].name})"
     return row.__dict__
+
+
+#: The metrics a row holds and the criteria (``only``) that compute them (``()``: every full measure).
+_METRICS = {"amplitude_db": ("fidelity", "amplitude", "phase"), "phase_deg": ("fidelity", "amplitude", "phase"),
+            "fidelity": ("fidelity", "amplitude", "phase"), "excess_delay_s": ("delay",), "band_wT": ("band",)}
+
+
+def _metrics(row: _Row, model, base, ref, variant, comparison: Comparison, wanted) -> None:
+    """The row's metrics (Sec. IV.A; Table 2's band) that ``wanted`` asks for."""
+    if wanted("fidelity", "amplitude", "phase"):
+        m = mismatch(model, ref, comparison.band, comparison.points)
+        row.amplitude_db, row.phase_deg = m.max_amplitude_db, m.max_phase_deg
+        row.fidelity = float(np.max(np.maximum(np.abs(m.amplitude_db) / AMPLITUDE_DB,
+                                                np.abs(m.phase_deg) / PHASE_DEG)))
+        row.curves = {"omega": m.omega.tolist(), "amplitude_db": m.amplitude_db.tolist(),
+                      "phase_deg": m.phase_deg.tolist()}
+    if wanted("delay"):
+        row.excess_delay_s = effective_delay(model, ref).delay
+    if wanted() and comparison.signal == "held":
+        b = comparison.alias_frequency or math.sqrt(comparison.band[0] * comparison.band[1])
+        row.alias_db = float(alias_attenuation(base, [b]).attenuation_db[0])
+    if wanted() and comparison.margins:
+        _margins(row, variant.configuration())
+    if wanted("band"):
+        row.band_wT = table2_band(model, ref, row.T, comparison.scan_end_wT)
+        row.band_rad_s = row.band_wT / row.T
+        row.band_capped = row.band_wT >= comparison.scan_end_wT * (1 - 1e-12)
 
 
 def _margins(row: _Row, cfg) -> None:
