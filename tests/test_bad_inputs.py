@@ -19,7 +19,12 @@ CASES = tomllib.loads((Path(__file__).parent / "bad_inputs" / "cases.toml").read
 # placeholders for inputs too large to write out in the corpus
 _DEEP = "(" * 300 + "Y" + ")" * 300
 PLACEHOLDERS = {"{long}": "x" * 250_000,
-                "{deep}": "\n     1".join(_DEEP[k:k + 60] for k in range(0, len(_DEEP), 60))}
+                "{deep}": "\n     1".join(_DEEP[k:k + 60] for k in range(0, len(_DEEP), 60)),
+                "{paren5000}": "(" * 5000 + "1.5" + ")" * 5000,
+                "{sum100k}": ("1.5+" * 25_000)[:99_996] + "1.50",
+                "{statements5000}": "\n".join(f"      X{k}=ERR+1." for k in range(5000)),
+                "{nested5000}": "[" * 5000 + "]" * 5000,
+                "{megabytes9}": "x" * (9 << 20)}
 
 
 def _fill(text: str) -> str:
@@ -43,10 +48,10 @@ def make_case(case: dict, where: Path) -> Path:
     _patch(where / "pi.f", case.get("program", []))
     if "prepend" in case:  # a top-level key: `append` would land in the last TOML table
         text = (where / "system.toml").read_text()
-        (where / "system.toml").write_text(case["prepend"] + "\n" + text)
+        (where / "system.toml").write_text(_fill(case["prepend"]) + "\n" + text)
     if "append" in case:
         with open(where / "system.toml", "a") as f:
-            f.write("\n" + case["append"] + "\n")
+            f.write("\n" + _fill(case["append"]) + "\n")
     for name, text in case.get("files", {}).items():
         (where / name).parent.mkdir(parents=True, exist_ok=True)
         (where / name).write_text(_fill(text))
@@ -83,11 +88,18 @@ def test_bad_input_is_one_clean_line(case, tmp_path, previous, capfd):
     capfd.readouterr()
     # a case's own arguments come last, so that its --out replaces the previous report's
     args = [a.replace("{config}", str(config)).replace("{dir}", str(config.parent)) for a in case.get("args", [])]
+    fresh = tmp_path / "fresh" if case.get("status", 2) == 0 else out
     try:
-        status = cli.main(["--config", str(config), "--out", str(out), "--quiet", "--format", "html", *args])
+        status = cli.main(["--config", str(config), "--out", str(fresh), "--quiet", "--format", "html", *args])
     except SystemExit as exc:  # argparse ends a usage error (already one line) this way
         status = exc.code
     err = capfd.readouterr().err.splitlines()
+    if case.get("status", 2) == 0:   # inert: built, the text shown as text
+        assert status == 0 and err == []
+        html = (fresh / "report.html").read_text()
+        assert case["html_has"] in html and case.get("html_lacks", "\0") not in html
+        assert snapshot(out) == before
+        return
     assert len(err) == 1, f"expected one line on stderr, got {len(err)}: {err[:5]}"
     assert re.search(case["expect"], err[0]), err[0]
     assert status == 2

@@ -150,13 +150,18 @@ class _Reader:
         if not isinstance(value, str) or not value.strip():
             self.fail(where, "expected a non-empty string")
         text = check_text(value.strip(), f"{self.name}: {where}", lines=lines)
-        if sub in ("title", "description"):  # their $...$ are set as formulas (core.printing.configured)
-            spans = text.split("$")
-            if len(spans) % 2 == 0:
-                self.fail(where, "unpaired '$': a formula is written between two, $x_c$")
-            for span in spans[1::2]:
-                check_latex(span, f"{self.name}: {where}")
+        if sub in ("title", "description"):
+            self.formulas(text, where)
         return text
+
+    def formulas(self, text: str, where: str) -> None:
+        """A title's or the description's ``$...$`` are set as formulas (core.printing.configured):
+        paired, and each held to :func:`check_latex`."""
+        spans = text.split("$")
+        if len(spans) % 2 == 0:
+            self.fail(where, "unpaired '$': a formula is written between two, $x_c$")
+        for span in spans[1::2]:
+            check_latex(span, f"{self.name}: {where}")
 
     def strings(self, data: dict, key: str, sub: str, default=None) -> list[str]:
         if sub not in data:
@@ -723,7 +728,10 @@ def _optional_string(r: _Reader, data: dict, key: str, lines: str = "one") -> st
     value = data.get(key, "")
     if not isinstance(value, str):
         r.fail(key, "expected a string")
-    return check_text(value, f"{r.name}: {key}", lines=lines)
+    text = check_text(value, f"{r.name}: {key}", lines=lines)
+    if key == "description":
+        r.formulas(text, key)
+    return text
 
 
 def _parse(data: dict, name: str, path: Path | None, base: Path, allow_outside: bool = False,

@@ -297,6 +297,9 @@ class _Walker:
 #: A configuration's value nests at most this many parentheses (the seed's deepest: 2); fparser's
 #: recursive matcher would exhaust Python's stack on a few hundred.
 MAX_NESTING = 100
+#: A configuration's value is at most this long (the seed's longest: 30 characters); fparser's
+#: matcher recurses once per operator: 250 terms (1000 characters) exhaust the stack.
+MAX_EXPRESSION_CHARS = 500
 
 
 def _nesting(text: str) -> int:
@@ -323,6 +326,8 @@ def parse_expression(text: str, where: str, integer_division: str = "truncate") 
     depth = _nesting(str(text))
     if depth > MAX_NESTING:
         raise InputError(where, f"the expression nests {depth} parentheses deep, more than {MAX_NESTING}")
+    if len(str(text)) > MAX_EXPRESSION_CHARS:
+        raise InputError(where, f"the expression has {len(str(text))} characters, more than {MAX_EXPRESSION_CHARS}")
     try:
         node = F.Expr(str(text).strip())
     except (FparserException, ValueError, TypeError):
