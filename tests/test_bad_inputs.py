@@ -1,12 +1,21 @@
-"""The bad-input corpus (issue 9, item 3): one clean line, exit 2, the previous report untouched.
+"""The bad-input corpus (issues 9 and 20): one clean line, exit 2, the previous report untouched.
 
 The cases are data, in ``tests/bad_inputs/cases.toml``: each one changes the worked example
-``examples/pi_euler`` and states the message it must produce.
+``examples/pi_euler`` and states the message it must produce.  ``tests/bad_inputs/commands.toml``
+holds hostile command lines (files that are no files, a cluster that is no cluster, work beyond
+any sitting), each run as a fresh process under a time bound.
 """
 import collections
+import os
 import re
 import shutil
+import socket
+import subprocess
+import sys
+import threading
 import tomllib
+from contextlib import contextmanager
+from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
 from pathlib import Path
 
 import pytest
@@ -16,6 +25,7 @@ from derivations import cli
 ROOT = Path(__file__).resolve().parent.parent
 EXAMPLE = ROOT / "examples" / "pi_euler"
 CASES = tomllib.loads((Path(__file__).parent / "bad_inputs" / "cases.toml").read_text())["case"]
+COMMANDS = tomllib.loads((Path(__file__).parent / "bad_inputs" / "commands.toml").read_text())["command"]
 # placeholders for inputs too large to write out in the corpus
 _DEEP = "(" * 300 + "Y" + ")" * 300
 PLACEHOLDERS = {"{long}": "x" * 250_000,
@@ -24,7 +34,8 @@ PLACEHOLDERS = {"{long}": "x" * 250_000,
                 "{sum100k}": ("1.5+" * 25_000)[:99_996] + "1.50",
                 "{statements5000}": "\n".join(f"      X{k}=ERR+1." for k in range(5000)),
                 "{nested5000}": "[" * 5000 + "]" * 5000,
-                "{megabytes9}": "x" * (9 << 20)}
+                "{megabytes9}": "x" * (9 << 20),
+                "{frames20000}": "[" + ", ".join(f"{0.05 + k * 1e-6:.6f}" for k in range(20_000)) + "]"}
 
 
 def _fill(text: str) -> str:
@@ -104,3 +115,68 @@ def test_bad_input_is_one_clean_line(case, tmp_path, previous, capfd):
     assert re.search(case["expect"], err[0]), err[0]
     assert status == 2
     assert snapshot(out) == before
+
+
+@contextmanager
+def _listener(kind: str):
+    """A TCP listener on 127.0.0.1 that is not Dask: an HTTP server, or one that sends a banner."""
+    if kind == "http":
+        server = ThreadingHTTPServer(("127.0.0.1", 0), BaseHTTPRequestHandler)
+        thread = threading.Thread(target=server.serve_forever, daemon=True)
+        thread.start()
+        try:
+            yield f"tcp://127.0.0.1:{server.server_address[1]}"
+        finally:
+            server.shutdown()
+            server.server_close()
+        return
+    listener = socket.create_server(("127.0.0.1", 0))
+    stop = threading.Event()
+
+    def serve():
+        listener.settimeout(0.2)
+        while not stop.is_set():
+            try:
+                connection, _ = listener.accept()
+            except OSError:
+                continue
+            with connection:
+                connection.sendall(b"SSH-2.0-OpenSSH_9.2p1 Debian-2\r\n")
+    thread = threading.Thread(target=serve, daemon=True)
+    thread.start()
+    try:
+        yield f"tcp://127.0.0.1:{listener.getsockname()[1]}"
+    finally:
+        stop.set()
+        thread.join()
+        listener.close()
+
+
+def test_every_command_case_has_a_unique_name_and_a_bound():
+    assert len({c["name"] for c in COMMANDS}) == len(COMMANDS) >= 20
+    assert all(c.get("timeout", 60) <= 120 for c in COMMANDS)
+
+
+@pytest.mark.parametrize("case", [pytest.param(c, marks=pytest.mark.slow) if c.get("slow") else c for c in COMMANDS],
+                         ids=[c["name"] for c in COMMANDS])
+def test_a_hostile_command_line_is_one_clean_line_in_bounded_time(case, tmp_path):
+    where = tmp_path / "case"
+    shutil.copytree(EXAMPLE, where)
+    _patch(where / "study.toml", case.get("replace", []))
+    for name, text in case.get("files", {}).items():
+        (where / name).write_text(_fill(text))
+    os.mkfifo(tmp_path / "fifo")
+    with open(tmp_path / "big.toml", "wb") as big:
+        big.truncate(9 << 20)
+    with _listener("http") as http, _listener("banner") as banner:
+        values = {"{dir}": str(where), "{fifo}": str(tmp_path / "fifo"), "{http}": http, "{banner}": banner,
+                  "{big}": str(tmp_path / "big.toml")}
+        args = [re.sub(r"\{\w+\}", lambda m: values[m.group()], a) for a in case["args"]]
+        run = subprocess.run([sys.executable, str(ROOT / "build.py"), *args], cwd=tmp_path, capture_output=True,
+                             text=True, timeout=case.get("timeout", 60), stdin=subprocess.DEVNULL,
+                             env={**os.environ, "PYTHONPATH": str(ROOT)})
+    err = run.stderr.splitlines()
+    assert len(err) == 1, f"expected one line on stderr, got {len(err)}: {err[:5]}"
+    assert re.search(case["expect"], err[0]), err[0]
+    assert run.returncode == case.get("status", 2), (run.returncode, err[0])
+    assert run.stdout == ""

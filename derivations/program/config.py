@@ -136,7 +136,7 @@ class _Reader:
         for k in data:
             if k not in allowed:
                 self.fail(f"{key}.{k}" if key else k, f"unknown key (allowed: {', '.join(sorted(allowed))})")
-        for k in required:
+        for k in sorted(required):   # sorted: the same key named whatever the hash seed
             if k not in data:
                 self.fail(f"{key}.{k}" if key else k, "missing")
 

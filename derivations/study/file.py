@@ -47,6 +47,7 @@ from __future__ import annotations
 
 import math
 import re
+from collections import Counter
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -255,8 +256,7 @@ def load_study(path, allow_outside: bool = False) -> Study:
         candidates += [Candidate(name, variant, changes, labels) for name, changes, labels in expanded]
     if not candidates:
         r.fail("candidate", "no candidates: add [[candidate]] or [[sweep]] tables")
-    names = [c.name for c in candidates]
-    dup = sorted({n for n in names if names.count(n) > 1})
+    dup = sorted(n for n, k in Counter(c.name for c in candidates).items() if k > 1)   # linear: 100 000 names
     if dup:
         r.fail("candidate", f"two candidates are named {dup[0]!r}: give them distinct names")
     corrections = []
