@@ -270,3 +270,63 @@ def test_a_spawned_pool_imports_the_callers_work_tree(tmp_path, found_by):
     assert done.returncode == 0, done.stderr
     where, statuses = json.loads(done.stdout)
     assert Path(where).resolve() == Path(sweep.__file__).resolve() and statuses == ["unstable", "failed"]
+
+
+# --- issue 20: every wait on a cluster bounded, a sweep estimated before it starts ------------
+
+def test_a_listener_that_is_not_dask_is_refused_in_bounded_time():
+    import threading
+    from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
+
+    server = ThreadingHTTPServer(("127.0.0.1", 0), BaseHTTPRequestHandler)
+    threading.Thread(target=server.serve_forever, daemon=True).start()
+    address = f"tcp://127.0.0.1:{server.server_address[1]}"
+    try:
+        start = time.monotonic()
+        with pytest.raises(InputError, match=rf"^--scheduler: {re.escape(address)} is not a Dask scheduler: it sent "
+                                             r"no handshake within 0\.5 s$"):
+            sweep._dask_client(address, 0.5)
+        assert time.monotonic() - start < 5
+    finally:
+        server.shutdown()
+        server.server_close()
+
+
+def test_a_call_that_never_returns_is_bounded():
+    start = time.monotonic()
+    with pytest.raises(InputError, match=r"^--scheduler: the Dask workers: no answer within 0\.2 s$"):
+        sweep._bounded(lambda: time.sleep(30), 0.2, "the Dask workers")
+    assert time.monotonic() - start < 2
+    assert sweep._bounded(lambda: 7, 1.0, "x") == 7
+    with pytest.raises(ZeroDivisionError):
+        sweep._bounded(lambda: 1 / 0, 1.0, "x")
+
+
+def _fake_measure(seconds: float):
+    def measure(candidate, reference, comparison, only=None):
+        time.sleep(seconds)
+        return {"name": candidate}
+    return measure
+
+
+def test_a_sweep_beyond_the_bound_is_refused_unless_yes(monkeypatch):
+    monkeypatch.setattr(sweep, "measure", _fake_measure(0.01))
+    monkeypatch.setattr(sweep, "MAX_ESTIMATE_S", 0.1)
+    candidates = list(range(100))
+    with pytest.raises(InputError, match=r"^study\.toml: 100 candidates, about \d s at 0\.01 s each \(the fastest "
+                                         r"of the first 3\) on 1 worker: more than the 0 s a sweep runs without --yes"):
+        sweep.run(candidates, None, None, workers=1, where="study.toml")
+    said = []
+    rows = sweep.run(candidates, None, None, workers=1, yes=True, progress=said.append)
+    assert [r["name"] for r in rows] == candidates, "the timed first rows are kept, in order"
+    assert said[0].startswith("100 candidates, about 1 s at 0.01 s each")
+    assert re.fullmatch(r"measured 10/100 candidates, about \d s left", said[1]) and said[-1] == "measured 100/100 candidates"
+    assert len(said) == 1 + 10
+
+
+def test_a_small_sweep_is_not_estimated(monkeypatch):
+    monkeypatch.setattr(sweep, "measure", _fake_measure(0.0))
+    monkeypatch.setattr(sweep, "MAX_ESTIMATE_S", 0.0)
+    said = []
+    assert len(sweep.run(list(range(sweep._SMALL)), None, None, workers=1, progress=said.append)) == sweep._SMALL
+    assert said[-1] == f"measured {sweep._SMALL}/{sweep._SMALL} candidates"

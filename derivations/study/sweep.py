@@ -359,15 +359,17 @@ class _Meter:
 
 
 def _estimate(candidates, reference, comparison, only, parallel: int, where: str, yes: bool, progress):
-    """The first rows, measured here to time them (up to 3 candidates, or 2 s), and the refusal of
-    a sweep whose estimate (their mean seconds each, times the candidates left, over ``parallel``
-    workers) is beyond :data:`MAX_ESTIMATE_S` unless ``yes``."""
-    n, rows, start = len(candidates), [], time.monotonic()
-    while len(rows) < min(3, n) and (not rows or time.monotonic() - start < 2.0):
+    """The first rows, measured here to time them (up to 3 candidates, or 10 s), and the refusal
+    of a sweep whose estimate (the fastest of them, times the candidates left, over ``parallel``
+    workers: the first pays for warming up) is beyond :data:`MAX_ESTIMATE_S` unless ``yes``."""
+    n, rows, seconds, start = len(candidates), [], [], time.monotonic()
+    while len(rows) < min(3, n) and (not rows or time.monotonic() - start < 10.0):
+        began = time.monotonic()
         rows.append(measure(candidates[len(rows)], reference, comparison, only))
-    each = (time.monotonic() - start) / len(rows)
+        seconds.append(time.monotonic() - began)
+    each = min(seconds)
     estimate = each * (n - len(rows)) / parallel
-    said = (f"{n} candidates, about {_duration(estimate)} at {each:.2g} s each (measured on the first "
+    said = (f"{n} candidates, about {_duration(estimate)} at {each:.2g} s each (the fastest of the first "
             f"{len(rows)}) on {parallel} worker{'s' if parallel > 1 else ''}")
     if estimate > MAX_ESTIMATE_S and not yes:
         raise InputError(where, f"{said}: more than the {_duration(MAX_ESTIMATE_S)} a sweep runs without --yes; "
