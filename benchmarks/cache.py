@@ -10,7 +10,10 @@
    seed's programs and configurations: the translation, the parameters and the cases, whose
    parameter values come from the configurations; not the algorithmic delay or the
    formulation) and the outputs compared with a cold build of the changed copy;
-4. a bare ``latexmk`` of the generated report.tex and its figures (goal: cold at most 5 times it).
+4. a bare ``latexmk`` of the generated report.tex and its figures (goal: cold at most 5 times it);
+5. the entries themselves (issue 20): every entry of the cold build read back from its data format
+   (digest, JSON tree, npy and byte parts, sympy by the restricted reader) and written again,
+   against ``pickle`` of the same values (what the cache stored before), in this process.
 
 ``--profile N`` also runs the cold build under cProfile in this process and prints the N
 most expensive functions (cumulative time).  Every build is a fresh process (``python
@@ -55,7 +58,7 @@ def _files(directory: Path) -> dict[str, bytes]:
 
 
 def _entries(cache: Path) -> set[str]:
-    return {p.name for p in cache.glob("*.pickle")}
+    return {p.name for p in cache.glob("*.entry")}
 
 
 def _units(names) -> list[str]:
@@ -77,6 +80,36 @@ def _bare_latexmk(out: Path, where: Path) -> float:
     subprocess.run(["latexmk", "-pdf", "-no-shell-escape", "-interaction=nonstopmode", "-halt-on-error",
                     "report.tex"], cwd=where, check=True, capture_output=True)
     return time.perf_counter() - start
+
+
+def _entry_speed(repo: Path, cache: Path) -> str:
+    """Reading and writing every entry, the data format against pickle of the same values."""
+    sys.path.insert(0, str(repo))
+    import pickle
+
+    import derivations.seed.contents  # noqa: F401 - registers the seed's classes with the codec
+    from derivations.report import cache as cache_module
+
+    read = write = pickled_read = pickled_write = 0.0
+    size = pickled_size = 0
+    for path in sorted(cache.glob(f"*{cache_module.SUFFIX}")):
+        unit, key = path.name[:-len(cache_module.SUFFIX)].rsplit("--", 1)
+        start = time.perf_counter()
+        value = cache_module._load(path, unit, key)
+        read += time.perf_counter() - start
+        start = time.perf_counter()
+        data = cache_module._dump(value, unit, key)
+        write += time.perf_counter() - start
+        start = time.perf_counter()
+        pickled = pickle.dumps(value, protocol=pickle.HIGHEST_PROTOCOL)
+        pickled_write += time.perf_counter() - start
+        start = time.perf_counter()
+        pickle.loads(pickled)
+        pickled_read += time.perf_counter() - start
+        size, pickled_size = size + len(data), pickled_size + len(pickled)
+    return (f"read {read:.3f} s (pickle {pickled_read:.3f} s, ratio {read / pickled_read:.2f}), "
+            f"write {write:.3f} s (pickle {pickled_write:.3f} s, ratio {write / pickled_write:.2f}), "
+            f"{size / 1e6:.1f} MB (pickle {pickled_size / 1e6:.1f} MB)")
 
 
 def _profile(repo: Path, out: Path, top: int) -> str:
@@ -123,6 +156,7 @@ def main() -> None:
         bare = _bare_latexmk(tmp / "cold", tmp / "bare")
         print(f"bare latexmk of report.tex:       {bare:7.1f} s  cold/latexmk {cold / bare:.1f} (goal <= 5); "
               f"warm/latexmk {warm / bare:.2f}")
+        print(f"every entry, data against pickle: {_entry_speed(repo, cache)}")
         if args.profile:
             print(_profile(repo, tmp / "profiled", args.profile))
 
