@@ -303,7 +303,7 @@ def _on_pool(candidates, reference, comparison, only, workers, meter, progress) 
     progress(f"measuring {n} candidates on {workers} worker processes")
     args = (reference, comparison, only, fingerprint())
     rows: list[dict | None] = [None] * n
-    done = meter
+    done = meter   # one call a candidate measured
     left = list(range(n))
     while left:
         left = _pool_round(candidates, left, args, workers, rows, done)
