@@ -64,6 +64,10 @@ COVERED_BY = {
     "derivations.seed.table2": ("test_algorithmic_delay.py",),
     "derivations.seed.translation": ("test_translation_report.py",),
     "derivations.core.numeric": ("test_z_domain.py", "test_translator_properties.py"),
+    "derivations.core.files": ("test_bad_inputs.py", "test_configuration.py"),
+    "derivations.core.srepr": ("test_cache_entry.py",),
+    "derivations.report.cache_codec": ("test_cache_entry.py",),
+    "derivations.seed.outline": ("test_cli.py",),
 }
 
 

@@ -11,17 +11,18 @@ subscript, a lambda, an unknown name, a string where an expression belongs) is r
 :class:`UnreadableExpression`.
 
 Each node is built unevaluated (``sympy.core.parameters.evaluate(False)``), so the result has
-the arguments the text lists, in its order: the expression that was written, evaluated or not.
+the arguments the text lists, in its order: written with ``srepr(e, order="none")`` (the
+arguments as ``e.args`` holds them, not sorted for printing), it is ``e`` itself, evaluated or not.
 
 >>> import sympy as sp
 >>> x = sp.Symbol("x", positive=True)
 >>> e = sp.Add(sp.exp(-x), sp.Rational(1, 3) * sp.Function("G")(x), evaluate=False)
->>> read_srepr(sp.srepr(e)) == e
+>>> read_srepr(sp.srepr(e, order="none")) == e
 True
 >>> read_srepr("__import__('os').system('true')")
 Traceback (most recent call last):
     ...
-derivations.core.srepr.UnreadableExpression: not an allowed sympy call: __import__
+derivations.core.srepr.UnreadableExpression: not an allowed sympy call: __import__('os').system
 """
 from __future__ import annotations
 
@@ -75,6 +76,8 @@ def read_srepr(text: str):
             return _build(tree.body, 0)
         except RecursionError:
             raise UnreadableExpression("nested too deeply") from None
+        except UnreadableExpression:
+            raise
         except (TypeError, ValueError, AttributeError, ArithmeticError, sp.SympifyError) as exc:
             raise UnreadableExpression(f"a call sympy refused: {type(exc).__name__}: {exc}") from None
 
@@ -116,7 +119,7 @@ def _build(node: ast.expr, depth: int):
         return _function(node.func)(*(_build(q, depth + 1) for q in node.args))
     name = node.func.id if isinstance(node.func, ast.Name) else None
     if name not in CLASSES:
-        raise UnreadableExpression(f"not an allowed sympy call: {name or type(node.func).__name__}")
+        raise UnreadableExpression(f"not an allowed sympy call: {name or ast.unparse(node.func)[:60]}")
     args = []
     for k, q in enumerate(node.args):
         if isinstance(q, ast.Constant) and isinstance(q.value, str):

@@ -13,7 +13,7 @@ Layout (TOML; paths relative to the study file)::
     [compare]
     output = "D"                           # the compared signal: output/input
     input = "DC"
-    band = [0.01, 3.0]                     # rad/s
+    band = [0.01, 3.0]                     # rad/s, within 1e-6 .. 1e6 (BAND_LIMITS)
     criterion = "fidelity"                 # fidelity | amplitude | phase | delay | band (measure.CRITERIA)
     signal = "held"                        # optional: held (default) | sampled (Eqs. 12, 14)
     alias_frequency = 0.3                  # optional: rad/s for the first-alias attenuation
