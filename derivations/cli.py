@@ -491,14 +491,18 @@ def _response(args) -> int:
 
 # --- compare -----------------------------------------------------------------------------
 
+#: More worker processes than this is a typo, not a machine (each is a Python with the toolkit loaded).
+MAX_WORKERS = 256
+
+
 def _workers(text: str) -> int:
     value = int(text)
-    if value < 1:
+    if not 1 <= value <= MAX_WORKERS:
         raise ValueError(text)
     return value
 
 
-_workers.__name__ = "number of processes >= 1"  # argparse names the type in its message
+_workers.__name__ = f"number of processes (1 to {MAX_WORKERS})"  # argparse names the type in its message
 
 
 def _compare(args) -> int:
