@@ -98,7 +98,7 @@ def test_bad_input_is_one_line_exit_2_and_the_report_unchanged(report, tmp_path)
     bad = tmp_path / "bad.toml"
     bad.write_text('title = "x"\n[computer\n')
     result = run("--quiet", "--config", str(bad), "--out", str(out))
-    assert result.returncode == 2 and re.match(r"bad\.toml:2:1: not valid TOML", one_line(result))
+    assert result.returncode == 2 and re.match(r"bad\.toml:2:10: not valid TOML: Expected '\]'", one_line(result))
     assert snapshot(out.parent) == before
 
 
