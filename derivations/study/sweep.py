@@ -414,4 +414,4 @@ def run(candidates: Sequence[Candidate], reference: Reference, comparison: Compa
         return head + _on_pool(rest, reference, comparison, only, min(parallel, len(rest)), meter, progress)
     finally:
         if own:
-            client.close()
+            client.close(timeout=connect_timeout)
