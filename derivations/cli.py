@@ -305,43 +305,44 @@ def _audit(args) -> int:
 
 def _check(args) -> int:
     def run() -> int:
+        import json
+        from types import SimpleNamespace
+
+        from .checks.margins import lost_margins, margin_lines
         from .checks.status import count_statuses
-        from .seed import case1, case2, case3
-        from .seed.contents import seed_checks
-        from .seed.formulation import control_ledger
-        from .seed.integration_ledgers import all_ledgers
+        from .seed.contents import seed_sections
         from .seed.pinned import load_pinned, status_changes
-        from .seed.sources import BUILTIN
-        from .seed.translation import seed_comparison, seed_translations
 
         say = _progress(not args.quiet and (args.progress or sys.stderr.isatty()))
         pinned = load_pinned(args.pinned)
-        # every ledger step verifies when it is recorded (exact, numeric at seeded points, or a
-        # numeric route against the symbolic one); a step that does not raises DerivationError
-        say("deriving Cases 1-3 (Sec. III)")
-        results = [module.derive() for module in (case1, case2, case3)]
-        say("deriving Sec. II.A.3 and II.D")
-        ledgers = [L for r in results for L in r.ledgers] + all_ledgers() + [control_ledger()]
-        say("translating the seed's FORTRAN (Sec. II.D) and executing it frame by frame")
-        for key, translation in zip(BUILTIN, seed_translations()):
-            ledgers += translation.ledgers + [seed_comparison(key, translation)]
-        say("checking every published value")
-        checks = seed_checks(results)
+        # the seed's sections, as the build derives them (and from the same cache): every ledger
+        # step verifies when it is recorded (exact, numeric at seeded points, or a numeric route
+        # against the symbolic one); a step that does not raises DerivationError
+        _, artifacts = seed_sections(say, _cache(args))
+        document = json.loads(next(a for a in artifacts if a.name == "checks.json").data)
+        checks = [SimpleNamespace(**row) for row in document["published"]]
+        verifications = document["verifications"]
+        for line in margin_lines(verifications):
+            print(line)
         changes = status_changes(checks, pinned)
         for line in changes:
             print(line)
         counts = count_statuses(c.status for c in checks)
-        steps = _counts(ledgers)
+        kinds = {}
+        for row in verifications:
+            kinds[row["kind"]] = kinds.get(row["kind"], 0) + 1
         unchanged = sum(pinned.get(c.id) == c.status for c in checks)
         print(f"{len(checks)} published-value checks ({', '.join(f'{n} {s}' for s, n in counts.items())}), "
-              f"{unchanged} as pinned; "
-              f"{sum(steps.values())} ledger steps verified ("
-              + ", ".join(f"{n} {kind}" for kind, n in steps.items()) + ")")
+              f"{unchanged} as pinned; {len(verifications)} ledger steps verified ("
+              + ", ".join(f"{n} {kind}" for kind, n in kinds.items()) + ")")
+        lost = lost_margins(verifications)
+        if lost:
+            _error(f"{len(lost)} cross-check(s) within a hundredfold of their tolerance (the last lines above): "
+                   + ", ".join(r["id"] for r in lost[-3:]))
         if changes:
             _error(f"{args.pinned}: {len(changes)} status(es) changed against the pinned statuses "
                    "(listed on stdout); pin them there if the change is intended")
-            return 1
-        return 0
+        return 1 if changes or lost else 0
     return _guard(run, "check")
 
 
@@ -567,12 +568,17 @@ def _parser() -> argparse.ArgumentParser:
         formatter_class=argparse.RawDescriptionHelpFormatter,
         description="Recompute every published-value check of the seed report (checks.json) and every\n"
                     "verified step (symbolic results against exact, seeded-numeric and numeric routes,\n"
-                    "the translations against frame-by-frame execution); exit 1 if any status moved\n"
-                    "against the pinned statuses, listing each change on stdout.")
+                    "the translations against frame-by-frame execution). Print every cross-check's\n"
+                    "measured difference, tolerance and ratio, the worst last; exit 1 if any status moved\n"
+                    "against the pinned statuses (each change listed on stdout) or a cross-check's ratio\n"
+                    "exceeds 0.01 (a hundredfold margin).")
     check.add_argument("--pinned", type=Path, default=PINNED_FILE, metavar="FILE",
                        help="the pinned statuses (default: derivations/seed/data/pinned_statuses.toml)")
     check.add_argument("--quiet", "-q", action="store_true", help="no progress lines")
     check.add_argument("--progress", action="store_true", help="progress lines even when stderr is not a terminal")
+    check.add_argument("--no-cache", action="store_true", help="derive everything cold (to test a numeric kernel)")
+    check.add_argument("--cache-dir", type=Path, metavar="DIR",
+                       help="cache directory (default .cache/, or $DERIVATIONS_CACHE), shared with build")
     check.set_defaults(run=_check)
 
     response = sub.add_parser(

@@ -1,16 +1,21 @@
 """derivations.transforms.advanced_z: Eq. 9 by residues, its one formula on 0 <= Δ < 2, and simulation."""
+import signal
+from contextlib import contextmanager
 from functools import lru_cache
 
 import numpy as np
 import pytest
 import sympy as sp
+from hypothesis import given, settings, strategies as st
+
+from derivations.core.agreement import normwise
 
 from derivations.transforms.advanced_z import (advanced_z, inverse_laplace, literal_advanced_z, numeric_impulse,
                                     step_transform, t, z_sum, z_values)
 from derivations.responses.integration import from_recursion, integration_recursion, n, recursion, y
 from derivations.seed.integration_ledgers import eq9_printed, eq10_printed
 from derivations.core.symbols import Delta, T, a, s, z
-from derivations.core.numeric import impulse_coefficients
+from derivations.core.numeric import evaluate, impulse_coefficients
 from derivations.transforms.zoh import zoh_residues
 
 POINTS = [1.5, 1.5j, -1.2 + 0.9j, 2.0 - 0.5j]
@@ -160,3 +165,89 @@ def test_complex_pair_valid_for_every_T(T_value):
     assert not f.has(sp.I)
     assert float(f.subs(t, 2 * np.pi)) == pytest.approx(
         numeric_impulse(G, 2 * np.pi, 1.0, 1)[1][0], rel=1e-12)
+
+
+# --------------------------------------------------------------------------- issue 19 item 4
+# advanced_z must answer any numeric Δ in [0, 1) at once; checked against the modified
+# z-transform table (m = Δ), term by term over the partial fractions of F(s) = G(s)/s.
+
+@contextmanager
+def _time_bound(seconds: float):
+    """Raise TimeoutError if the block runs longer than ``seconds`` (a hang fails, not stalls)."""
+    def fire(signum, frame):
+        raise TimeoutError(f"advanced_z took over {seconds} s")
+    previous = signal.signal(signal.SIGALRM, fire)
+    signal.setitimer(signal.ITIMER_REAL, seconds)
+    try:
+        yield
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, previous)
+
+
+def _table_term(term, m, Tv, x):
+    """Z_m of one partial fraction of F(s), from the table (Jury): sum_n f((n + m)T) x^-(n+1)."""
+    num, den = sp.fraction(sp.together(term))
+    den_poly = sp.Poly(den, s)
+    c = complex(sp.Poly(num, s).eval(0)) if sp.Poly(num, s).degree() == 0 else None
+    roots = sp.roots(den_poly)
+    lead = complex(den_poly.LC())
+    if len(roots) == 1:                                   # c/(s - p)^k
+        (p, k), = roots.items()
+        w = np.exp(complex(p) * Tv)
+        e = np.exp(complex(p) * m * Tv)
+        c = c / lead
+        if k == 1:
+            return c * e / (x - w)
+        if k == 2:
+            return c * Tv * e * (m * (x - w) + w) / (x - w) ** 2
+        raise AssertionError(f"multiplicity {k} not in the table used here")
+    # (A s + B)/((s + a)^2 + b^2): f = e^{-at}(A cos bt + ((B - A a)/b) sin bt)
+    A, B = (complex(q) / lead for q in sp.Poly(num, s).all_coeffs()) if sp.Poly(num, s).degree() == 1 \
+        else (0.0, c / lead)
+    p = complex(next(r for r in roots if sp.im(r) > 0))
+    a, b = -p.real, p.imag
+    w, e = np.exp(-a * Tv), np.exp(-a * m * Tv)
+    D = x ** 2 - 2 * x * w * np.cos(b * Tv) + w ** 2
+    cos_part = e * (x * np.cos(m * b * Tv) - w * np.cos((1 - m) * b * Tv)) / D
+    sin_part = e * (x * np.sin(m * b * Tv) + w * np.sin((1 - m) * b * Tv)) / D
+    return A * cos_part + (B - A * a) / b * sin_part
+
+
+def _table(G, m, Tv, x):
+    """G(z, Δ) = (z - 1) Z_m{G(s)/s} from the table, at the points x."""
+    return (x - 1) * sum(_table_term(q, m, Tv, x) for q in sp.Add.make_args(sp.apart(sp.together(G / s), s)))
+
+
+_rate = st.integers(2, 20).map(lambda k: sp.Rational(k, 4))
+_plants = st.one_of(
+    st.tuples(_rate, _rate, st.sampled_from([0, 1])).filter(lambda q: q[0] != q[1]).map(
+        lambda q: ("distinct", (s if q[2] else 1) / ((s + q[0]) * (s + q[1])))),
+    st.tuples(_rate, st.sampled_from([0, 1])).map(lambda q: ("repeated", (s + 3 * q[1]) / (s + q[0]) ** 2)),
+    st.tuples(st.integers(1, 9), st.integers(1, 5)).map(
+        lambda q: ("complex", q[1] ** 2 / (s ** 2 + 2 * sp.Rational(q[0], 10) * q[1] * s + q[1] ** 2))),
+)
+
+
+@settings(max_examples=40, deadline=None, derandomize=True)
+@given(plant=_plants, thousandths=st.integers(0, 999), Tv=st.sampled_from([0.05, 0.1, 0.25]))
+def test_any_delta_of_three_decimals_answers_and_matches_the_table(plant, thousandths, Tv):
+    kind, G = plant
+    m = sp.Rational(thousandths, 1000)
+    with _time_bound(10.0):
+        Gz = advanced_z(G, m)
+    ours = evaluate(Gz.subs(T, sp.Rational(str(Tv))), z, POINTS, dps=30)
+    table = _table(G, thousandths / 1000, Tv, np.asarray(POINTS))
+    # the table in double precision: its numerators cancel (sin(m b T) with m b T ~ 1e-4), ~1e-12
+    assert normwise(ours, table) < 1e-10, (kind, G, m)
+
+
+@pytest.mark.parametrize("G, d", [(s / ((s + 1) * (s + 4)), "0.97"), (s / ((s + 1) * (s + 4)), "0.99"),
+                                  (s / ((s + 1) * (s + 4)), "0.999"), (1 / ((s + 1) * (s + 2)), "0.123")])
+def test_the_deltas_that_hung_answer(G, d):
+    # issue 19: these never returned (sympy's factoring of e^{T/1000} raised to hundreds)
+    with _time_bound(10.0):
+        Gz = advanced_z(G, sp.Rational(d))
+    ours = evaluate(Gz.subs(T, sp.Rational(1, 10)), z, POINTS, dps=30)
+    assert normwise(ours, _table(G, float(d), 0.1, np.asarray(POINTS))) < 1e-10
+    assert sp.degree(sp.fraction(sp.together(Gz))[1], z) >= 2

@@ -7,6 +7,8 @@ must be made visibly.
 import math
 
 import numpy as np
+
+from derivations.core.agreement import MARGIN
 import pytest
 import sympy as sp
 
@@ -42,10 +44,17 @@ def section():
 # --------------------------------------------------------------------------- ledgers
 
 def test_every_ledger_step_verifies():
+    kinds = []
     for L in all_ledgers():
         assert L.steps, L.title
         for st in L.steps:
-            assert st.check in ("given", "exact", "numeric", "cross-check"), (L.title, st.index)
+            kinds.append(st.check)
+            assert st.check in ("given", "exact", "numeric", "cross-check", "printed digits"), (L.title, st.index)
+            if st.check != "given":   # each verification records what it measured against what bound
+                assert 0 <= st.measured <= st.tolerance, (L.title, st.index)
+            if st.check == "cross-check":
+                assert st.measured <= MARGIN * st.tolerance, (L.title, st.index)
+    assert {"exact", "cross-check", "printed digits"} <= set(kinds)
 
 
 def test_eq12_closed_form_matches_the_numeric_response():

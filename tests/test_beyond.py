@@ -1,6 +1,7 @@
 """Beyond the seed (derivations.seed.beyond): 50/70 ms, the two routes on Case 4, frame slip."""
 import pytest
 
+from derivations.core.agreement import MARGIN, TOLERANCES
 from derivations.seed import beyond
 
 pytestmark = pytest.mark.slow  # the section draws its figures
@@ -13,13 +14,19 @@ def section():
 
 def test_two_routes_agree_on_case4(section):
     routes = section.data["routes"]
-    assert float(routes["poles"]) < 1e-9 and float(routes["response"]) < 1e-9
+    assert float(routes["poles"]) < 1e-11 and float(routes["response"]) < 1e-11
+
+
+def test_every_comparison_is_a_ledger_cross_check_with_its_margin(section):
+    steps = [q for L in section.ledgers for q in L["steps"]]
+    assert len(steps) == 6 and all(q["check"] == "cross-check" for q in steps)
+    assert all(q["measured"] <= MARGIN * q["tolerance"] for q in steps)
 
 
 def test_fifty_seventy_is_checked_against_the_simulator(section):
     fifty = section.data["fifty"]
     assert fifty["phases"] == "FCC 7, SIM 5" and fifty["period_ms"] == "350"
-    assert all(float(r["relative"]) < beyond.AGREEMENT_RTOL for r in fifty["agreement"])
+    assert all(float(r["relative"]) < MARGIN * TOLERANCES["simulator"].value for r in fifty["agreement"])
     assert fifty["system"]["metrics"]["stable"]
 
 
@@ -36,4 +43,4 @@ def test_data_skew_shrinks_the_loops_delay(section):
     # a later read of d: fresher data, less delay, growing with the place in the queue
     excess = [float(r["excess"]) for r in rows]
     assert excess[0] > excess[1] > excess[2] and excess[2] < 0
-    assert all(float(r["relative"]) < beyond.AGREEMENT_RTOL for r in section.data["skew"]["agreement"])
+    assert all(float(r["relative"]) < MARGIN * TOLERANCES["simulator"].value for r in section.data["skew"]["agreement"])

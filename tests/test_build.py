@@ -14,7 +14,7 @@ def test_user_configuration_builds_a_report(tmp_path):
     assert build.main(["--config", str(EXAMPLE), "--out", str(out)]) == 0
     html = (out / "report.html").read_text()
     assert "<math" in html
-    checks = json.loads((out / "checks.json").read_text())   # the verifications that ran
+    checks = json.loads((out / "checks.json").read_text())["verifications"]   # the verifications that ran
     assert checks and all(c["measured"] <= c["tolerance"] for c in checks)
     assert json.loads((out / "results.json").read_text())["transfer_functions"]
 

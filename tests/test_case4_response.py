@@ -4,6 +4,7 @@ import math
 import numpy as np
 import pytest
 
+from derivations.core.agreement import MARGIN, TOLERANCES
 from derivations.seed import case4_response as C
 from derivations.simulation.events import simulate
 
@@ -12,7 +13,7 @@ def test_fundamental_agrees_with_the_simulator_at_75_and_50_ms():
     # issue 11 item 5: two computers at 75 ms and 50 ms, the stated convention, six frequencies
     a = C.simulator_agreement()
     assert len(a["omega"]) >= 5 and a["omega"].min() < 0.2 and a["omega"].max() > 10.0
-    assert np.all(a["relative"] < C.AGREEMENT_RTOL), a["relative"]
+    assert np.all(a["relative"] < MARGIN * TOLERANCES["simulator"].value), a["relative"]
     # the gain is not trivially small or one: the comparison measures something
     assert np.all(np.abs(a["simulated"]) > 1e-4) and np.ptp(np.abs(a["simulated"])) > 0.5
 

@@ -129,7 +129,7 @@ def test_a_wrong_step_in_a_real_derivation_is_refused(monkeypatch, kind):
     else:
         scipy_route = zoh.zoh_scipy
         monkeypatch.setattr(zoh, "zoh_scipy", lambda *a: tuple(np.asarray(c) * (1 + 1e-6) for c in scipy_route(*a)))
-        match = r"scipy.signal.cont2discrete disagrees, max rel. difference 1.00e-06"
+        match = r"scipy.signal.cont2discrete disagrees, normwise rel. difference 1.00e-06"
     with pytest.raises(DerivationError, match=match):
         case1.derive()
 

@@ -391,7 +391,7 @@ def test_every_subcommand_has_a_help(capsys):
 
 
 @pytest.mark.slow
-def test_check_passes_and_fails_on_a_moved_status(tmp_path, capsys):
+def test_check_passes_and_fails_on_a_moved_status(tmp_path, capsys, monkeypatch):
     from derivations.seed.pinned import PINNED_FILE, load_pinned
 
     assert cli.main(["check", "--quiet"]) == 0
@@ -399,6 +399,18 @@ def test_check_passes_and_fails_on_a_moved_status(tmp_path, capsys):
     n = len(load_pinned())     # every pinned check is recomputed, and each as pinned
     assert re.search(rf"{n} published-value checks \(\d+ agrees, \d+ transcription, \d+ disagrees\), {n} as pinned",
                      out)
+    # every cross-check's margin, the worst last (issue 19 item 2)
+    margins = [line for line in out.splitlines() if line.endswith(("cross-check", "printed digits"))]
+    ratios = [float(line.split()[3]) for line in margins]
+    assert len(margins) >= 60 and ratios == sorted(ratios)
+    worst = re.search(r"worst cross-check ratio (\S+) \((\S+)\); the bound is 0.01", out)
+    assert worst and float(worst.group(1)) <= 0.01
+    # a margin lost is a failure (the cache is warm now)
+    from derivations.checks import margins as margin_module
+    monkeypatch.setattr(margin_module, "MARGIN", 1e-30)
+    assert cli.main(["check", "--quiet"]) == 1
+    assert "cross-check(s) within a hundredfold of their tolerance" in capsys.readouterr().err
+    monkeypatch.undo()
     moved = tmp_path / "pinned.toml"
     text = PINNED_FILE.read_text(encoding="utf-8")
     moved.write_text(text.replace('"case1.K" = "agrees"', '"case1.K" = "disagrees"'), encoding="utf-8")

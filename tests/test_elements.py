@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
+from derivations.core.agreement import MARGIN, TOLERANCES, normwise, paired_poles
 from derivations.core.errors import InputError
 from derivations.core.symbols import T, z
 from derivations.loops.elements import computer_configuration, computer_transfers
@@ -15,11 +16,6 @@ from derivations.seed import case4, case4_response
 from derivations.seed.sources import CONFIGS_DIR, builtin_configuration
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
-
-
-def _big(q):
-    q = np.asarray(q)
-    return np.sort_complex(q[np.abs(q) > 1e-3])
 
 
 def test_each_computer_alone_is_the_seeds_element():
@@ -41,11 +37,11 @@ def test_vector_switch_route_agrees_with_the_transition_matrix(where):
     cfg = load_configuration(path, allow_outside=where == "case4", multirate=True)
     ours, theirs = vector_switch_model(cfg), transition_model(cfg)
     assert ours.T == pytest.approx(theirs.T, abs=1e-15)
-    mine, stepped = _big(ours.poles), _big(theirs.poles)
-    assert len(mine) == len(stepped) and np.max(np.abs(mine - stepped)) < 1e-9
+    # paired by assignment: sorting sets a conjugate pair's halves in a processor-dependent order
+    assert normwise(*paired_poles(ours.poles, theirs.poles)) < MARGIN * TOLERANCES["routes"].value
     b = np.geomspace(0.01, np.pi / theirs.T, 7)
     a, c = ours.response(b, 3).coefficients, theirs.response(b, 3).coefficients
-    assert np.max(np.abs(a - c) / np.abs(c[:, 3:4])) < 1e-9
+    assert normwise(a, c) < MARGIN * TOLERANCES["routes"].value
 
 
 def test_case4_general_route_is_the_seeds_lifted_loop():

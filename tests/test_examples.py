@@ -40,8 +40,8 @@ def _example(name):
 
 def test_the_examples_are_all_here():
     assert {"pi_euler", "pid_tustin", "io_front_end", "cascade_two_plants", "adams_host", "unstable_plant",
-            "double_integrator", "lightly_damped", "case3_50_70", "three_computers"} <= set(EXAMPLES)
-    assert "case3_50_70" not in SINGLE_RATE and "three_computers" not in SINGLE_RATE
+            "double_integrator", "lightly_damped", "case3_50_70", "three_computers", "frame_slip_40_39"} <= set(EXAMPLES)
+    assert not {"case3_50_70", "three_computers", "frame_slip_40_39"} & set(SINGLE_RATE)
 
 
 def test_lightly_damped_mode_against_scipy():

@@ -27,6 +27,7 @@ FORBIDDEN = {("report", "seed")}
 #: cover it.  Extend it when a module is tested elsewhere (the test says which entries are missing).
 COVERED_BY = {
     "derivations.checks.registry": ("test_checks.py",),
+    "derivations.checks.routes": ("test_multirate.py", "test_beyond.py"),
     "derivations.study.file": ("test_study.py",),
     "derivations.report.study": ("test_study.py",),
     "derivations.core.algebra": ("test_z_domain.py",),

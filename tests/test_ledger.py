@@ -37,9 +37,29 @@ def test_numeric_check_detects_a_small_error():
 
 def test_cross_check_rejects_disagreement():
     ledger = Ledger("t")
-    ledger.cross_check("ok", "x", 0, [1.0, 2.0], [1.0, 2.0 + 1e-14], 1e-12, "route")
-    with pytest.raises(DerivationError, match="route disagrees"):
-        ledger.cross_check("bad", "x", 0, np.array([1.0]), np.array([1.001]), 1e-6, "route")
+    ledger.cross_check("ok", "x", 0, [1.0, 2.0], [1.0, 2.0 + 1e-14], "coefficients", "route")
+    with pytest.raises(DerivationError, match=r"route disagrees, normwise rel. difference 9.99e-04 > 1e-06 \(simulator\)"):
+        ledger.cross_check("bad", "x", 0, np.array([1.0]), np.array([1.001]), "simulator", "route")
+
+
+def test_cross_check_is_normwise_and_its_tolerance_comes_from_the_one_table():
+    ledger = Ledger("t")
+    # a small entry formed by cancellation: its own relative difference would be 2e-10
+    ledger.cross_check("cancel", "x", 0, [1.0, 2e-5], [1.0, 2e-5 + 4e-15], "coefficients", "route")
+    assert ledger.steps[-1].measured == pytest.approx(4e-15, rel=1e-6)
+    with pytest.raises(TypeError, match="TOLERANCES"):
+        ledger.cross_check("loose", "x", 0, [1.0], [1.0], 1e-9, "route")
+    with pytest.raises(KeyError):
+        ledger.cross_check("unknown", "x", 0, [1.0], [1.0], "hairline", "route")
+
+
+def test_digits_check_holds_a_value_to_its_printed_digits():
+    ledger = Ledger("t")
+    ledger.digits_check("Eq. 13", "x", 0, 0.5 + 1 / np.pi, "0.818310")
+    step = ledger.steps[-1]
+    assert step.check == "printed digits" and step.tolerance == pytest.approx(5e-7) and step.measured < 2e-7
+    with pytest.raises(DerivationError, match="does not round to the printed 0.818311"):
+        ledger.digits_check("Eq. 13", "x", 0, 0.5 + 1 / np.pi, "0.818311")
 
 
 def test_equations_and_lists_compare_side_by_side():
@@ -56,12 +76,12 @@ def test_steps_store_their_measured_difference_and_tolerance(monkeypatch):
     ledger.step("expand", "algebra", z**2 - 1, premise)
     monkeypatch.setattr(ledger_module, "_exactly_zero", lambda diff: False)  # exactness "out of reach"
     ledger.step("gamma", "identity", sp.gamma(a + 1) / sp.gamma(a), a)
-    ledger.cross_check("route", "Eq. 2", z, np.array([1.0, 2.0]), np.array([1.0, 2.0 + 2e-12]), 1e-9, "numpy")
+    ledger.cross_check("route", "Eq. 2", z, np.array([1.0, 2.0]), np.array([1.0, 2.0 + 2e-12]), "series", "numpy")
     given, exact, numeric, cross = ledger.steps
     assert (given.measured, given.tolerance) == (None, None)
     assert (exact.measured, exact.tolerance) == (0.0, 0.0)
     assert numeric.check == "numeric" and 0.0 <= numeric.measured <= numeric.tolerance == 1e-30
-    assert cross.measured == pytest.approx(1e-12, rel=1e-3) and cross.tolerance == 1e-9
+    assert cross.measured == pytest.approx(1e-12, rel=1e-3) and cross.tolerance == 1e-9   # normwise: 2e-12/2
 
 
 def test_a_step_that_says_nothing_shows_nothing():

@@ -5,6 +5,7 @@ from pathlib import Path
 import pytest
 
 from derivations import cli
+from derivations.core.agreement import MARGIN, TOLERANCES
 from derivations.core.errors import DerivationError
 from derivations.program.config import load_configuration
 from derivations.report import multirate
@@ -19,15 +20,19 @@ def configuration():
 
 
 def test_simulator_rows_measure_the_agreement(configuration):
-    rows = multirate.simulator_checks(configuration, transition_model(configuration))
-    assert len(rows) == 2 and all(r["kind"] == "cross-check" for r in rows)
-    assert all(0 <= r["measured"] <= r["tolerance"] == multirate.AGREEMENT_RTOL for r in rows)
+    ledger = multirate.simulator_checks(configuration, transition_model(configuration))
+    step, = ledger.steps
+    assert step.check == "cross-check" and step.action.count("rad/s") == 1 and step.action.count(",") == 1
+    assert 0 <= step.measured <= MARGIN * step.tolerance and step.tolerance == TOLERANCES["simulator"].value
 
 
 def test_a_disagreement_fails_the_build(configuration, monkeypatch):
+    from derivations.checks import routes
+
     model = transition_model(configuration)
-    monkeypatch.setattr(multirate, "steady_state_gain", lambda cfg, omega, *a, **k: model.response(omega).fundamental * 1.001)
-    with pytest.raises(DerivationError, match="disagree at .* rad/s"):
+    monkeypatch.setattr(routes, "steady_state_gain", lambda cfg, omega, *a, **k: model.response(omega).fundamental * 1.001)
+    with pytest.raises(DerivationError, match=r"system.toml: transition matrix against the event-driven simulator: step 1 .* disagrees, "
+                       r"normwise rel. difference 9.99e-04 > 1e-06"):
         multirate.simulator_checks(configuration, model)
 
 
@@ -42,5 +47,29 @@ def test_response_command_takes_a_multirate_configuration(capsys):
 
 
 def test_route_rows_compare_vector_switch_decomposition(configuration):
-    rows = multirate.route_checks(configuration, transition_model(configuration))
-    assert [r["step"] for r in rows] == [1, 2] and all(0 <= r["measured"] <= multirate.ROUTES_RTOL for r in rows)
+    ledger = multirate.route_checks(configuration, transition_model(configuration))
+    assert [q.index for q in ledger.steps] == [1, 2]
+    assert all(0 <= q.measured <= MARGIN * q.tolerance == MARGIN * TOLERANCES["routes"].value for q in ledger.steps)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("fast", ["0.04", "0.039"])
+def test_frame_slip_configurations_build_their_reports(tmp_path, fast):
+    """Issue 19 item 3: 40/39 and 39/40 ms, whose closed loops have a complex pair the routes must
+    pair by assignment (sorting gave "poles by 7.75e-01")."""
+    source = EXAMPLE.parents[1] / "frame_slip_40_39"
+    for f in source.iterdir():
+        (tmp_path / f.name).write_bytes(f.read_bytes())
+    text = (source / "system.toml").read_text()
+    slow = "0.039" if fast == "0.04" else "0.04"
+    text = text.replace('DT1 = { symbol = "T_1", value = "0.04" }', f'DT1 = {{ symbol = "T_1", value = "{fast}" }}')
+    text = text.replace('DT2 = { symbol = "T_2", value = "0.039" }', f'DT2 = {{ symbol = "T_2", value = "{slow}" }}')
+    (tmp_path / "system.toml").write_text(text)
+    cfg = load_configuration(tmp_path / "system.toml", multirate=True)
+    assert sorted(float(q.value) for q in cfg.timing.schedules.values()) == [0.039, 0.04]
+    sections, artifacts = multirate.multirate_sections(cfg, lambda m: None)
+    checks = json.loads(next(a for a in artifacts if a.name == "checks.json").data)
+    rows = checks["verifications"]
+    assert len(rows) == 3 and all(r["ratio"] <= MARGIN for r in rows)
+    poles = json.loads(next(a for a in artifacts if a.name == "results.json").data)["multirate"]["poles"]
+    assert any(abs(im) > 0.1 for _, im in poles)           # the complex pair is there

@@ -58,8 +58,13 @@ def test_html_is_offline_and_holds_the_check_table(built):
 
 @pytest.mark.slow  # a full report build
 def test_checks_json_rows(built):
-    rows = json.loads((built / "checks.json").read_text())
+    document = json.loads((built / "checks.json").read_text())
+    rows = document["published"]
     assert {tuple(sorted(r)) for r in rows} == {("computed", "id", "note", "published", "quantity", "status", "where")}
+    # every cross-check of every section, with its margin (issue 19 item 2)
+    routes = [r for r in document["verifications"] if r["kind"] == "cross-check"]
+    assert len(routes) >= 40 and all(r["ratio"] <= 0.01 for r in routes)
+    assert {r["section"] for r in routes} >= {"case1", "case4", "beyond", "translation"}
     assert {r["status"] for r in rows} <= {"agrees", "transcription", "disagrees"}
     ids = [r["id"] for r in rows]
     assert len(ids) == len(set(ids)) and "case3.CL.pair1" in ids
@@ -295,7 +300,7 @@ def test_the_full_view_prints_every_ledger_in_an_appendix(built, built_full):
 @pytest.mark.slow  # a full report build
 def test_damaged_ocr_cells_are_glyphs_or_described(built):
     tex, html = (built / "report.tex").read_text(), (built / "report.html").read_text()
-    rows = {r["id"]: r for r in json.loads((built / "checks.json").read_text())}
+    rows = {r["id"]: r for r in json.loads((built / "checks.json").read_text())["published"]}
     assert "[U+" in rows["t2.eq13.amp"]["published"]   # checks.json keeps the escaped form
     assert "illegible in the transcription" in tex and r"\(\alpha\)" in tex
     # the HTML shows the Ethiopic glyph itself, titled with its name
@@ -355,7 +360,7 @@ def _linked_rows(html: str) -> _CheckRows:
 @pytest.mark.slow  # a full report build
 def test_every_check_row_links_to_where_its_value_was_computed(built):
     html, tex = (built / "report.html").read_text(), (built / "report.tex").read_text()
-    checks = json.loads((built / "checks.json").read_text())
+    checks = json.loads((built / "checks.json").read_text())["published"]
     page = _linked_rows(html)
     # each check appears at least in the whole table; every row has one link, to an id of the page
     rows = {row for row, _ in page.rows}

@@ -10,7 +10,9 @@ from scipy import signal
 from derivations.difference.execution import execute, parameter_floats
 from derivations.loops.translate import translate
 from derivations.program.config import load_configuration
-from derivations.report.results import checks_artifact, ledger_checks, results_artifact, transfer_results
+from derivations.core.agreement import MARGIN
+from derivations.report.checks_file import checks_artifact, verification_rows
+from derivations.report.results import results_artifact, transfer_results
 from translation_cache import translated
 
 PROGRAM = """\
@@ -124,24 +126,27 @@ def test_seed_ids_and_poles_against_the_factored_notation():
 
 def test_checks_list_every_verification_with_measured_and_tolerance():
     tr = translated("case1")
-    rows = ledger_checks(tr)
+    rows = verification_rows(tr.ledgers)
     steps = [q for ledger in tr.ledgers for q in ledger.steps if q.check != "given"]
-    assert len(rows) == len(steps) > 0
+    assert len(rows) == len(steps) > 0 and len({r["id"] for r in rows}) == len(rows)
     kinds = {r["kind"] for r in rows}
     assert "cross-check" in kinds and "exact" in kinds
     for r in rows:
-        assert r["measured"] is not None and r["tolerance"] is not None
+        assert r["measured"] is not None and r["tolerance"] is not None and r["status"] == "verified"
         assert r["measured"] <= r["tolerance"] or r["kind"] == "exact" and r["measured"] == 0.0
+        assert r["ratio"] == (0.0 if r["tolerance"] == 0 else r["measured"] / r["tolerance"])
         if r["kind"] == "cross-check":   # the stored value is the one the evidence prints
-            printed = float(re.search(r"max rel\. difference (\S+) \(<=", r["evidence"]).group(1))
+            printed = float(re.search(r"normwise rel\. difference (\S+) \(<=", r["evidence"]).group(1))
             assert f"{r['measured']:.1e}" == f"{printed:.1e}"
+            assert r["ratio"] <= MARGIN
     routes = " ".join(r["evidence"] for r in rows)
     assert "executed frame by frame" in routes and "scipy.signal.cont2discrete" in routes
     assert any("closed by hand" in r["action"] for r in rows)
 
 
 def test_a_users_checks_json_is_not_empty(tmp_path):
-    art = checks_artifact(translate(_configuration(tmp_path)))
-    rows = json.loads(art.data)
-    assert art.name == "checks.json" and rows
-    assert {r["kind"] for r in rows} >= {"cross-check"}
+    tr = translate(_configuration(tmp_path))
+    art = checks_artifact([], verification_rows(tr.ledgers))
+    document = json.loads(art.data)
+    assert art.name == "checks.json" and document["schema"] == 1 and document["published"] == []
+    assert {r["kind"] for r in document["verifications"]} >= {"cross-check"}

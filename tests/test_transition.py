@@ -5,6 +5,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from derivations.core.agreement import normwise, paired_poles
 from derivations.core.errors import InputError
 from derivations.program.config import load_configuration
 from derivations.responses.hybrid import UnstableLoopError, hybrid_model
@@ -16,9 +17,9 @@ EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 B = np.array([0.05, 0.3, 1.0, 5.0, 20.0])
 
 
-def _big(poles, floor):
-    q = np.asarray(poles)
-    return np.sort_complex(q[np.abs(q) > floor])
+def _pole_difference(ours, theirs, floor):
+    """The two routes' poles above ``floor``, paired by assignment (not by sorting), normwise."""
+    return normwise(*paired_poles(ours.poles, theirs.poles, floor))
 
 
 def _agree(ours, theirs, aliases):
@@ -34,8 +35,7 @@ def test_single_rate_loops_agree_with_eq17(name):
     ours, theirs = transition_model(cfg), hybrid_model(cfg)
     assert ours.hold == theirs.hold
     assert _agree(ours, theirs, 2) < 1e-9
-    mine, eq17 = _big(ours.poles, 1e-6), _big(theirs.poles, 1e-6)
-    assert len(mine) == len(eq17) and np.max(np.abs(mine - eq17)) < 1e-9
+    assert _pole_difference(ours, theirs, 1e-6) < 1e-9
 
 
 def test_case4_agrees_with_the_residue_route():
@@ -44,8 +44,7 @@ def test_case4_agrees_with_the_residue_route():
 
     ours, theirs = transition_model(C.simulation_configuration()), C.model()
     assert ours.T == pytest.approx(0.15, abs=1e-15)
-    mine, lifted = _big(ours.poles, 1e-3), _big(theirs.poles, 1e-3)
-    assert len(mine) == len(lifted) == 3 and np.max(np.abs(mine - lifted)) < 1e-9
+    assert len(paired_poles(ours.poles, theirs.poles)[0]) == 3 and _pole_difference(ours, theirs, 1e-3) < 1e-9
     assert _agree(ours, theirs, 3) < 1e-9
 
 

@@ -21,7 +21,7 @@ def test_integration_rewrite_is_table1_and_verified_by_eq9(case3):
     assert after == ["DDOT=DDOT+DT*DDDOT", "D=D+DT*(0.818310*DDOT+0.181690*DDOTP)"]
     assert v.rewrites[1].delta == sp.Rational(81831, 100000)
     ledger = v.ledger()
-    assert [s.check for s in ledger.steps] == ["given", "exact", "cross-check"] * 2
+    assert [s.check for s in ledger.steps] == ["given", "exact", "printed digits"] * 2
     # the statements are spaced where a line may break (the full PDF sets them in running text)
     assert "D = D + DT*(0.818310*DDOT + 0.181690*DDOTP)" in ledger.steps[3].action
     # the parsed text's z-transform is G(z, Δ) of Eq. 9, computed independently of the printing

@@ -24,6 +24,8 @@ from fractions import Fraction
 
 import mpmath as mp
 import numpy as np
+
+from derivations.core.agreement import MARGIN, TOLERANCES, evaluation_tolerance, normwise
 import pytest
 import scipy.linalg
 import scipy.signal
@@ -316,16 +318,20 @@ def test_case1_printed_constant_a_plus_Zw_is_not_the_residue_result(case1):
     assert tf_mismatch(f(pts), tf_eval(*case1["scipy"], pts)).min() > 1e-2
 
 
-def test_case1_three_routes_agree_to_1e_10(case1):
+def test_case1_three_routes_agree_with_a_hundredfold_margin(case1):
+    """Issue 19: compared normwise, the coefficients to the coefficient tolerance and the responses to
+    the evaluation's condition times it (derivations.core.agreement), each with a hundredfold margin;
+    the poles crowd z = 1 (1, 0.985, 0.951), where an entrywise comparison measures the last bit."""
     pts = unit_circle(64, CASE1_POLES)
     routes = {k: case1[k] for k in ("residues", "appendix", "scipy")}
+    coefficients = TOLERANCES["coefficients"].value
     for k1 in routes:
         for k2 in routes:
             if k1 < k2:
                 (n1, d1), (n2, d2) = routes[k1], routes[k2]
-                assert rel(n1, n2) <= 1e-10 and rel(d1, d2) <= 1e-10, (k1, k2)
-                mis = tf_mismatch(tf_eval(n1, d1, pts), tf_eval(n2, d2, pts))
-                assert mis.max() <= 1e-10, (k1, k2)
+                assert normwise(np.r_[n1, d1], np.r_[n2, d2]) <= MARGIN * coefficients, (k1, k2)
+                tol = float(evaluation_tolerance(n2, d2, pts))
+                assert normwise(tf_eval(n1, d1, pts), tf_eval(n2, d2, pts)) <= MARGIN * tol, (k1, k2)
     # the poles are e^{pT} of G's poles: 1, e^{-aT}, e^{Z_w T}
     np.testing.assert_allclose(case1["residues"][1], np.poly(CASE1_POLES), rtol=0, atol=1e-15)
 

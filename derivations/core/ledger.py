@@ -10,7 +10,10 @@ A step is verified the moment it is recorded:
     exactness out of reach: the difference is evaluated at seeded random points with
     50-digit arithmetic and must vanish to 1e-30 relative.
 ``cross-check``
-    a numeric route (e.g. scipy) agrees with the symbolic result to a stated tolerance.
+    a numeric route (e.g. scipy) agrees with the symbolic result: the whole result compared
+    normwise, to a tolerance from the one table (:mod:`derivations.core.agreement`).
+``printed digits``
+    a value rounds to a printed literal (half a unit of its last digit).
 ``given``
     a premise taken from the report (a program line, an equation of motion): recorded,
     not derived, and marked as such.
@@ -28,6 +31,7 @@ from typing import Any
 import numpy as np
 import sympy as sp
 
+from .agreement import TOLERANCES, Tolerance, normwise
 from .errors import DerivationError
 from .printing import Math, Prose, to_latex
 
@@ -208,17 +212,42 @@ class Ledger:
                 f"{sp.sstr(result)[:200]} != {sp.sstr(expected)[:200]}")
         return self._add(action, cite, result, *verdict)
 
-    def cross_check(self, action: str, cite: str, result, value, reference, rtol: float, route: str):
-        """Record a numeric route's agreement: ``value`` vs ``reference`` to ``rtol``."""
-        value, reference = np.asarray(value, dtype=complex), np.asarray(reference, dtype=complex)
-        scale = np.maximum(np.abs(reference), np.finfo(float).tiny)
-        rel = float(np.max(np.abs(value - reference) / scale)) if value.size else 0.0
-        if not (value.shape == reference.shape and rel <= rtol):
+    def cross_check(self, action: str, cite: str, result, value, reference, tolerance: Tolerance | str,
+                    route: str, floor: float = 0.0):
+        """Record a numeric route's agreement: ``value`` against ``reference``, the whole result
+        compared by :func:`~derivations.core.agreement.normwise` and held to ``tolerance`` (a
+        :class:`~derivations.core.agreement.Tolerance` or its name in
+        :data:`~derivations.core.agreement.TOLERANCES`: the one table); ``floor`` is the scale below
+        which differences count as absolute."""
+        tolerance = TOLERANCES[tolerance] if isinstance(tolerance, str) else tolerance
+        if not isinstance(tolerance, Tolerance):
+            raise TypeError(f"{self.title}: a cross-check's tolerance comes from core.agreement.TOLERANCES, "
+                            f"got {tolerance!r}")
+        rel = normwise(value, reference, floor)
+        if not rel <= tolerance.value:
             raise DerivationError(
                 f"{self.title}: step {len(self.steps) + 1} ({action}, {cite}): {route} disagrees, "
-                f"max rel. difference {rel:.2e} > {rtol:.0e}")
-        return self._add(action, cite, result, "cross-check", f"{route}: max rel. difference {rel:.1e} (<= {rtol:.0e})",
-                         rel, float(rtol))
+                f"normwise rel. difference {rel:.2e} > {tolerance.value:.0e} ({tolerance.name})")
+        return self._add(action, cite, result, "cross-check",
+                         f"{route}: normwise rel. difference {rel:.1e} (<= {tolerance.value:.0e}, {tolerance.name})",
+                         rel, tolerance.value)
+
+    def digits_check(self, action: str, cite: str, result, value: float, printed: str):
+        """Record a value's agreement with a printed literal to half a unit of its last digit.
+
+        Not a route's agreement: the bound is the literal's precision, and the margin is whatever
+        the printed digits leave (:data:`~derivations.core.agreement.MARGIN` does not apply).
+        """
+        decimals = len(printed.split(".")[1]) if "." in printed else 0
+        bound = 0.5 * 10.0 ** -decimals
+        difference = abs(float(value) - float(printed))
+        if not difference <= bound:
+            raise DerivationError(
+                f"{self.title}: step {len(self.steps) + 1} ({action}, {cite}): {float(value):.10g} does not "
+                f"round to the printed {printed} (difference {difference:.2e} > {bound:.0e})")
+        return self._add(action, cite, result, "printed digits",
+                         f"{float(value):.10g} against the printed {printed}: difference {difference:.1e} "
+                         f"(<= {bound:.0e}, half a unit of its last digit)", difference, bound)
 
     @property
     def result(self):
@@ -238,5 +267,6 @@ class Ledger:
         return {
             "title": Prose(self.title), "cite": self.cite, "marks": dict(self.marks),
             "steps": [{"index": q.index, "action": Prose(q.action), "cite": q.cite, "check": q.check,
-                       "evidence": q.evidence, "math": q.math()} for q in self.steps],
+                       "evidence": q.evidence, "measured": q.measured, "tolerance": q.tolerance,
+                       "math": q.math()} for q in self.steps],
         }

@@ -62,6 +62,7 @@ def plant_discrete(ledger: Ledger, path: PlantPath, T: sp.Symbol, values: dict, 
     DerivationError
         The residues need the poles of G(s) in closed form, and sympy finds none.
     """
+    from ..core.agreement import evaluation_tolerance
     from ..core.numeric import tf_eval
     from ..transforms.zoh import zoh_partial_fractions, zoh_residues, zoh_scipy
 
@@ -81,7 +82,8 @@ def plant_discrete(ledger: Ledger, path: PlantPath, T: sp.Symbol, values: dict, 
     at_values = sp.cancel(H.subs(values))
     ledger.cross_check("$(GM_0)^T$ at the parameter values on the unit circle", "Eq. 15",
                        sp.Eq(symbol, at_values, evaluate=False), frequency_values(at_values, points),
-                       tf_eval(numz, denz, points), 1e-9, "scipy.signal.cont2discrete (zoh)")
+                       tf_eval(numz, denz, points), evaluation_tolerance(numz, denz, points),
+                       "scipy.signal.cont2discrete (zoh)")
     return H
 
 

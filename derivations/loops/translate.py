@@ -41,7 +41,6 @@ __all__ = ["Translation", "ComputerTranslation", "LoopTranslation", "translate",
 
 #: Frames compared between the translation and the executed programs.
 FRAMES = 40
-_RTOL = 1e-9
 
 
 @dataclass
@@ -97,17 +96,12 @@ class Translation:
         return {p.name: p.text for p in self.configuration.programs}
 
 
-def _peak_relative(pairs, floor: float = 1.0):
-    """Concatenate (value, reference) responses, offset so that the ledger's relative
-    difference is taken against each response's peak (impulse responses cross zero), or
-    against the unit impulse itself where the response is smaller (an exact zero in one
-    route may be a rounding residue in the other)."""
-    values, refs = [], []
-    for v, r in pairs:
-        peak = max(float(np.max(np.abs(r))) if len(r) else 0.0, float(np.max(np.abs(v))) if len(v) else 0.0, floor)
-        values.append(np.asarray(v) / peak + 2.0)
-        refs.append(np.asarray(r) / peak + 2.0)
-    return (np.concatenate(values), np.concatenate(refs)) if values else (np.zeros(0), np.zeros(0))
+def _joined(pairs):
+    """(value, reference) responses concatenated, for one normwise comparison."""
+    if not pairs:
+        return np.zeros(0), np.zeros(0)
+    return (np.concatenate([np.asarray(v, dtype=float) for v, _ in pairs]),
+            np.concatenate([np.asarray(r, dtype=float) for _, r in pairs]))
 
 
 def _table(cfg: Configuration, key: str) -> str:
@@ -137,14 +131,13 @@ def _computer(cfg: Configuration, signals: SignalTable, computer: Computer, floa
         pairs += [(by_eq[q.signal], by_run[q.signal.name]) for q in ce.equations]
         if sig is None:
             baseline = by_eq
-    largest = max([1.0] + [float(np.max(np.abs(r))) for _, r in pairs])
-    value, reference = _peak_relative(pairs, largest)
+    value, reference = _joined(pairs)
     ledger.cross_check("difference equations by rules (a)-(d): inputs to the frame and values computed in "
                        "the previous frame are index n, the frame's computations n+1",
                        _cite("Sec. II.D rules (a)-(d)", _table(cfg, "difference")),
-                       [q.equation for q in ce.equations], value, reference, _RTOL,
+                       [q.equation for q in ce.equations], value, reference, "series",
                        f"the FORTRAN statements executed frame by frame ({FRAMES} frames; no input, and an "
-                       "impulse at frame 1 on each input; differences relative to the largest response, at least 1)")
+                       "impulse at frame 1 on each input; relative to the largest response, at least 1)", floor=1.0)
     unknowns = [q.symbol for q in ce.unknowns]
     inputs = [q.symbol for q in ce.inputs]
     lin = [linear_part(q.equation, unknowns + inputs) for q in zs]
@@ -157,13 +150,12 @@ def _computer(cfg: Configuration, signals: SignalTable, computer: Computer, floa
             for q, x in zip(ce.equations, solved):
                 h = impulse_coefficients(sp.diff(x, sig.symbol), FRAMES - 1)
                 pairs.append((np.concatenate([[0.0], h]), response[q.signal] - baseline[q.signal]))
-    largest = max([1.0] + [float(np.max(np.abs(r))) for _, r in pairs])
-    value, reference = _peak_relative(pairs, largest)
+    value, reference = _joined(pairs)
     ledger.cross_check("z-domain equations by the index labels: $n+1 \\to z$, $n \\to z^0$ (zero initial values)",
                        _cite("Sec. II.D step 2", _table(cfg, "z_domain")), [q.equation for q in zs], value, reference,
-                       _RTOL, "the difference equations iterated from rest; the z-domain equations solved at the "
+                       "series", "the difference equations iterated from rest; the z-domain equations solved at the "
                        "parameter values and expanded in powers of 1/z (relative to the largest response, "
-                       "at least 1)")
+                       "at least 1)", floor=1.0)
     changed = [(q, l) for q, l in zip(zs, lin) if sp.simplify(q.equation.rhs - l.rhs) != 0]
     if changed:
         ledger.step("keep the linear parts: terms free of signals (the frame clock's +T) set an operating point, "
@@ -220,11 +212,10 @@ def _check_against_execution(cfg, ledger, wanted, H, explicit, signals, cite, fl
     value = impulse_coefficients(explicit.subs(cfg.values), FRAMES)
     # rounding in the executed programs scales with their largest signal, not with the output's
     largest = max([1.0] + [float(np.max(np.abs(q - base[k]))) for k, q in run.items()])
-    v, r = _peak_relative([(value, reference)], largest)
     ledger.cross_check(f"{wanted.name}: impulse response at the parameter values", cite, presented(sp.Symbol("{%s}" % wanted.latex), H),
-                       v, r, _RTOL, f"the programs executed frame by frame under the timing ({FRAMES} frames"
+                       value, reference, "series", f"the programs executed frame by frame under the timing ({FRAMES} frames"
                        f"{', the plant by its matrix exponential' if cfg.plant else ''}; less the response to no input; "
-                       "relative to the largest signal, at least 1)")
+                       "relative to the largest signal, at least 1)", floor=largest)
 
 
 def _closing_check(cfg, loops: dict, signals, cite):

@@ -1,4 +1,4 @@
-"""Machine-readable results: ``results.json`` (every build) and a user's ``checks.json``.
+"""Machine-readable results: ``results.json`` (every build; ``checks.json`` is :mod:`.checks_file`).
 
 ``results.json`` holds, for each transfer function a translation derived (Sec. II.D steps
 2-4; for the seed, Cases 1-3: Eq. 15, Tables 11 and 14), its symbolic form (a sympy string
@@ -7,12 +7,7 @@ parameter values, its zeros, poles and gain (the seed's factored notation: gain 
 (z - zero) ... over (z - pole) ...), the frame time and its stability (every pole inside
 the unit circle).
 
-A user's ``checks.json`` has no published values to compare against; it lists instead
-every verification the translation's ledgers ran (:mod:`derivations.core.ledger`): the
-frame-by-frame executions against the symbolic equations, the ZOH routes against scipy,
-the loops closed by hand, each with its measured difference and its tolerance.
-
-Both are deterministic bytes (:func:`~derivations.report.render.json_bytes`: sorted keys;
+The file is deterministic bytes (:func:`~derivations.report.render.json_bytes`: sorted keys;
 floats by ``repr``, which round-trips).
 """
 from __future__ import annotations
@@ -26,7 +21,7 @@ from ..loops.translate import Translation
 from .output import Artifact
 from .render import json_bytes
 
-__all__ = ["transfer_results", "results_artifact", "ledger_checks", "checks_artifact"]
+__all__ = ["transfer_results", "results_artifact"]
 
 
 #: digits of the coefficients and roots: the exact coefficients hold exponentials, and the
@@ -129,27 +124,3 @@ def transfer_results(translations, keys=None) -> list[dict]:
 def results_artifact(translations, keys=None) -> Artifact:
     """``results.json``: :func:`transfer_results` as deterministic bytes."""
     return Artifact("results.json", json_bytes({"transfer_functions": transfer_results(translations, keys)}))
-
-
-def ledger_checks(translation: Translation) -> list[dict]:
-    """Every verification the translation's ledgers ran, with measured difference and tolerance.
-
-    A premise (``given``) is not a check and is left out.  ``kind`` is the step's check:
-    ``cross-check`` (a numeric route against the symbolic result), ``exact`` (the
-    difference reduces to 0: measured 0, tolerance 0) or ``numeric`` (50-digit evaluation
-    at seeded random points).
-    """
-    rows = []
-    for ledger in translation.ledgers:
-        for step in ledger.steps:
-            if step.check == "given":
-                continue
-            rows.append({"ledger": ledger.title, "step": step.index, "action": step.action, "cite": step.cite,
-                         "kind": step.check, "evidence": step.evidence, "measured": step.measured,
-                         "tolerance": step.tolerance})
-    return rows
-
-
-def checks_artifact(translation: Translation) -> Artifact:
-    """A user's ``checks.json``: :func:`ledger_checks` (a step that failed stopped the build)."""
-    return Artifact("checks.json", json_bytes(ledger_checks(translation)))

@@ -4,8 +4,8 @@ The same pipeline as the seed's report: the configuration is read and validated
 (:mod:`derivations.program.config`), its programs translated (:mod:`derivations.loops.translate`)
 and the translation rendered.  Computers at different frame times are solved by the transition
 matrix instead (:mod:`derivations.report.multirate`).  A user's configuration has no published values, so its
-``checks.json`` lists the verifications the translation ran, with their measured
-differences and tolerances; ``results.json`` holds its transfer functions
+``checks.json`` (:mod:`derivations.report.checks_file`) lists the verifications its ledgers ran,
+with their measured differences, tolerances and ratios; ``results.json`` holds its transfer functions
 (:mod:`derivations.report.results`).
 """
 from __future__ import annotations
@@ -29,7 +29,8 @@ def user_sections(path: Path, progress: Callable[[str], None],
     """
     from ..loops.translate import translate
     from .response_figures import response_section
-    from .results import checks_artifact, results_artifact
+    from .checks_file import checks_artifact, section_verifications
+    from .results import results_artifact
     from .translation import translation_section
 
     progress(f"reading {path}")
@@ -52,4 +53,4 @@ def user_sections(path: Path, progress: Callable[[str], None],
     translation = translate(configuration)
     sections = [translation_section(translation, figures=True)]
     sections.append(response_section(configuration, translation))  # Eqs. 16-19, Sec. IV.A
-    return sections, [checks_artifact(translation), results_artifact(translation)], meta
+    return sections, [checks_artifact([], section_verifications(sections)), results_artifact(translation)], meta

@@ -20,23 +20,25 @@ from dataclasses import replace
 import numpy as np
 import sympy as sp
 
+from ..checks.routes import fundamental_rows, simulator_ledger
+from ..core.agreement import TOLERANCES, paired_poles
+from ..core.errors import DerivationError
+from ..core.ledger import Ledger
 from ..program.config import Configuration, load_configuration
 from ..report.output import Artifact
 from ..report.render import Section
 from ..report.response_figures import figure_with_csv, pyplot, system_data
 from ..responses import fidelity as F
 from ..responses.transition import transition_model
-from ..simulation.events import steady_state_gain, test_frequency
+from ..simulation.events import test_frequency
 from . import case4_response, frame_slip
 from .responses import SINUSOID_B, models
 from .sources import CONFIGS_DIR, builtin_configuration
 
-__all__ = ["FIFTY_SEVENTY", "AGREEMENT_RTOL", "SKEW_PER_VARIABLE", "SKEW_PLACES", "skewed_case1", "computed_values",
+__all__ = ["FIFTY_SEVENTY", "SKEW_PER_VARIABLE", "SKEW_PLACES", "skewed_case1", "computed_values",
            "section"]
 
 FIFTY_SEVENTY = CONFIGS_DIR / "case3_50_70.toml"
-#: The fundamental by the transition matrix against the simulator, relative (as Case 4's).
-AGREEMENT_RTOL = 1e-6
 
 
 #: Table 4: "Input 64 analog variables ... (224 µs per analog variable)" on the Sperry 1819B.
@@ -59,27 +61,20 @@ def computed_values() -> dict:
     return {"sec2a4.period_ms": float(cfg.timing.period) * 1000}
 
 
-def _rows(omega, ours, theirs) -> list[dict]:
-    return [{"omega": f"{w:.4f}", "ours": f"{x:.10g}", "theirs": f"{y:.10g}", "relative": f"{abs(x / y - 1):.1e}"}
-            for w, x, y in zip(omega, ours, theirs)]
-
-
-def _against_simulator(cfg: Configuration, model, qs, settle: float, what: str) -> tuple[list[dict], float]:
-    """The fundamental of ``model``'s output/input at b = 2 pi/(q T) by ``model`` and by the simulator:
-    table rows and the worst relative difference, which must be below :data:`AGREEMENT_RTOL`."""
+def _against_simulator(cfg: Configuration, model, qs, settle: float, what: str) -> tuple[dict, Ledger]:
+    """The fundamental of ``model``'s output/input at b = 2 pi/(q T) by ``model`` and by the simulator,
+    a ledger cross-check (:func:`~derivations.checks.routes.simulator_ledger`): the table rows, the
+    measured normwise difference, and the ledger."""
     omega = [test_frequency(1, q, model.T) for q in qs]
-    simulated = steady_state_gain(cfg, omega, model.output, model.input, settle=settle)
-    ours = model.response(omega).fundamental
-    worst = float(np.max(np.abs(ours / simulated - 1)))
-    if not worst < AGREEMENT_RTOL:
-        raise ValueError(f"{what}: the transition matrix and the simulator differ by {worst:.2e}")
-    return _rows(omega, ours, simulated), worst
+    ledger, ours, simulated = simulator_ledger(f"{what}: the transition matrix against the event-driven simulator",
+                                               cfg, model, omega, settle)
+    return {"rows": fundamental_rows(omega, ours, simulated), "worst": f"{ledger.steps[-1].measured:.1e}"}, ledger
 
 
-def _fifty_seventy() -> tuple[dict, list[Artifact]]:
+def _fifty_seventy() -> tuple[dict, list[Artifact], Ledger]:
     cfg = load_configuration(FIFTY_SEVENTY, allow_outside=True, multirate=True)
     model = transition_model(cfg)
-    agreement, worst = _against_simulator(cfg, model, (60, 17, 5), 200.0, "50/70 ms")
+    agreement, ledger = _against_simulator(cfg, model, (60, 17, 5), 200.0, "50/70 ms")
     system, artifacts = system_data(
         None, model, None, "Case 3's programs at 50 ms and 70 ms", ("beyond_50_70_frequency", "beyond_50_70_sinusoid"),
         sinusoid_b=SINUSOID_B, reference=models()["case3"][2], reference_label="Case 3 (both computers at 50 ms)",
@@ -88,29 +83,38 @@ def _fifty_seventy() -> tuple[dict, list[Artifact]]:
         sinusoid_n=70)
     return {"phases": ", ".join(f"{k} {v}" for k, v in cfg.timing.phases.items()),
             "period_ms": f"{float(cfg.timing.period) * 1000:g}", "system": system,
-            "agreement": agreement, "worst": f"{worst:.1e}"}, artifacts
+            "agreement": agreement["rows"], "worst": agreement["worst"]}, artifacts, ledger
 
 
-def _routes() -> dict:
-    """Case 4 by the transition matrix and by the residue route (lifted loop)."""
+def _routes() -> tuple[dict, Ledger]:
+    """Case 4 by the transition matrix and by the residue route (lifted loop): poles paired by
+    assignment, and d/d_c with aliases i = -3..3, each a cross-check."""
     ours, theirs = transition_model(case4_response.simulation_configuration()), case4_response.model()
-    big = lambda q: np.sort_complex(np.asarray(q)[np.abs(q) > 1e-3])
-    poles = float(np.max(np.abs(big(ours.poles) - big(theirs.poles))))
+    ledger = Ledger("Case 4: the transition matrix against the residue route (the lifted loop)", "Case 4; Sec. IV.B")
+    try:
+        a, b = paired_poles(ours.poles, theirs.poles)
+    except ValueError as exc:
+        raise DerivationError("Case 4: the transition matrix against the residue route", str(exc)) from None
+    ledger.cross_check(f"closed-loop poles with |p| > 1e-3 ({len(a)}), paired by assignment", "Case 4; Table 15",
+                       (), a, b, "routes", "the transition matrix's eigenvalues")
     omega = np.geomspace(0.01, np.pi / theirs.T, 25)
-    a, b = ours.response(omega, 3).coefficients, theirs.response(omega, 3).coefficients
-    response = float(np.max(np.abs(a - b) / np.abs(b[:, 3:4])))
-    return {"poles": f"{poles:.1e}", "response": f"{response:.1e}", "points": len(omega),
-            "state": len(ours.Phi)}
+    x, y = ours.response(omega, 3).coefficients, theirs.response(omega, 3).coefficients
+    ledger.cross_check(f"$d/d_c$ with aliases $i = -3 \\ldots 3$ at {len(omega)} frequencies", "Eqs. 16-17; Case 4",
+                       (), x, y, "routes", "the transition matrix's response")
+    poles, response = ledger.steps
+    return {"poles": f"{poles.measured:.1e}", "response": f"{response.measured:.1e}", "points": len(omega),
+            "state": len(ours.Phi)}, ledger
 
 
-def _frame_slip() -> tuple[dict, list[Artifact]]:
+def _frame_slip() -> tuple[dict, list[Artifact], list[Ledger]]:
     t, lifted = frame_slip.lifted_ages()
     ts, simulated = frame_slip.simulated_ages(periods=2)
     n = len(t)
     steady = simulated[n:]  # the second slip cycle: the registers' start from zero has passed
-    worst = float(np.max(np.abs(steady - lifted)))
-    if not worst < 1e-12:
-        raise ValueError(f"frame slip: the lifted register and the simulator differ by {worst:.2e} s")
+    ledger = Ledger("frame slip: the lifted buffer register against the event-driven simulator", "Sec. II.A.5")
+    ledger.cross_check("the age of the data the reader reads over one slip cycle", "Sec. II.A.5", (), steady, lifted,
+                       "frame slip", "the event-driven simulator's time stamps")
+    worst = ledger.steps[-1].measured
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(6.4, 3.2))
     ax.step(t * 1000, lifted * 1000, where="post", color="k", lw=1.0, label="lifted buffer register")
@@ -125,10 +129,11 @@ def _frame_slip() -> tuple[dict, list[Artifact]]:
                                         [t, lifted, steady], "Frame slip (Sec. II.A.5): the transport delay from "
                                         "the writer's read to the reader's read over one 1.56 s slip cycle")
     jump = float(np.max(np.diff(lifted)))
-    path, _ = _against_simulator(frame_slip.configuration(), frame_slip.path_model(), (4, 5), 5.0, "frame slip")
+    path, path_ledger = _against_simulator(frame_slip.configuration(), frame_slip.path_model(), (4, 5), 5.0,
+                                           "frame slip")
     return {"low": f"{lifted.min() * 1000:.0f}", "high": f"{lifted.max() * 1000:.0f}", "jump": f"{jump * 1000:.0f}",
             "mean": f"{lifted.mean() * 1000:.1f}", "worst": f"{worst:.1e}", "figure": figure,
-            "path": path}, artifacts
+            "path": path["rows"]}, artifacts, [ledger, path_ledger]
 
 
 def _skew() -> dict:
@@ -143,16 +148,20 @@ def _skew() -> dict:
                      "shift": [f"{q:.3f}" for q in shift],
                      "excess": f"{F.effective_delay(m, plain).delay * 1000:.2f}"})
     cfg = skewed_case1(SKEW_PLACES[-1])
-    agreement, worst = _against_simulator(cfg, transition_model(cfg), (400, 40, 7), 150.0, "data skew")
-    return {"rows": rows, "omega": [f"{w:g}" for w in omega], "agreement": agreement,
-            "worst": f"{worst:.1e}", "per_variable": f"{float(SKEW_PER_VARIABLE) * 1e6:g}"}
+    agreement, ledger = _against_simulator(cfg, transition_model(cfg), (400, 40, 7), 150.0, "data skew")
+    return {"rows": rows, "omega": [f"{w:g}" for w in omega], "agreement": agreement["rows"],
+            "worst": agreement["worst"], "per_variable": f"{float(SKEW_PER_VARIABLE) * 1e6:g}"}, ledger
 
 
 def section() -> Section:
-    """The "Beyond the seed" section."""
-    fifty, artifacts = _fifty_seventy()
-    slip, arts = _frame_slip()
+    """The "Beyond the seed" section; its cross-checks are its ledgers."""
+    fifty, artifacts, fifty_ledger = _fifty_seventy()
+    slip, arts, slip_ledgers = _frame_slip()
+    routes, routes_ledger = _routes()
+    skew, skew_ledger = _skew()
+    ledgers = [routes_ledger, fifty_ledger, *slip_ledgers, skew_ledger]
     return Section("beyond", "Beyond the seed: any commensurate rates, the transition matrix, frame slip, data skew",
                    "Sec. II.A.4-5; Sec. II.C; Table 4; Sec. IV.B", artifacts=artifacts + arts, template="beyond",
-                   data={"fifty": fifty, "routes": _routes(), "slip": slip, "skew": _skew(),
-                         "rtol": f"{AGREEMENT_RTOL:g}"})
+                   data={"fifty": fifty, "routes": routes, "slip": slip, "skew": skew,
+                         "rtol": f"{TOLERANCES['simulator'].value:g}"},
+                   ledgers=[L.to_data() for L in ledgers])

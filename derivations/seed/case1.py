@@ -7,14 +7,16 @@ continuous engine and airframe G(s).  Derived here: G(s) from the equations of m
 """
 from __future__ import annotations
 
+import numpy as np
 import sympy as sp
 
 from ..transforms import zoh
 from .case_result import CaseResult
 from ..checks.registry import check_formula
 from .hand_equations import controller_G1
+from ..core.agreement import bounded, evaluation_error
 from ..core.ledger import Ledger
-from ..loops.algebra import factor_values, frequency_values, sensitivity
+from ..loops.algebra import factor_values, frequency_values, sensitivity, unit_circle_points
 from .parameters import numeric, seed_parameters
 from ..core.numeric import coefficients
 from ..core.symbols import T, Z_dT, Z_w, a, s, z
@@ -86,7 +88,7 @@ def _gm0_ledger(result: CaseResult, G: sp.Expr) -> sp.Expr:
                       ("scipy.signal.cont2discrete", zoh.zoh_scipy)):
         coeffs = fn(*tf_s, Tf)
         ledger.cross_check(f"$(GM_0)^T$ coefficients by the {route}", "Appendix; Eq. A-10", gm0_num,
-                           [*coeffs[0], *coeffs[1]], [*reference[0], *reference[1]], 1e-10, route)
+                           [*coeffs[0], *coeffs[1]], [*reference[0], *reference[1]], "coefficients", route)
     result.ledgers.append(ledger)
     result.add_form("gm0", "(GM_0)^T", *coefficients(gm0_num))
     return gm0_num
@@ -109,9 +111,16 @@ def derive() -> CaseResult:
     # independent of sympy: G_1's coefficients and scipy's (GM_0)^T, combined pointwise
     Tf = float(values[T])
     num_s, den_s = (sp.Poly(q, s).all_coeffs() for q in sp.fraction(sp.cancel(numeric(G, values))))
-    loop = factor_values([coefficients(G1), zoh.zoh_scipy([float(c) for c in num_s], [float(c) for c in den_s], Tf)])
+    gm0_scipy = zoh.zoh_scipy([float(c) for c in num_s], [float(c) for c in den_s], Tf)
+    points = unit_circle_points()
+    g1, loop = factor_values([coefficients(G1)], points), factor_values([coefficients(G1), gm0_scipy], points)
+    closed = 1 / (1 + loop)
+    # dS = -S^2 G_1 d(GM_0): scipy's coefficients' error through the evaluation's condition
+    tolerance = bounded("closed-loop evaluation", np.abs(closed) ** 2 * np.abs(g1) * evaluation_error(*gm0_scipy, points),
+                        closed, "the coefficient evaluation's bound on $(GM_0)^T$ times $|S^2 G_1|$, relative to the "
+                        "largest $|S|$")
     ledger.cross_check("frequency response: $G_1$ and scipy's $(GM_0)^T$ combined pointwise", "Eq. 15", S,
-                       1 / (1 + loop), frequency_values(S), 1e-10, "numpy + scipy.signal.cont2discrete")
+                       closed, frequency_values(S, points), tolerance, "numpy + scipy.signal.cont2discrete")
     result.ledgers.append(ledger)
     result.add_form("sens", "[1 + G_1^T (GM_0)^T]^{-1}", *coefficients(S), closed_loop=True)
     result.expressions.update(G1=G1, GM0=gm0, S=S)

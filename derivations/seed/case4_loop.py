@@ -30,6 +30,8 @@ import numpy as np
 import sympy as sp
 from scipy import signal
 
+from ..core.agreement import ordered, paired
+from ..core.errors import DerivationError
 from ..core.ledger import Ledger
 from ..core.symbols import T, p, z
 from ..core.numeric import coefficients, compiled
@@ -151,27 +153,25 @@ def period_map_poles(values: dict | None = None) -> np.ndarray:
     return np.linalg.eigvals(np.array(columns).T)
 
 
-def _ordered(roots):
-    return np.array(sorted(np.asarray(roots, dtype=complex), key=lambda r: (round(abs(r), 6), r.imag)))
-
-
 @lru_cache(maxsize=None)
 def verified_loop() -> tuple[Ledger, sp.Matrix, sp.Matrix, np.ndarray]:
     """:func:`lifted_loop` with its closed-loop poles cross-checked against the period map.
 
-    The poles of modulus above 1e-3 (the loop's dynamics) must agree to 1e-8 relative; the
-    cluster at p ~ 0 (the frame delays, a multiple root, ill-conditioned in the FFT route) to
-    1e-5 absolute.
+    The two routes' poles are paired by assignment (:func:`~derivations.core.agreement.paired`).
+    Those of modulus above 1e-3 (the loop's dynamics) must agree normwise to the eigenvalues'
+    tolerance; the cluster at p ~ 0 (the frame delays, a multiple root, ill-conditioned in the
+    FFT route) to 1e-5 absolute.
     """
     ledger, AT, BT = lifted_loop()
-    lifted, stepped = _ordered(closed_loop_poles()), _ordered(period_map_poles())
+    lifted, stepped = np.asarray(closed_loop_poles(), dtype=complex), np.asarray(period_map_poles(), dtype=complex)
     if lifted.shape != stepped.shape:
-        raise ValueError(f"{len(lifted)} poles from det A^T, {len(stepped)} from the period map")
+        raise DerivationError(f"Case 4: {len(lifted)} poles from det A^T, {len(stepped)} from the period map")
+    stepped, lifted = paired(stepped, lifted)
     big = np.abs(stepped) > 1e-3
     if np.any(np.abs(lifted[~big] - stepped[~big]) > 1e-5):
-        raise ValueError("the poles near p = 0 disagree between det A^T and the period map")
+        raise DerivationError("Case 4: the poles near p = 0 disagree between det A^T and the period map")
     ledger.cross_check("closed-loop poles: roots of $\\det A^T(p)\\,\\Delta(p)$, against the eigenvalues of the "
                        "two computers' state map over one period (ticks of $T/6$, writes before reads)",
                        "issue 11 items 3, 4", sp.Matrix([complex(r) for r in lifted[big]]),
-                       lifted[big], stepped[big], 1e-8, "one-period state map")
-    return ledger, AT, BT, stepped
+                       lifted[big], stepped[big], "eigenvalues", "one-period state map")
+    return ledger, AT, BT, ordered(stepped)

@@ -10,7 +10,8 @@ running ``configs/case4.toml`` as written -- the 1819 at 50 ms, the 8400 at 75 m
 convention of issue 11 item 3 -- which shares only the FORTRAN parser and the configuration
 model with the lifted loop.  :func:`simulator_agreement` projects its steady state onto
 e^{jbt} at :data:`AGREEMENT_FREQUENCIES` (b = 2 pi p/(q T), whose aliases are orthogonal over
-q T): the fundamentals must agree to 1e-6 relative (issue 11 item 5).
+q T); the Case 4 section holds the agreement as a ledger cross-check, to the simulator's tolerance
+(:data:`derivations.core.agreement.TOLERANCES`; issue 11 item 5).
 """
 from __future__ import annotations
 
@@ -26,7 +27,7 @@ from ..simulation.events import Projection, simulate, steady_state_gain, test_fr
 from .case4_loop import VALUES, numeric_values, verified_loop
 from .sources import CONFIGS_DIR
 
-__all__ = ["SIM_CONFIG", "PERIOD", "AGREEMENT_FREQUENCIES", "AGREEMENT_RTOL", "SETTLE", "ALIASES",
+__all__ = ["SIM_CONFIG", "PERIOD", "AGREEMENT_FREQUENCIES", "SETTLE", "ALIASES",
            "simulation_configuration", "model", "simulator_agreement", "simulator_aliases"]
 
 #: The two-computer configuration the simulator runs (loaded with ``multirate=True``).
@@ -35,8 +36,6 @@ SIM_CONFIG = CONFIGS_DIR / "case4.toml"
 PERIOD = float(VALUES[T])
 #: (p, q) of the test frequencies b = 2 pi p/(q T): 0.105 to 14.0 rad/s (pi/T = 20.9 rad/s).
 AGREEMENT_FREQUENCIES = ((1, 400), (1, 97), (1, 40), (1, 13), (1, 7), (1, 3))
-#: Issue 11 item 5: the fundamental's gain and phase, relative.
-AGREEMENT_RTOL = 1e-6
 #: Simulated seconds before the projection windows: the slowest closed-loop pole (|p| = 0.97175
 #: per 150 ms, a time constant of 5.2 s) decays by e^{-29} in 150 s.
 SETTLE = 150.0

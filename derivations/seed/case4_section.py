@@ -12,6 +12,9 @@ import numpy as np
 import sympy as sp
 
 from ..checks.registry import CheckResult
+from ..checks.routes import fundamental_rows
+from ..core.agreement import TOLERANCES
+from ..core.ledger import Ledger
 from ..checks.status import count_statuses
 from ..core.printing import Math, Prose
 from ..core.symbols import T
@@ -111,23 +114,32 @@ def comparison_rows() -> list[dict]:
     return rows
 
 
-def _agreement() -> dict:
+def _agreement() -> tuple[dict, Ledger]:
+    """The lifted loop against the event-driven simulator at 75/50 ms: the fundamental at the test
+    frequencies and the aliases at one b, each a ledger cross-check."""
     a = case4_response.simulator_agreement()
-    fundamental = [{"omega": f"{w:.4f}", "lifted": f"{x:.10g}", "simulated": f"{y:.10g}", "relative": f"{r:.1e}"}
-                   for w, x, y, r in zip(a["omega"], a["lifted"], a["simulated"], a["relative"])]
+    ledger = Ledger("Case 4: the lifted loop against the event-driven simulator at 75/50 ms", "Case 4; issue 11 item 5")
+    ledger.cross_check("fundamental of $d/d_c$ at b = " + ", ".join(f"{w:.4g}" for w in a["omega"]) + " rad/s",
+                       "Eq. 16; Case 4", (), a["lifted"], a["simulated"], "simulator",
+                       "the event-driven simulator (configs/case4.toml)")
+    fundamental = fundamental_rows(a["omega"], a["lifted"], a["simulated"])
     al = case4_response.simulator_aliases(1, 40)
+    ledger.cross_check(f"aliases $i = {int(al['aliases'][0])} \\ldots {int(al['aliases'][-1])}$ at b = {al['omega']:.4g} rad/s",
+                       "Eq. 17; Case 4", (), al["lifted"], al["simulated"], "simulator",
+                       "the event-driven simulator's projections onto each alias")
     scale = abs(al["lifted"][len(al["aliases"]) // 2])
     aliases = [{"i": f"{int(i):+d}", "lifted": f"{abs(x):.6e}", "simulated": f"{abs(y):.6e}",
                 "difference": f"{abs(x - y) / scale:.1e}"}
                for i, x, y in zip(al["aliases"], al["lifted"], al["simulated"])]
     return {"fundamental": fundamental, "aliases": aliases, "alias_b": f"{al['omega']:.4f}",
-            "worst": f"{float(np.max(a['relative'])):.1e}", "rtol": f"{case4_response.AGREEMENT_RTOL:g}"}
+            "worst": f"{ledger.steps[0].measured:.1e}", "rtol": f"{TOLERANCES['simulator'].value:g}"}, ledger
 
 
 def section(checks: list[CheckResult], row) -> Section:
     """The Case 4 section; ``checks`` are all of checks.json, ``row`` the templates' check-row maker."""
     elements = [_element(*spec, checks, row) for spec in ELEMENT_ORDER]
     loop_ledger, _, _, poles = case4_loop.verified_loop()
+    agreement, agreement_ledger = _agreement()
     m4 = case4_response.model()
     reference = models()["case1"][2]
     system, artifacts = system_data(
@@ -151,12 +163,12 @@ def section(checks: list[CheckResult], row) -> Section:
                    "Sec. III, Case 4; Table 15; Figs. 23-24 (lost)", artifacts=artifacts, template="case4",
                    # results first: the ledgers follow (folded in HTML, an appendix in the PDF)
                    ledgers=[L for e in elements for L in e.pop("ledgers")]
-                   + [case4.chain_ledger().to_data(), loop_ledger.to_data()], data={
+                   + [case4.chain_ledger().to_data(), loop_ledger.to_data(), agreement_ledger.to_data()], data={
                        "intro": _INTRO, "timing": _TIMING, "elements": elements,
                        "structure": [m for q in loop_ledger.steps if q.action.startswith(("$A^T$", "$B^T$"))
                                      for m in q.math()] + _structure(),
                        "poles": [_pole(q, m4.T) for q in sorted(big, key=lambda q: (-abs(q), q.imag))],
                        "near_zero": int(np.sum(np.abs(poles) <= 1e-3)),
-                       "system": system, "agreement": _agreement(), "overlay": overlay,
+                       "system": system, "agreement": agreement, "overlay": overlay,
                        "comparison": comparison_rows(), "band": f"{COMPARISON_BAND[0]:g} to {COMPARISON_BAND[1]:g}",
                    })

@@ -56,13 +56,14 @@ from ..report.cache import OFF, Cache
 from ..report.output import Artifact
 from .parameters import infer_T_L, seed_parameters
 from ..report.pole_zero import pole_zero_artifacts
+from ..report.checks_file import checks_artifact, section_verifications
 from ..report.results import results_artifact
 from ..report.targets import link_checks
 from .causes import grouped, likely_cause
 from .check_places import PLACES
 from ..core import symbols
 from ..core.printing import Math
-from ..report.render import Section, json_bytes
+from ..report.render import Section
 
 __all__ = ["seed_sections", "seed_checks", "META", "SECTION_KEYS", "SEED_SOURCES"]
 
@@ -263,5 +264,5 @@ def seed_sections(progress: Callable[[str], None] = lambda m: None,
         section.data, section.ledgers = displayed(section.data), displayed(section.ledgers)
     # every check row links to the ledger step (or the figure, table) that computed its value
     link_checks(sections, PLACES)
-    return sections, [Artifact("checks.json", json_bytes([c.to_json() for c in checks])),
+    return sections, [checks_artifact([c.to_json() for c in checks], section_verifications(sections)),
                       results_artifact(seed_translation.seed_translations(), BUILTIN)]

@@ -6,11 +6,13 @@ subroutines (after Tables 11 and 14), G(z) = (delta_Tc/(d_c - d)) (delta_T/delta
 """
 from __future__ import annotations
 
+import numpy as np
 import sympy as sp
 
 from .case_result import CaseResult
+from ..core.agreement import bounded, product_error
 from ..core.ledger import Ledger
-from ..loops.algebra import closed_loop, factor_values, frequency_values, series
+from ..loops.algebra import closed_loop, frequency_values, series, unit_circle_points
 from .parameters import numeric, seed_parameters
 from ..core.numeric import coefficients
 from ..core.symbols import z
@@ -37,16 +39,21 @@ def derive_unity_loop(key: str, title: str, factors: list[tuple[str, sp.Expr]], 
     ledger.step("substitute the stated values", "Case 1 values; T_L inferred", sp.Eq(G_sym, sp.cancel(G_num)),
                 sp.Eq(G_sym, numeric(product, values)))
     ledger.mark(f"{key}.G")  # G(z)'s printed gain, zeros and poles are compared with this step
-    g = factor_values([coefficients(numeric(tf, values)) for _, tf in factors])
+    points = unit_circle_points()
+    g, error = product_error([coefficients(numeric(tf, values)) for _, tf in factors], points)
+    why = "each factor's coefficient evaluation bound, relative, summed over the factors"
     ledger.cross_check("frequency response of G: the factors evaluated separately, multiplied pointwise",
-                       cite, G_num, g, frequency_values(G_num), 1e-12, "numpy, factor by factor")
+                       cite, G_num, g, frequency_values(G_num, points), bounded("factor evaluation", error, g, why),
+                       "numpy, factor by factor")
     CL = closed_loop(G_num)
     cl_sym = sp.Symbol(r"\frac{G}{1 + G}")
     ledger.step("close the loop: G/(1 + G)", "d = M_0 [1 + G]^{-1} G d_c^T", sp.Eq(cl_sym, CL),
                 sp.Eq(cl_sym, G_num / (1 + G_num)))
     ledger.mark(f"{key}.CL")
     ledger.cross_check("frequency response of G/(1 + G), pointwise from the factors", cite, CL,
-                       g / (1 + g), frequency_values(CL), 1e-12, "numpy, factor by factor")
+                       g / (1 + g), frequency_values(CL, points),
+                       bounded("factor evaluation", error / np.abs(1 + g) ** 2, g / (1 + g),
+                               f"{why}, through $d(G/(1 + G)) = dG/(1 + G)^2$"), "numpy, factor by factor")
     result.ledgers.append(ledger)
     result.add_form("G", "G(z)", *coefficients(G_num))
     result.add_form("CL", "G(z)/[1 + G(z)]", *coefficients(CL), closed_loop=True)

@@ -70,7 +70,7 @@ def eq9_ledger() -> Ledger:
     L.cross_check("simulation: step response by the matrix exponential, sampled at (n + Δ)T, differenced and "
                   f"summed at {len(pts)} points |z| > 1 for Δ = 0, 0.5, 0.5 + 1/π, 1, 1.5 (T = {CROSS_CHECK_T} s)",
                   "Eq. 9", sp.Eq(G(z, Delta), eq9_printed()), np.concatenate(sums), np.concatenate(refs),
-                  1e-9, "direct summation")
+                  "series", "direct summation")
     literal = literal_advanced_z(1 / s, Delta, 1)
     L.step("by contrast, the literal two-sided transform of the advanced held-pulse samples for 1 ≤ Δ < 2 is "
            "$z G(z, \\Delta - 1)$ (the shift $e^{\\Delta T s} = z e^{(\\Delta - 1)T s}$)", "Eq. 9",
@@ -82,7 +82,7 @@ def eq9_ledger() -> Ledger:
     first, h = numeric_impulse(1 / s, CROSS_CHECK_T, 1.5, 400, literal=True)
     L.cross_check("simulation of the literal samples at Δ = 1.5 (from n = -1) against z G(z, 0.5)", "Eq. 9",
                   sp.Eq(G(z, Delta), literal), z_sum(h, first, pts),
-                  z_values(literal, {**vals, Delta: 1.5}, pts), 1e-9, "direct summation")
+                  z_values(literal, {**vals, Delta: 1.5}, pts), "series", "direct summation")
     return L
 
 
@@ -128,8 +128,8 @@ def eq13_ledger() -> Ledger:
     L.step("equate the amplitudes, |Δ - 1/2| = 1/π, and solve", "Eq. 13",
            [_half - 1 / sp.pi, _half + 1 / sp.pi], roots)
     chosen = _half + 1 / sp.pi
-    L.cross_check("the seed takes the root above 1/2 (the larger advance); printed 0.818310", "Eq. 13",
-                  chosen, [float(chosen)], [0.818310], 6.2e-7, "printed value, half a unit in the 6th decimal")
+    L.digits_check("the seed takes the root above 1/2 (the larger advance); printed 0.818310", "Eq. 13",
+                   chosen, float(chosen), "0.818310")
     L.mark("eq13.delta", "t2.rect_eq13.delta2")  # the printed Δ of Eq. 13 and of Table 2's double row
     return L
 

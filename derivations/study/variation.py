@@ -97,9 +97,8 @@ class Variant:
                 ledger.step(f"the new statement's $Y/X$ in $z$ (its past value $X/z$) is $G(z, \\Delta)$ "
                             f"of Table 1's family at $\\Delta = {sp.latex(q.delta)}$", "Eqs. 9-10",
                             q.transfer, integrator_z(q.delta))
-                ledger.cross_check("the statement's advance ratio is the one asked for, to its printed digits",
-                                   "Table 1; Eq. 13", q.delta, float(q.delta), float(q.intended),
-                                   0.5 * 10.0 ** -_DIGITS, "the statement's digits")
+                ledger.digits_check("the statement's advance ratio is the one asked for, to its printed digits",
+                                    "Table 1; Eq. 13", q.delta, float(q.intended), f"{float(q.delta):.{_DIGITS}f}")
         return ledger
 
     def with_rewrite(self, name: str, data: dict | None = None, sources: dict | None = None,

@@ -43,6 +43,7 @@ import sympy as sp
 
 from ..core.symbols import Delta, T, s, z
 from ..difference.held_plant import HeldPlant
+from ..core.algebra import generic_atoms
 from ..core.numeric import coefficients, evaluate
 from .residues import expansion, rational_parts, step_expansion
 
@@ -53,10 +54,21 @@ __all__ = ["t", "inverse_laplace", "step_transform", "advanced_z", "literal_adva
 t = sp.Symbol("t", positive=True)
 
 
-def _tidy(expr) -> sp.Expr:
-    """One rational function of z; factored when the coefficients are real-looking."""
-    expr = sp.cancel(sp.together(sp.powsimp(sp.expand(expr))))
-    return expr if expr.has(sp.I) else sp.factor(expr)
+def _tidy(expr, combine: bool = True) -> sp.Expr:
+    """One rational function of z; factored when the coefficients are real-looking.
+
+    The exponentials are held as generic atoms while cancelling and factoring
+    (:func:`~derivations.core.algebra.generic_atoms`): with a numeric Δ of a few decimals,
+    e^{-0.97 T} and e^{-3.88 T} are powers of one e^{T/100}, and sympy's factoring of the
+    collapsed polynomial (degree in the hundreds) does not return (issue 19 item 4).  The
+    identities hold for every value of the atoms, so in particular for theirs.  ``combine=False``
+    leaves products of exponentials as they are (a transform already tidied, then substituted).
+    """
+    if combine:
+        expr = sp.powsimp(sp.expand(expr))
+    forward, backward = generic_atoms([expr])
+    held = sp.cancel(sp.together(expr.xreplace(forward)))
+    return (held if held.has(sp.I) else sp.factor(held)).xreplace(backward)
 
 
 def inverse_laplace(F, time=t) -> sp.Expr:
@@ -120,7 +132,18 @@ def advanced_z(G, delta=Delta, frames: int | None = None) -> sp.Expr:
     >>> from derivations.core.symbols import s, Delta
     >>> advanced_z(1/s, Delta)
     T*(Delta*z - Delta + 1)/(z - 1)
+    >>> G, d = s/((s + 1)*(s + 4)), sp.Rational(97, 100)     # a numeric Δ: derived at a symbolic one
+    >>> gap = advanced_z(G, d) - advanced_z(G, Delta).subs(Delta, d)
+    >>> abs(complex(gap.subs({T: sp.Rational(1, 10), z: 2}))) < 1e-15
+    True
     """
+    delta, frames, m = _frames(delta, frames)
+    if m.is_number:
+        # derived with a symbolic fraction of a frame and then substituted: the residues'
+        # exponentials stay e^{pT} and e^{p m T}, so the cancelling and factoring are those of
+        # the symbolic transform (issue 19 item 4)
+        fraction = sp.Dummy("m", nonnegative=True)
+        return _tidy(advanced_z(G, fraction + frames, frames).subs(fraction, m), combine=False)
     return _tidy((1 - 1 / z) * step_transform(G, delta, frames))
 
 
