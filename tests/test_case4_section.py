@@ -19,8 +19,11 @@ def test_seven_elements_in_the_seeds_order_hold_every_printed_entry(section):
     ids = [c["id"] for e in elements for c in e["checks"]]
     assert sorted(ids) == sorted(c.id for c in case4.checks()) and len(ids) == len(set(ids)) == 50
     # results first: the ledgers (both conventions for each buffer register, one per element, the
-    # chain and the loop) are the section's, after its results
-    assert len(section.ledgers) == 2 + 2 + 5 + 2 and all(e["steps"] > 0 for e in elements)
+    # chain, the loop and the simulator's agreement) are the section's, after its results
+    assert len(section.ledgers) == 2 + 2 + 5 + 2 + 1 and all(e["steps"] > 0 for e in elements)
+    simulator = section.ledgers[-1]
+    assert [q["check"] for q in simulator["steps"]] == ["cross-check"] * 2
+    assert all(q["measured"] <= 0.01 * q["tolerance"] for q in simulator["steps"])
     for e in elements:
         assert sum(e["counts"].values()) == len(e["checks"])
 
