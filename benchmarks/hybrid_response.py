@@ -6,15 +6,15 @@ A point is one (frequency, alias) pair: A_i + jB_i = [G(s) M_0(s)/T]_{s = j omeg
 The hybrid route is :meth:`derivations.responses.hybrid.HybridModel.response`, compiled
 once (zeros, poles and gain).  The baseline evaluates the same rational functions with
 ``np.polyval`` of their coefficient arrays (Horner's rule) and the hold in closed form,
-with nothing else: no checks, no result object.  Times are the best of ``--repeat`` runs;
-the ratio hybrid/numpy (points per second) is the number to compare (goal: >= 0.5).
+with nothing else: no checks, no result object.  Both are warmed up and their ``--repeat``
+runs interleaved (benchmarks/timing.py); the ratio hybrid/numpy (points per second, min / median
+/ max over the repetitions) is the number to compare (goal: >= 0.5).
 """
 from __future__ import annotations
 
 import argparse
 import os
 import sys
-import time
 from pathlib import Path
 
 for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
@@ -23,18 +23,11 @@ for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
 import numpy as np  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from derivations.responses.hybrid import hybrid_model  # noqa: E402
+from timing import interleaved, spread  # noqa: E402
 from derivations.seed.sources import builtin_configuration  # noqa: E402
-
-
-def best(f, repeat: int) -> float:
-    times = []
-    for _ in range(repeat):
-        t = time.perf_counter()
-        f()
-        times.append(time.perf_counter() - t)
-    return min(times)
 
 
 def main(argv=None) -> int:
@@ -64,12 +57,15 @@ def main(argv=None) -> int:
     a, b = hybrid_route(), numpy_route()
     agree = float(np.max(np.abs(a - b) / np.abs(b)))
     points = omega.size * idx.size
-    t_h, t_n = best(hybrid_route, args.repeat), best(numpy_route, args.repeat)
+    samples = interleaved({"hybrid": hybrid_route, "numpy": numpy_route}, args.repeat)
     print(f"{args.case}: {args.frequencies} frequencies x {idx.size} aliases = {points} points "
-          f"(hold {m.hold}, H of degree {len(Hd) - 1}, G of degree {len(Gd) - 1})")
-    print(f"hybrid response : {points / t_h:12.4g} points/s ({t_h * 1e3:.3f} ms)")
-    print(f"plain np.polyval: {points / t_n:12.4g} points/s ({t_n * 1e3:.3f} ms)")
-    print(f"ratio hybrid/numpy: {t_n / t_h:.3f}  (goal >= 0.5); largest relative difference {agree:.2e}")
+          f"(hold {m.hold}, H of degree {len(Hd) - 1}, G of degree {len(Gd) - 1}); min / median / max of "
+          f"{args.repeat} interleaved repetitions")
+    for name in ("hybrid", "numpy"):
+        print(f"{name:>7}: {spread(points / t for t in samples[name])} points/s")
+    ratios = [n / h for h, n in zip(samples["hybrid"], samples["numpy"])]
+    print(f"ratio hybrid/numpy (points per second): {spread(ratios)}  (goal >= 0.5); "
+          f"largest relative difference {agree:.2e}")
     return 0
 
 

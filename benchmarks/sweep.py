@@ -1,6 +1,6 @@
 """Variants per second of a sweep (issue 13, item 5) against the number of workers, in one run.
 
-    python benchmarks/sweep.py [--workers 1 2] [--dask 2] [--only CRITERION]
+    python benchmarks/sweep.py [--workers 1 2] [--cluster 1 2 4] [--dask 2] [--only CRITERION]
 
 The sweep: Case 3 (Table 12) against Case 1, its two integrations varied over Table 1's
 family (Sec. IV.B's "competing implementations: algorithms"), SMART's DDOT over euler,
@@ -11,7 +11,10 @@ as a study's ``[[sweep.axis]]`` tables are.  Each is measured in full (every met
 
 It is run by :func:`derivations.study.sweep.run` in this process (``--workers 1``), on a
 spawned process pool of each other ``--workers`` count (its start-up included: a user waits
-for it), and on a ``distributed.LocalCluster`` of ``--dask`` single-threaded worker processes
+for it), on a real Dask cluster of each ``--cluster`` count of single-threaded workers (a scheduler
+and workers as their own processes on 127.0.0.1, ``tests/dask_processes.py``; started before the
+clock, as a standing cluster is; the sweep run twice, the first warming the workers' imports), and
+on a ``distributed.LocalCluster`` of ``--dask`` single-threaded worker processes
 (started before the clock, as a cluster is; its start-up printed apart), once with Dask's
 default configuration and once with its statistical profiler off
 (``distributed.worker.profile.enabled``; ``DASK_DISTRIBUTED__WORKER__PROFILE__ENABLED=False``
@@ -70,6 +73,8 @@ def _children_cpu() -> float:
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--workers", type=int, nargs="+", default=[1, 2], help="process counts (1: in this process)")
+    p.add_argument("--cluster", type=int, nargs="*", default=[1, 2, 4],
+                   help="real Dask clusters of this many worker processes (none: skip)")
     p.add_argument("--dask", type=int, default=2, help="LocalCluster worker processes (0: none)")
     p.add_argument("--only", choices=sorted(CRITERIA), help="measure this criterion's metric alone")
     args = p.parse_args(argv)
@@ -92,6 +97,16 @@ def main(argv=None) -> int:
         # in this process: its own CPU; a pool's processes are reaped when it closes, inside run()
         timed("in this process" if n == 1 else f"process pool, {n} workers", _own_cpu if n == 1 else _children_cpu,
               workers=n)
+    for n in args.cluster:
+        sys.path.insert(0, str(ROOT / "tests"))
+        from dask_processes import dask_processes
+
+        with dask_processes(n) as address:
+            from distributed import Client
+            with Client(address, set_as_default=False) as client:
+                workers_cpu = lambda: sum(client.run(_own_cpu).values())  # noqa: E731
+                timed(f"Dask processes, {n} workers", workers_cpu, scheduler=address)
+                timed("  the same, again", workers_cpu, scheduler=address)
     for profile in (True, False) if args.dask else ():
         import dask
         from distributed import Client, LocalCluster

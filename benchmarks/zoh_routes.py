@@ -3,17 +3,18 @@
     python benchmarks/zoh_routes.py [--repeat N]
 
 Plants: G(s) = 1/(s (s^2 + 2 s + 5) prod_k (s + k/2)) truncated to the order (an
-integrator, a complex pair, then real poles), T = 0.05 s.  Times are the best of
-``--repeat`` runs; the residue route (exact sympy, numeric rational parameters) is
-timed including the conversion to coefficients (tf_coeffs) and only up to order 4.
+integrator, a complex pair, then real poles), T = 0.05 s.  The routes are warmed up and their
+``--repeat`` runs interleaved (benchmarks/timing.py); ratios are min / median / max over the
+repetitions; the residue route (exact sympy, numeric rational parameters) is timed including
+the conversion to coefficients (tf_coeffs) and only up to order 4.
 Ratios, not absolute times, are the point: they hold across machines.
 """
 from __future__ import annotations
 
 import argparse
 import os
+import statistics
 import sys
-import time
 from pathlib import Path
 
 # Small matrices: a multi-threaded BLAS spends more time waking threads than computing
@@ -25,7 +26,9 @@ for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
 import sympy as sp  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+sys.path.insert(0, str(Path(__file__).resolve().parent))
 
+from timing import interleaved, spread  # noqa: E402
 from derivations.transforms.zoh import tf_coeffs, zoh_appendix, zoh_residues, zoh_scipy  # noqa: E402
 
 T = sp.Rational(1, 20)
@@ -42,31 +45,22 @@ def plant(order: int) -> sp.Expr:
     return 1 / sp.expand(den)
 
 
-def best(fn, repeat: int) -> float:
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return min(times)
-
-
 def main(argv=None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=5)
     args = parser.parse_args(argv)
-    print(f"{'order':>5} {'scipy [ms]':>11} {'appendix/scipy':>15} {'residues/scipy':>15}")
+    print(f"{'order':>5} {'scipy [ms], median':>19}  {'appendix/scipy (min / median / max)':<36} residues/scipy")
     for order in (1, 2, 3, 4, 8, 12, 16, 20):
         G = plant(order)
         num, den = (sp.Poly(q, s).all_coeffs() for q in sp.fraction(G))
         num, den = [float(c) for c in num], [float(c) for c in den]
-        t_sci = best(lambda: zoh_scipy(num, den, float(T)), args.repeat)
-        t_app = best(lambda: zoh_appendix(num, den, float(T)), args.repeat)
-        res = "-"
+        routes = {"scipy": lambda: zoh_scipy(num, den, float(T)), "appendix": lambda: zoh_appendix(num, den, float(T))}
         if order <= 4:
-            t_res = best(lambda: tf_coeffs(zoh_residues(G, s, sp.Symbol("z"), T)), 1)
-            res = f"{t_res / t_sci:15.0f}"
-        print(f"{order:5d} {1e3 * t_sci:11.3f} {t_app / t_sci:15.2f} {res:>15}")
+            routes["residues"] = lambda: tf_coeffs(zoh_residues(G, s, sp.Symbol("z"), T))
+        t = interleaved(routes, args.repeat if order > 4 else 2)
+        ratio = lambda name: [a / b for a, b in zip(t[name], t["scipy"])]  # noqa: E731
+        res = spread(ratio("residues")) if "residues" in t else "-"
+        print(f"{order:5d} {1e3 * statistics.median(t['scipy']):19.3f}  {spread(ratio('appendix')):<36} {res}")
 
 
 if __name__ == "__main__":

@@ -21,6 +21,7 @@ from pathlib import Path
 
 import pytest
 
+from dask_processes import dask_processes, group_left
 from derivations.core.errors import InputError
 from derivations.study import sweep
 from derivations.study.measure import Candidate, Comparison, Reference
@@ -330,3 +331,52 @@ def test_a_small_sweep_is_not_estimated(monkeypatch):
     said = []
     assert len(sweep.run(list(range(sweep._SMALL)), None, None, workers=1, progress=said.append)) == sweep._SMALL
     assert said[-1] == f"measured {sweep._SMALL}/{sweep._SMALL} candidates"
+
+
+# --------------------------------------------------------------------------- real processes (issue 22 item 5)
+# A LocalCluster inside the test process hid a sweep that failed on every real cluster: the
+# process that ran it had a default client.  These start a scheduler and two workers as their
+# own processes on 127.0.0.1, run the sweep from a third process that has no client but the
+# sweep's, and stop them by PID.
+
+_SWEEP = """
+import json, sys
+sys.path.insert(0, {tests!r})
+from derivations.study import sweep
+from test_sweep import FAST, _candidates, Reference, CONFIGS, load_variant
+reference = Reference("Case 1", load_variant(CONFIGS / "case1.toml", "case1", True))
+kwargs = json.loads(sys.argv[1])
+rows = sweep.run(_candidates(), reference, FAST, only="fidelity", **kwargs)
+print(json.dumps(rows, sort_keys=True))
+"""
+
+
+@pytest.fixture(scope="module")
+def real_cluster():
+    pytest.importorskip("distributed")
+    with dask_processes(2) as address:
+        yield address
+
+
+def _sweep_elsewhere(**kwargs):
+    """The sweep run by a fresh process (no default Dask client), in its own process group."""
+    run = subprocess.Popen([sys.executable, "-c", _SWEEP.format(tests=str(ROOT / "tests")), json.dumps(kwargs)],
+                           cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                           start_new_session=True)
+    out, err = run.communicate(timeout=600)
+    assert run.returncode == 0, err
+    return json.loads(out), run.pid
+
+
+@pytest.mark.slow
+def test_a_real_cluster_of_processes_gives_the_same_rows(in_process, real_cluster):
+    rows, _ = _sweep_elsewhere(scheduler=real_cluster)
+    assert _bytes(rows) == _bytes(in_process)
+
+
+@pytest.mark.slow
+def test_a_process_pool_leaves_no_process_in_its_group(in_process):
+    rows, pgid = _sweep_elsewhere(workers=2)
+    assert _bytes(rows) == _bytes(in_process)
+    time.sleep(0.5)
+    assert group_left(pgid) == []

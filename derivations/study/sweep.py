@@ -227,7 +227,10 @@ def _on_dask(candidates, reference, comparison, only, client, meter, progress) -
     futures = client.map(_measure, [dataclasses.replace(c, base=None) for c in candidates],
                          [scattered[id(c.base)] for c in candidates], *[[a] * n for a in args], pure=False)
     try:
-        for _ in dask_completed(futures):
+        # the client is not the default one (set_as_default=False: a caller's own default client is
+        # left alone), so as_completed is told which loop to wait on: without it, it looks for a
+        # default client and fails on every real cluster ("No clients found")
+        for _ in dask_completed(futures, loop=client.loop):
             meter()
         killed = [i for i, f in enumerate(futures) if f.status == "error" and _killed(f, KilledWorker)]
         ok = sorted(set(range(n)) - set(killed))
@@ -305,16 +308,32 @@ def _on_pool(candidates, reference, comparison, only, workers, meter, progress) 
     rows: list[dict | None] = [None] * n
     done = meter   # one call a candidate measured
     left = list(range(n))
-    while left:
-        left = _pool_round(candidates, left, args, workers, rows, done)
-        suspects, left = left[:2 * workers + 1], left[2 * workers + 1:]
-        while suspects:
-            suspects = _pool_round(candidates, suspects, args, 1, rows, done)
-            if suspects:    # one process, in order: the first unfinished is the one it was measuring
-                rows[suspects[0]] = _died(candidates[suspects[0]], reference, comparison, "worker process")
-                done()
-                suspects = suspects[1:]
+    try:
+        while left:
+            left = _pool_round(candidates, left, args, workers, rows, done)
+            suspects, left = left[:2 * workers + 1], left[2 * workers + 1:]
+            while suspects:
+                suspects = _pool_round(candidates, suspects, args, 1, rows, done)
+                if suspects:    # one process, in order: the first unfinished is the one it was measuring
+                    rows[suspects[0]] = _died(candidates[suspects[0]], reference, comparison, "worker process")
+                    done()
+                    suspects = suspects[1:]
+    finally:
+        _stop_resource_tracker()
     return rows
+
+
+def _stop_resource_tracker() -> None:
+    """Stop and reap the spawn context's resource tracker process, when no other child of this
+    process shares it: left running, it outlives the command in its process group (it exits only
+    when every copy of its pipe is closed, and an init that does not reap leaves it a zombie).  With
+    other children alive (a caller's own LocalCluster) it would wait for them, so it is left to end
+    with them.  It starts again when a pool next needs it."""
+    from multiprocessing import resource_tracker
+
+    stop = getattr(resource_tracker._resource_tracker, "_stop", None)  # CPython 3.8+; private
+    if stop is not None and not multiprocessing.active_children():
+        stop()
 
 
 @dataclasses.dataclass(frozen=True)
