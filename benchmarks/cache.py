@@ -5,19 +5,23 @@
 1. cold: ``build.py`` with an empty cache directory;
 2. warm: the same build again, nothing changed (goal: at most 0.1 times the cold build), and
    every output byte compared with the cold build's;
-3. one program changed: a comment added to the copy's ``derivations/seed/programs/engine.f``
+3. one template changed (a comment in ``templates/sections/beyond.tex.j2``): no derivation unit is
+   computed again, only the render and latexmk (goal: at most 3 times a bare latexmk);
+4. one program changed: a comment added to the copy's ``derivations/seed/programs/engine.f``
    (Cases 2 and 3); the units written anew are listed (they must be the ones that read the
    seed's programs and configurations: the translation, the parameters and the cases, whose
    parameter values come from the configurations; not the algorithmic delay or the
    formulation) and the outputs compared with a cold build of the changed copy;
-4. a bare ``latexmk`` of the generated report.tex and its figures (goal: cold at most 5 times it);
-5. the entries themselves (issue 20): every entry of the cold build read back from its data format
+5. a bare ``latexmk`` of the generated report.tex and its figures (goal: cold at most 5 times it);
+6. the entries themselves (issue 20): every entry of the cold build read back from its data format
    (digest, JSON tree, npy and byte parts, sympy by the restricted reader) and written again,
    against ``pickle`` of the same values (what the cache stored before), in this process.
 
 ``--profile N`` also runs the cold build under cProfile in this process and prints the N
 most expensive functions (cumulative time).  Every build is a fresh process (``python
-build.py ... --quiet``), so imports are timed as a user would see them.
+build.py ... --quiet``), so imports are timed as a user would see them.  Times are CPU seconds
+of the child processes (user + system, latexmk's included), which the machine's other load
+changes far less than wall time; the ratios are of CPU seconds.
 """
 from __future__ import annotations
 
@@ -25,6 +29,7 @@ import argparse
 import cProfile
 import io
 import pstats
+import resource
 import shutil
 import subprocess
 import sys
@@ -46,11 +51,17 @@ def _copy_repository(where: Path) -> Path:
     return where
 
 
+def _children_cpu() -> float:
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return usage.ru_utime + usage.ru_stime
+
+
 def _build(repo: Path, out: Path, cache: Path, *extra: str) -> float:
-    start = time.perf_counter()
+    """CPU seconds of one build (the build process and its children, latexmk's too)."""
+    start = _children_cpu()
     subprocess.run([sys.executable, "build.py", "--out", str(out), "--quiet", "--cache-dir", str(cache), *extra],
                    cwd=repo, check=True)
-    return time.perf_counter() - start
+    return _children_cpu() - start
 
 
 def _files(directory: Path) -> dict[str, bytes]:
@@ -76,10 +87,10 @@ def _same(a: Path, b: Path) -> str:
 def _bare_latexmk(out: Path, where: Path) -> float:
     shutil.copy(out / "report.tex", where / "report.tex")
     shutil.copytree(out / "figures", where / "figures")
-    start = time.perf_counter()
+    start = _children_cpu()
     subprocess.run(["latexmk", "-pdf", "-no-shell-escape", "-interaction=nonstopmode", "-halt-on-error",
                     "report.tex"], cwd=where, check=True, capture_output=True)
-    return time.perf_counter() - start
+    return _children_cpu() - start
 
 
 def _entry_speed(repo: Path, cache: Path) -> str:
@@ -135,10 +146,18 @@ def main() -> None:
         repo = _copy_repository(tmp / "repo")
         cache = tmp / "cache"
         cold = _build(repo, tmp / "cold", cache)
-        print(f"cold build (empty cache):         {cold:7.1f} s  ({len(_entries(cache))} entries written)")
+        print(f"cold build (empty cache):         {cold:7.1f} s CPU  ({len(_entries(cache))} entries written)")
         warm = _build(repo, tmp / "warm", cache)
         print(f"warm build (nothing changed):     {warm:7.1f} s  ratio {warm / cold:.3f} (goal <= 0.1); "
               f"outputs against cold: {_same(tmp / 'cold', tmp / 'warm')}")
+
+        template = repo / "templates" / "sections" / "beyond.tex.j2"
+        template.write_text(template.read_text() + "% a comment added by benchmarks/cache.py\n")
+        before = _entries(cache)
+        edited = _build(repo, tmp / "template", cache)
+        template_units = _units(_entries(cache) - before)
+        (tmp / "bare").mkdir()
+        bare = _bare_latexmk(tmp / "cold", tmp / "bare")
 
         engine = repo / "derivations" / "seed" / "programs" / "engine.f"
         engine.write_text("C     a comment added by benchmarks/cache.py\n" + engine.read_text())
@@ -152,10 +171,10 @@ def main() -> None:
         print(f"engine.f changed, --no-cache:     {cold_changed:7.1f} s; outputs against the cached build: "
               f"{_same(tmp / 'changed', tmp / 'changed-cold')}")
 
-        (tmp / "bare").mkdir()
-        bare = _bare_latexmk(tmp / "cold", tmp / "bare")
         print(f"bare latexmk of report.tex:       {bare:7.1f} s  cold/latexmk {cold / bare:.1f} (goal <= 5); "
               f"warm/latexmk {warm / bare:.2f}")
+        print(f"a template edited:                {edited:7.1f} s  template-edit/latexmk {edited / bare:.2f} "
+              f"(goal <= 3); units computed again: {', '.join(template_units) or 'none'}")
         print(f"every entry, data against pickle: {_entry_speed(repo, cache)}")
         if args.profile:
             print(_profile(repo, tmp / "profiled", args.profile))

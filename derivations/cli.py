@@ -172,7 +172,7 @@ def _build(args) -> int:
             from .report.user import user_sections
             name, inputs, extra_key = _user_unit(args)
             sections, extra, meta = cache.memo(name, lambda: user_sections(
-                args.config, say, allow_outside=args.allow_outside), inputs, extra_key)
+                args.config, say, allow_outside=args.allow_outside), inputs, extra_key, code=("derivations.report.user",))
         else:
             from .seed.contents import META, seed_sections
             sections, extra = seed_sections(say, cache)

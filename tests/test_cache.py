@@ -7,7 +7,7 @@ import pytest
 
 from derivations import cli
 from derivations.report import cache as cache_module
-from derivations.report.cache import OFF, Cache, code_digest
+from derivations.report.cache import OFF, Cache, code_digest, module_closure
 from derivations.report.render import latexmk_available
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -81,6 +81,58 @@ def test_the_code_digest_covers_the_package_but_not_per_unit_inputs(tmp_path, mo
     assert changed != before
     (package / "core.py").write_text("x = 2\n")
     assert code_digest(per_unit) != changed
+
+
+def test_a_unit_is_keyed_by_the_code_it_imports_not_by_the_rest(tmp_path, monkeypatch):
+    package = tmp_path / "derivations"
+    (package / "sub" / "data").mkdir(parents=True)
+    (package / "__init__.py").write_text("")
+    (package / "sub" / "__init__.py").write_text("")
+    (package / "sub" / "a.py").write_text("def f():\n    from . import b\n    return b.x\n")  # a lazy import
+    (package / "sub" / "b.py").write_text("x = 1\n")
+    (package / "c.py").write_text("y = 1\n")
+    (package / "sub" / "data" / "table.toml").write_text("a = 1\n")
+    monkeypatch.setattr(cache_module, "PACKAGE", package)
+    unit = lambda: code_digest(modules=["derivations.sub.a"])  # noqa: E731
+    assert [p.name for p in module_closure(["derivations.sub.a"])] == ["__init__.py", "__init__.py", "a.py", "b.py"]
+    before = unit()
+    (package / "c.py").write_text("y = 2\n")              # not imported: the key stays
+    assert unit() == before
+    (package / "sub" / "b.py").write_text("x = 2\n")      # imported (inside a function): a new key
+    after_b = unit()
+    assert after_b != before
+    (package / "sub" / "data" / "table.toml").write_text("a = 2\n")   # its package's data
+    assert unit() != after_b
+    assert code_digest(modules=()) == code_digest(modules=[]) != unit()  # only the versions
+
+
+def test_the_static_closure_holds_every_module_a_unit_loads():
+    """A unit keyed by its modules' import closure must not run code outside it: each unit's function
+    is run in a fresh process and the package modules it loaded are compared with the closure."""
+    import subprocess
+    import sys
+
+    units = {"derivations.seed.case1": "derive", "derivations.seed.case2": "derive",
+             "derivations.seed.formulation": "control_ledger"}
+    for module, function in units.items():
+        run = subprocess.run([sys.executable, "-c", f"import sys, {module} as m; m.{function}(); "
+                              "print('\\n'.join(k for k in sys.modules if k.startswith('derivations')))"],
+                             cwd=ROOT, capture_output=True, text=True, check=True)
+        closure = {".".join(p.relative_to(ROOT).with_suffix("").parts).removesuffix(".__init__")
+                   for p in module_closure([module])}
+        loaded = set(run.stdout.split())
+        assert loaded and loaded <= closure, (module, sorted(loaded - closure))
+
+
+def test_templates_are_in_no_units_key(monkeypatch, tmp_path):
+    from derivations.report import render
+
+    copy = tmp_path / "templates"
+    shutil.copytree(render.TEMPLATES, copy)
+    monkeypatch.setattr(render, "TEMPLATES", copy)
+    before = [code_digest(), code_digest(modules=["derivations.report.user"])]
+    (copy / "report.tex.j2").write_text((copy / "report.tex.j2").read_text() + "% edited\n")
+    assert [code_digest(), code_digest(modules=["derivations.report.user"])] == before
 
 
 def _files(directory: Path) -> dict:

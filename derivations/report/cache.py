@@ -2,12 +2,17 @@
 
 A value is stored under the SHA-256 of everything that determines it:
 
-- the code: every file of the ``derivations`` package (Python and data alike) except the
-  directories named ``per_unit`` (the seed's programs and configurations, which enter the
-  key only of the units that read them), every template, and the versions of Python and of
-  the libraries that shape the output (sympy's printing, latex2mathml's MathML, ...);
-- the unit's name and the path and bytes of each of its own input files;
-- for the PDF: the .tex, every artifact it includes, and the TeX programs' versions.
+- the code the unit runs: the modules it names (``code=``) and every module of the package they
+  import, directly or through others (read from the source with :mod:`ast`, function bodies
+  included), with the data files of their packages, except the directories named ``per_unit``
+  (the seed's programs and configurations, which enter the key only of the units that read
+  them); a unit that names no modules is keyed by every file of the package.  Templates are in
+  no unit's key: they only render the data, so an edited template costs a render and latexmk;
+- the versions of Python and of the libraries that shape the output (sympy's printing,
+  latex2mathml's MathML, ...);
+- the unit's name and the path and bytes of each of its own input files, and ``extra`` (the
+  data it is given, such as the checks a section shows);
+- for the PDF: the .tex, every artifact it includes, and the TeX programs' versions (no code).
 
 An entry is data, never code (issue 20, item 1): the value as a JSON tree with typed nodes,
 numpy arrays and files as binary parts (:mod:`~derivations.report.cache_codec`: sympy
@@ -30,6 +35,8 @@ others can read: whoever can write the entries decides what the report says.
 """
 from __future__ import annotations
 
+import ast
+import functools
 import hashlib
 import json
 import os
@@ -46,7 +53,7 @@ from typing import Callable, Iterable, TypeVar
 from ..core.errors import InputError
 from . import cache_codec, cache_entry
 
-__all__ = ["Cache", "OFF", "code_digest", "check_directory", "LIBRARIES", "SUFFIX"]
+__all__ = ["Cache", "OFF", "code_digest", "module_closure", "check_directory", "LIBRARIES", "SUFFIX"]
 
 T = TypeVar("T")
 PACKAGE = Path(__file__).resolve().parents[1]
@@ -68,26 +75,101 @@ def _hash_files(digest, files: Iterable[Path], root: Path | None = None) -> None
         digest.update(data)
 
 
-def code_digest(per_unit: Iterable[Path] = ()) -> str:
-    """The hash of the code that computes every cached value (see the module docstring)."""
-    from .render import TEMPLATES
-
-    excluded = [Path(p).resolve() for p in per_unit]
-
-    def files(root: Path):
-        return sorted(p for p in root.rglob("*") if p.is_file() and "__pycache__" not in p.parts
-                      and p.suffix != ".pyc" and not any(p.resolve().is_relative_to(e) for e in excluded))
-
-    digest = hashlib.sha256()
-    _hash_files(digest, files(PACKAGE), PACKAGE)
-    _hash_files(digest, files(Path(TEMPLATES)), Path(TEMPLATES))
+def _versions() -> str:
     versions = [platform.python_implementation(), platform.python_version()]
     for library in LIBRARIES:
         try:
             versions.append(f"{library}={metadata.version(library)}")
         except metadata.PackageNotFoundError:
             versions.append(f"{library}=absent")
-    digest.update("\0".join(versions).encode())
+    return "\0".join(versions)
+
+
+def _module_file(name: str) -> Path | None:
+    """The source file of a module of the package (``derivations.a.b``), if there is one."""
+    parts = name.split(".")
+    if parts[0] != PACKAGE.name:
+        return None
+    path = PACKAGE.joinpath(*parts[1:])
+    for candidate in (path.with_suffix(".py"), path / "__init__.py"):
+        if candidate.is_file():
+            return candidate
+    return None
+
+
+@functools.lru_cache(maxsize=None)
+def _imported(path: Path, stamp: tuple) -> tuple[str, ...]:
+    """Every module ``path`` imports (function bodies included), as dotted names; ``from p import
+    n`` gives ``p`` and ``p.n``.  ``stamp`` (size, mtime) renews the entry when the file changes."""
+    module = ".".join(path.relative_to(PACKAGE.parent).with_suffix("").parts)
+    package = module if path.name == "__init__.py" else module.rsplit(".", 1)[0]
+    package = package.removesuffix(".__init__")
+    out = set()
+    for node in ast.walk(ast.parse(path.read_bytes(), str(path))):
+        if isinstance(node, ast.Import):
+            out |= {a.name for a in node.names}
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = package.split(".")[:len(package.split(".")) - node.level + 1]
+                name = ".".join(base + ([node.module] if node.module else []))
+            else:
+                name = node.module
+            out.add(name)
+            out |= {f"{name}.{a.name}" for a in node.names}
+    return tuple(sorted(out))
+
+
+def module_closure(modules: Iterable[str]) -> list[Path]:
+    """The source files of ``modules`` and of every module of the package they import, directly or
+    through others, with the ``__init__.py`` of each package on the way (sorted)."""
+    seen, todo = set(), [m for m in modules]
+    files = set()
+    while todo:
+        name = todo.pop()
+        if name in seen:
+            continue
+        seen.add(name)
+        parts = name.split(".")
+        for k in range(1, len(parts)):      # importing a.b.c runs a/__init__ and a/b/__init__
+            todo.append(".".join(parts[:k]))
+        path = _module_file(name)
+        if path is None:
+            continue
+        files.add(path)
+        stat_ = path.stat()
+        todo.extend(_imported(path, (stat_.st_size, stat_.st_mtime_ns)))
+    return sorted(files)
+
+
+def _package_files(per_unit: Iterable[Path]) -> list[Path]:
+    from .render import TEMPLATES
+
+    # an installed wheel ships the templates inside the package (derivations/templates): they are
+    # in no unit's key either way
+    excluded = [Path(p).resolve() for p in per_unit] + [Path(TEMPLATES).resolve()]
+    return sorted(p for p in PACKAGE.rglob("*") if p.is_file() and "__pycache__" not in p.parts
+                  and p.suffix != ".pyc" and not any(p.resolve().is_relative_to(e) for e in excluded))
+
+
+def code_digest(per_unit: Iterable[Path] = (), modules: Iterable[str] | None = None) -> str:
+    """The hash of the code that computes a cached value (see the module docstring): ``modules``
+    and what they import, with their packages' data files; every file of the package if ``None``;
+    only the library versions if empty."""
+    every = _package_files(per_unit)
+    if modules is None:
+        files = every
+    else:
+        sources = module_closure(modules)
+        directories = {p.parent for p in sources}
+        # a package's data: its non-Python files, in it and in its subdirectories that are not packages
+        data = [p for p in every if p.suffix != ".py" and any(
+            p.parent == d or (p.is_relative_to(d) and not any((q / "__init__.py").is_file()
+                                                             for q in p.parents if q.is_relative_to(d) and q != d))
+            for d in directories)]
+        files = sorted(set(sources) | set(data))
+    digest = hashlib.sha256()
+    _hash_files(digest, files, PACKAGE)
+    digest.update(_versions().encode())
     return digest.hexdigest()
 
 
@@ -115,7 +197,7 @@ class Cache:
         if self.directory is not None:
             check_directory(self.directory, where)
         self._per_unit = tuple(per_unit)
-        self._code: str | None = None
+        self._code: dict[tuple | None, str] = {}
         self.computed: list[str] = []
         self.reused: list[str] = []
         if self.directory is not None:
@@ -125,20 +207,26 @@ class Cache:
     def enabled(self) -> bool:
         return self.directory is not None
 
-    def key(self, name: str, inputs: Iterable[Path] = (), extra: bytes = b"") -> str:
-        if self._code is None:
-            self._code = code_digest(self._per_unit)
-        digest = hashlib.sha256(f"{self._code}\0{name}\0".encode())
+    def key(self, name: str, inputs: Iterable[Path] = (), extra: bytes = b"", code: Iterable[str] | None = None) -> str:
+        modules = None if code is None else tuple(sorted(code))
+        if modules not in self._code:
+            self._code[modules] = code_digest(self._per_unit, modules)
+        digest = hashlib.sha256(f"{self._code[modules]}\0{name}\0".encode())
         _hash_files(digest, sorted(Path(p) for p in inputs))
         digest.update(extra)
         return digest.hexdigest()
 
-    def memo(self, name: str, compute: Callable[[], T], inputs: Iterable[Path] = (), extra: bytes = b"") -> T:
+    def memo(self, name: str, compute: Callable[[], T], inputs: Iterable[Path] = (), extra: bytes = b"",
+             code: Iterable[str] | None = None) -> T:
         """``compute()``, or its stored value when the code, ``name``, the ``inputs`` files'
-        bytes and ``extra`` are the same as when it was stored."""
+        bytes and ``extra`` are the same as when it was stored.
+
+        ``code``: the modules (dotted names) that compute the value; the unit is keyed by them and
+        what they import (:func:`module_closure`), every file of the package when ``None``.
+        """
         if not self.enabled:
             return compute()
-        key = self.key(name, inputs, extra)
+        key = self.key(name, inputs, extra, code)
         path = self.directory / f"{_safe(name)}--{key}{SUFFIX}"
         try:
             value = _load(path, name, key)
@@ -167,7 +255,7 @@ class Cache:
             digest.update(f"\0{art.name}\0{len(art.data)}\0".encode())
             digest.update(art.data)
         digest.update(_tex_versions().encode())
-        return self.memo("report.pdf", lambda: compile_pdf(tex, artifacts), extra=digest.digest())
+        return self.memo("report.pdf", lambda: compile_pdf(tex, artifacts), extra=digest.digest(), code=())
 
     def _store(self, name: str, path: Path, data: bytes) -> None:
         temporary = None

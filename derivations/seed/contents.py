@@ -32,6 +32,9 @@ Published vs regenerated, errata       :mod:`derivations.checks.registry`,
 """
 from __future__ import annotations
 
+import json
+from pathlib import Path
+
 from typing import Callable
 
 from . import algorithmic_delay
@@ -100,7 +103,8 @@ def _case_section(result: CaseResult, title: str, cite: str, checks: list[CheckR
             {"label": Math(label.replace("^T", "^{T}")), "math": form.math()} for label, form in result.forms.items()]
     # the figure and the typeset ledgers are functions of the case's derivation and the
     # registry: the case's own inputs
-    figure, artifacts, ledgers, forms = cache.memo(f"{result.key}.shown", shown, _sources())
+    figure, artifacts, ledgers, forms = cache.memo(f"{result.key}.shown", shown, _sources() + _HERE,
+                                                   code=(f"derivations.seed.{result.key}", "derivations.report.pole_zero"))
     return Section(result.key, title, cite, template="case", artifacts=artifacts, ledgers=ledgers, data={
         "figure": figure,
         "intro": intro,
@@ -187,6 +191,10 @@ def _algorithmic_delay():
     return algorithmic_delay.section(), algorithmic_delay.computed_values(), algorithmic_delay.extra_checks()
 
 
+#: This module's own file: the units whose functions it defines are keyed by it too.
+_HERE = [Path(__file__)]
+
+
 def _sources() -> list:
     return sorted(p for d in SEED_SOURCES for p in d.iterdir() if p.is_file())
 
@@ -195,22 +203,26 @@ def seed_sections(progress: Callable[[str], None] = lambda m: None,
                   cache: Cache = OFF) -> tuple[list[Section], list[Artifact]]:
     """All sections of the regenerated seed report, and ``checks.json``.
 
-    Each unit is ``cache.memo(name, function, inputs)``: a new section is cached by wrapping
-    its function the same way, with the seed files it reads (beyond the code) as ``inputs``.
+    Each unit is ``cache.memo(name, function, inputs, code=modules)``: a new section is cached by
+    wrapping its function the same way, with the seed files it reads (beyond the code) as ``inputs``
+    and the modules that compute it as ``code`` (the unit is keyed by them and what they import).
     """
     sections: list[Section] = []
     computed: dict = {}
     extra_checks: list[CheckResult] = []
     progress("deriving Section II.A.3 (algorithmic delay)")
-    delay_section, delay_values, delay_checks = cache.memo("algorithmic_delay", _algorithmic_delay)
+    delay_section, delay_values, delay_checks = cache.memo("algorithmic_delay", _algorithmic_delay, _HERE,
+                                                           code=("derivations.seed.algorithmic_delay",))
     sections.append(delay_section)
     computed.update(delay_values)
     progress("deriving Section II.D (formulation)")
-    sections.append(cache.memo("formulation", _formulation_section))
+    sections.append(cache.memo("formulation", _formulation_section, _HERE, code=("derivations.seed.formulation",)))
     progress("translating the seed's FORTRAN (Sec. II.D, Tables 10, 11, 13, 14)")
-    sections.append(cache.memo("translation", seed_translation.seed_translation_section, _sources()))
+    sections.append(cache.memo("translation", seed_translation.seed_translation_section, _sources(),
+                               code=("derivations.seed.translation",)))
     entries = [e for name in ("cases_1_3.toml", "table2.toml") for e in load_registry(REGISTRY_DIR / name)]
-    sections.append(cache.memo("parameters", lambda: _parameters_section(entries), _sources()))
+    sections.append(cache.memo("parameters", lambda: _parameters_section(entries), _sources() + _HERE,
+                               code=("derivations.seed.parameters", "derivations.checks.registry")))
     results = []
     for module, title, cite, intro in (
             (case1, "Case 1: the system to be simulated", "Table 8; Fig. 13; Eq. 15",
@@ -221,23 +233,27 @@ def seed_sections(progress: Callable[[str], None] = lambda m: None,
              "The same programs split between two computers; ENGINE receives DELTC from the control computer's previous frame.")):
         progress(f"deriving {title}")
         # the cases read their parameters from the seed's configurations (seed_parameters)
-        result = cache.memo(module.__name__.rsplit(".", 1)[-1], module.derive, _sources())
+        result = cache.memo(module.__name__.rsplit(".", 1)[-1], module.derive, _sources(), code=(module.__name__,))
         results.append((result, title, cite, intro))
         computed.update(result.computed)
         extra_checks += result.formula_checks
     progress("computing the hybrid responses (Eqs. 16-19, Sec. IV.A)")
-    claims = cache.memo("response_claims", responses.claim_checks, _sources())
+    claims = cache.memo("response_claims", responses.claim_checks, _sources(), code=(responses.__name__,))
     progress("deriving Case 4's seven elements and their printed forms (Table 15)")
-    four = cache.memo("case4_checks", case4.checks, _sources())
+    four = cache.memo("case4_checks", case4.checks, _sources(), code=(case4.__name__,))
     checks = _checks(computed, extra_checks, delay_checks, claims, four)[0]
     sections += [_case_section(r, t, c, checks, i, entries, cache) for r, t, c, i in results]
-    sections.append(cache.memo("responses", lambda: responses.section(checks), _sources()))
+    # the sections given the checks are keyed by them too (their code does not compute them)
+    shown_checks = json.dumps([c.to_json() for c in checks], sort_keys=True).encode()
+    sections.append(cache.memo("responses", lambda: responses.section(checks), _sources(), shown_checks,
+                               code=(responses.__name__,)))
     progress("solving Case 4: the lifted loop, its response, and the simulator at 75/50 ms")
-    sections.append(cache.memo("case4", lambda: case4_section.section(checks, _row), _sources()))
+    sections.append(cache.memo("case4", lambda: case4_section.section(checks, _row), _sources() + _HERE, shown_checks,
+                               code=(case4_section.__name__,)))
     progress("beyond the seed: 50/70 ms and frame slip by the transition matrix and the simulator")
-    sections.append(cache.memo("beyond", beyond.section, _sources()))
+    sections.append(cache.memo("beyond", beyond.section, _sources(), code=(beyond.__name__,)))
     progress("problem detection and correction: the seed's studies (Sec. IV.B)")
-    sections += cache.memo("studies", lambda: studies.study_sections(progress), _sources())
+    sections += cache.memo("studies", lambda: studies.study_sections(progress), _sources(), code=(studies.__name__,))
     sections.append(Section("checks", "Published values against regenerated values", "all printed numbers", {
         "summary": _summary(checks), "rows": [_row(c) for c in checks if not c.formulas],
         "formula_checks": [_row(c) for c in checks if c.formulas]}))
@@ -256,5 +272,6 @@ def seed_sections(progress: Callable[[str], None] = lambda m: None,
         section.data, section.ledgers = displayed(section.data), displayed(section.ledgers)
     # every check row links to the ledger step (or the figure, table) that computed its value
     link_checks(sections, PLACES)
-    return sections, [checks_artifact([c.to_json() for c in checks], section_verifications(sections)),
-                      results_artifact(seed_translation.seed_translations(), BUILTIN)]
+    results = cache.memo("results", lambda: results_artifact(seed_translation.seed_translations(), BUILTIN),
+                         _sources(), code=(seed_translation.__name__, "derivations.report.results"))
+    return sections, [checks_artifact([c.to_json() for c in checks], section_verifications(sections)), results]
