@@ -89,17 +89,31 @@ def _frames(results: StudyResults) -> str:
             + ") mixes the controller's change with the simulation's.")
 
 
+#: the seed's Case 4 (Sec. III): the simulation computer at T/2 = 75 ms, the flight control computer at T/3 = 50 ms
+_CASE4 = "Case 4 (simulation 75 ms, flight control 50 ms)"
+_CASE4_RATES = "Case 3, simulation computer: 75 ms"
+
+
 def _four(results: StudyResults) -> str:
-    four, three = _row(results, "Case 4 (75 and 50 ms)"), _row(results, "Case 3 (both at 50 ms)")
-    slow = _row(results, "Case 3, flight control computer: 75 ms")
-    rate, split = slow["fidelity"] - three["fidelity"], four["fidelity"] - slow["fidelity"]
-    larger = ("the slower control frame" if rate > split else
-              "the placement of the elements across the two computers (Table 15), not the slower control frame")
+    four, three = _row(results, _CASE4), _row(results, "Case 3 (both at 50 ms)")
+    rewritten, slow = _row(results, _CASE4_RATES), _row(results, "Case 3, both computers: 75 ms")
+    same = abs(rewritten["fidelity"] - four["fidelity"])
+    rate = four["fidelity"] - three["fidelity"]
+    both = slow["fidelity"] - four["fidelity"]
     return (f"Case 4's two-rate loop mismatches Case 1 by {four['amplitude_db']:+.2f} dB and {four['phase_deg']:+.2f} deg "
             f"(fidelity {four['fidelity']:.4f}), against Case 3's {three['amplitude_db']:+.2f} dB and "
-            f"{three['phase_deg']:+.2f} deg ({three['fidelity']:.4f}). Case 3's split at Case 4's rates gives "
-            f"{slow['fidelity']:.4f}: the slower control frame adds {rate:+.4f}, Case 4's placement of the elements "
-            f"{split:+.4f}, so most of Case 4's mismatch is {larger}.")
+            f"{three['phase_deg']:+.2f} deg ({three['fidelity']:.4f}). Case 3 with its simulation computer alone "
+            f"rewritten to 75 ms, Case 4's rates, gives {rewritten['fidelity']:.4f} "
+            + (f"(within {same:.1e} of Case 4: the rewrite is Case 4, whose elements sit on the computers as Case 3's "
+               f"do), so the {'loss' if rate > 0 else 'gain'} of {abs(rate):.4f} from Case 3 to Case 4 is the slower "
+               "simulation frame alone. " if same < 1e-6 else
+               f"({same:.4f} from Case 4: the rewrite does not reproduce Case 4's loop). ")
+            + f"With both computers at 75 ms the fidelity is {slow['fidelity']:.4f} ({slow['amplitude_db']:+.2f} dB, "
+            f"{slow['phase_deg']:+.2f} deg), {'more' if both < 0 else 'less'} faithful than Case 4 by {abs(both):.4f}: "
+            + ("slowing the flight control computer too, which changes its control law's own discretisation, "
+               "offsets part of the slower simulation's mismatch, so a slower synchronous loop can "
+               "imitate Case 1 better than the two-rate one." if both < 0 else
+               "slowing the flight control computer too adds to the slower simulation's mismatch."))
 
 
 FINDINGS = {"double_integration": _double, "cases_integration": _cases, "case3_frame_times": _frames,
