@@ -246,9 +246,14 @@ def _audit_ledgers(target: str, allow_outside: bool = False, candidate: str | No
         configuration = builtin_configuration(target)
         translation = translate(configuration)
         return configuration, translation.ledgers + [seed_comparison(target, translation)]
+    if target == "case4" and candidate is None:
+        # two rates: vector switch decomposition's ledgers, not the single-rate translator's
+        from .seed.case4_section import audit_ledgers
+
+        return audit_ledgers()
     path = Path(target)
     if not path.is_file():
-        raise InputError(target, f"neither a built-in case ({', '.join(BUILTIN)}) nor a configuration file")
+        raise InputError(target, f"neither a built-in case ({', '.join(BUILTIN)}, case4) nor a configuration file")
     if candidate is not None:
         return _candidate_ledgers(path, candidate, allow_outside)
     configuration = load_configuration(path, allow_outside=allow_outside)
@@ -312,14 +317,21 @@ def _audit(args) -> int:
         if args.json:
             print(json.dumps(_audit_json(configuration, ledgers), indent=1, ensure_ascii=False, allow_nan=False))
             return 0
-        print(f"{configuration.title} ({configuration.path or args.target})")
+        from .core.ledger import _shown
+        from .core.terminal import pretty, prose_text
+
+        def indented(text: str, by: str) -> str:
+            return "\n".join(by + line.rstrip() for line in text.split("\n"))
+
+        print(f"{prose_text(configuration.title)} ({configuration.path or args.target})")
         for number, ledger in enumerate(ledgers, 1):
-            print(f"\nLedger {number}/{len(ledgers)}: {ledger.title}" + (f"  [{ledger.cite}]" if ledger.cite else ""))
+            print(f"\nLedger {number}/{len(ledgers)}: {prose_text(ledger.title)}"
+                  + (f"  [{ledger.cite}]" if ledger.cite else ""))
             for q in ledger.steps:
-                print(f"  {q.index:>2}. {q.action}" + (f"  [{q.cite}]" if q.cite else ""))
-                for text in _shown_text(q):
-                    print(f"        {text}")
-                print(f"      {q.check}: {q.evidence}")
+                print(f"  {q.index:>2}. {prose_text(q.action)}" + (f"  [{q.cite}]" if q.cite else ""))
+                for item in (q.result if isinstance(q.result, (list, tuple)) else [q.result]):
+                    print(indented(pretty(_shown(item)), "        "))
+                print(f"      {q.check}: {prose_text(q.evidence)}")
         counts = _counts(ledgers)
         print(f"\n{sum(counts.values())} steps in {len(ledgers)} ledgers, each verified when recorded: "
               + ", ".join(f"{n} {kind}" for kind, n in counts.items()))
@@ -631,7 +643,7 @@ def _parser() -> argparse.ArgumentParser:
         epilog="examples:\n  python build.py audit case2\n  python build.py audit examples/pi_euler/system.toml --json\n"
                "  python build.py audit examples/pi_euler/study.toml --candidate 'PI: Adams, 50 ms'")
     audit.add_argument("target", metavar="CASE_OR_CONFIG",
-                       help="case1, case2 or case3 (the seed's cases), or a configuration file")
+                       help="case1 to case4 (the seed's cases), or a configuration file")
     audit.add_argument("--json", action="store_true", help="the ledgers as JSON on stdout")
     audit.add_argument("--candidate", metavar="NAME",
                        help="with a study file as the target: that candidate's ledgers (its rewrites, verified "

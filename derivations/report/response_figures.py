@@ -33,6 +33,7 @@ from .output import Artifact, figure_with_data
 from .render import Section
 
 __all__ = ["pyplot", "frequency_data", "frequency_plot", "sinusoid_data", "sinusoid_plot", "overlay_data", "overlay_plot",
+           "equivalent_delay_plot",
            "figure_with_csv", "frequency_grid", "bandwidth", "metrics_data", "system_data", "response_section",
            "HOLD_NOTES", "ALIASES", "PHANTOM_N", "MISMATCH_POINTS"]
 
@@ -171,6 +172,36 @@ def sinusoid_plot(data: dict, title: str):
     return fig
 
 
+# --------------------------------------------------------------------------- equivalent delay
+
+def equivalent_delay_plot(data: dict, title: str):
+    """The phase of each curve against its reference (deg) over its equivalent delay
+    tau(b) = -phase/b (ms), on a log b axis; solid lines as built, dashed their variants; each fit
+    (``data["fits"]``: label -> (tau ms, band)) a horizontal segment over its band, the gain crossover
+    and the probe frequencies marked.  ``data["curves"]``: label -> (tau ms, dashed)."""
+    fig, top, bottom = _bode_panels(title)
+    w = data["omega"]
+    colours = {}
+    for label, (tau, dashed) in data["curves"].items():
+        base = next((k for k in data["fits"] if label.startswith(k)), label)
+        colour = colours.setdefault(base, f"C{len(colours)}")
+        style = dict(color=colour, lw=0.9 if dashed else 1.3, ls="--" if dashed else "-")
+        top.plot(w, np.degrees(-tau / 1000 * w), label=label, **style)
+        bottom.plot(w, tau, **style)
+    for label, (tau, band) in data["fits"].items():
+        bottom.plot(band, [tau, tau], color=colours.get(label, "k"), lw=2.2, alpha=0.45, ls=":",
+                    label=f"{label}: the excess delay's fit")
+    for ax in (top, bottom):
+        ax.axvline(data["crossover"], color="0.3", lw=0.8, ls="-.")
+        for b in data["probes"]:
+            ax.axvline(b, color="0.6", lw=0.6, ls=":")
+        ax.axhline(0.0, color="0.5", lw=0.5)
+    top.set_ylabel("phase against the reference (deg)")
+    top.legend(fontsize=7, loc="upper left")
+    bottom.legend(fontsize=7, loc="lower left")
+    return _finish_bode(fig, top, bottom, w, "equivalent delay (ms)")
+
+
 # --------------------------------------------------------------------------- overlay
 
 def overlay_data(models: dict, omega) -> dict:
@@ -269,24 +300,37 @@ def metrics_data(cfg, model: HybridModel, translation, alias_b, reference=None, 
                     "band": f"{own.band[0]:.4g} to {own.band[1]:.4g}"}
     out["values"].update(attenuation_db=dict(zip(map(float, a.omega), map(float, a.attenuation_db))),
                          delay_s=own.delay, omega_180=own.omega_180)
-    judged, judged_what = own.delay, "the effective delay of the loop (its own dynamics included: no reference)"
-    if reference is not None:
-        # the initial phase roll-off up to the first -180 deg (Sec. IV.A), where the loops are
-        # compared; beyond it a zero of H on the unit circle (z = -1) makes the ratio meaningless
-        band = band or (1e-3 * np.pi / model.T, own.omega_180 or np.pi / model.T)
-        mm = F.mismatch(model, reference, band, MISMATCH_POINTS)
-        rel = F.effective_delay(model, reference)
-        out["mismatch"] = {"band": f"{band[0]:.4g} to {band[1]:.4g}", "amplitude": f"{mm.max_amplitude_db:.3f}",
-                           "phase": f"{mm.max_phase_deg:.2f}", "excess_delay": f"{rel.delay:.4f}",
-                           "excess_band": f"{rel.band[0]:.4g} to {rel.band[1]:.4g}"}
-        out["values"].update(max_amplitude_db=mm.max_amplitude_db, max_phase_deg=mm.max_phase_deg,
-                             excess_delay_s=rel.delay)
-        judged, judged_what = rel.delay, f"the excess delay against {reference_label}"
     source, _ = F.load_standards()
-    out["standards"] = {"source": source, "delay": f"{judged * 1000:.1f}", "what": judged_what,
-                        "rows": [{"name": v.name, "limit": f"{v.limit * 1000:.0f}",
-                                  "verdict": "within" if v.within else "exceeds"}
-                                 for v in F.delay_against_standards(judged)]}
+    if reference is None:
+        # Part 60's transport delay is the delay the simulator adds to the system it simulates; a
+        # loop's own effective delay includes the dynamics of what it simulates (issue 21)
+        out["standards"] = {"source": source, "applies": False, "rows": [], "text": Prose(
+            "Transport-delay limits bound the delay a simulator adds to the system it simulates. Without a "
+            "reference there is no added delay to measure, so they do not apply here: the effective delay above, "
+            f"{own.delay * 1000:.1f} ms, is the closed loop's own lag, the dynamics of what it simulates included.")}
+        return out
+    # the initial phase roll-off up to the first -180 deg (Sec. IV.A), where the loops are
+    # compared; beyond it a zero of H on the unit circle (z = -1) makes the ratio meaningless
+    band = band or (1e-3 * np.pi / model.T, own.omega_180 or np.pi / model.T)
+    mm = F.mismatch(model, reference, band, MISMATCH_POINTS)
+    rel = F.effective_delay(model, reference)
+    out["mismatch"] = {"band": f"{band[0]:.4g} to {band[1]:.4g}", "amplitude": f"{mm.max_amplitude_db:.3f}",
+                       "phase": f"{mm.max_phase_deg:.2f}", "excess_delay": f"{rel.delay:.4f}",
+                       "excess_band": f"{rel.band[0]:.4g} to {rel.band[1]:.4g}"}
+    out["values"].update(max_amplitude_db=mm.max_amplitude_db, max_phase_deg=mm.max_phase_deg,
+                         excess_delay_s=rel.delay)
+    verdicts = F.delay_against_standards(rel.delay)
+    text = (f"The excess delay against {reference_label}, {rel.delay * 1000:.1f} ms, stands in here for the "
+            "transport-delay (latency) test: it is the phase slope of the computed loop against the system it "
+            "simulates. It leaves out what the loop's programs do not compute: the sampling of the cockpit controls, "
+            "the visual, motion and instrument systems and their input and output, and the test's own measure, the "
+            "time from an abrupt control input to the first response.")
+    if rel.delay < 0:
+        text += (" It is negative: over most of the band the simulated loop leads the system it simulates. A lead is "
+                 "not a delay, so the limits do not judge it; the phase mismatch above measures it.")
+    out["standards"] = {"source": source, "applies": True, "text": Prose(Prose.quote(text)),
+                        "rows": [{"name": v.name, "limit": f"{v.limit * 1000:.0f}", "verdict": v.verdict}
+                                 for v in verdicts]}
     return out
 
 

@@ -19,8 +19,9 @@ Eqs. 16-17) or from the translator's discrete transfer functions:
     ``output`` itself, as Case 1's G_1 (GM_0)^T), the gain and phase margins of L(e^{jwT}) and
     their crossover frequencies, on 0 < w <= pi/T.
 :func:`delay_against_standards`
-    the effective delay against the transport-delay limits of ``data/simulator_standards.toml``
-    (FAA 14 CFR Part 60, as usually cited).
+    an excess delay (the delay a simulator adds to the system it simulates) against the
+    transport-delay limits of ``data/simulator_standards.toml`` (FAA 14 CFR Part 60, as usually
+    cited); a negative excess delay is a lead, which a limit on a lag does not judge.
 """
 from __future__ import annotations
 
@@ -305,10 +306,23 @@ def loop_margins(cfg: Configuration, translation=None) -> list[Margins]:
 
 @dataclass(frozen=True)
 class StandardVerdict:
+    """An excess delay against one transport-delay limit."""
+
     name: str
     limit: float       # s
-    delay: float       # s
-    within: bool
+    delay: float       # s: the excess delay (negative: a lead)
+    within: bool       # 0 <= delay <= limit
+
+    @property
+    def lead(self) -> bool:
+        """The simulation leads the system it simulates: not a delay, so the limit does not judge it."""
+        return self.delay < 0
+
+    @property
+    def verdict(self) -> str:
+        if self.lead:
+            return "not judged: a lead, not a delay"
+        return "within" if self.within else "exceeds"
 
 
 def load_standards(path: Path = STANDARDS_FILE) -> tuple[str, list[dict]]:
@@ -322,7 +336,8 @@ def load_standards(path: Path = STANDARDS_FILE) -> tuple[str, list[dict]]:
 
 
 def delay_against_standards(delay: float, path: Path = STANDARDS_FILE) -> list[StandardVerdict]:
-    """The effective delay (s) against each transport-delay limit of the table."""
+    """An excess delay (s; the simulator's against the system it simulates, never a loop's own
+    effective delay: Part 60's transport delay is what the simulator adds) against each limit."""
     _, standards = load_standards(path)
-    return [StandardVerdict(q["name"], q["limit_ms"] / 1000.0, float(delay), bool(delay <= q["limit_ms"] / 1000.0))
-            for q in standards]
+    return [StandardVerdict(q["name"], q["limit_ms"] / 1000.0, float(delay),
+                            bool(0 <= delay <= q["limit_ms"] / 1000.0)) for q in standards]

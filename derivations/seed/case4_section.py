@@ -22,10 +22,10 @@ from ..report.render import Section
 from ..report.response_figures import (figure_with_csv, frequency_grid, overlay_columns, overlay_data, overlay_plot,
                                        system_data)
 from ..responses import fidelity as F
-from . import case4, case4_loop, case4_response
+from . import case4, case4_loop, case4_response, excess_delay
 from .responses import ALIAS_B, ALIAS_TABLE_B, SINUSOID_B, models
 
-__all__ = ["ELEMENT_ORDER", "COMPARISON_BAND", "comparison_rows", "section"]
+__all__ = ["ELEMENT_ORDER", "COMPARISON_BAND", "comparison_rows", "audit_ledgers", "section"]
 
 #: The seven elements in the seed's order: (check-id prefix, element key or buffer (n_write, n_read),
 #: title, the element's symbol as the seed writes it, in LaTeX).
@@ -78,11 +78,23 @@ def _pole(q: complex, period: float) -> str:
             f"s = {s_value.real:.4f} {sign(s_value.imag)} {abs(s_value.imag):.4f}j rad/s)")
 
 
-def _element(prefix: str, which, title: str, symbol: str, checks: list[CheckResult], row) -> dict:
+def _element_ledgers(which) -> list[Ledger]:
+    """A buffer register's ledgers (one per convention) or an element's ledger."""
     if isinstance(which, tuple):
-        ledgers = [case4.buffer_register(*which, convention=c)[0] for c in case4.CONVENTIONS]
-    else:
-        ledgers = [case4.element(which).ledger]
+        return [case4.buffer_register(*which, convention=c)[0] for c in case4.CONVENTIONS]
+    return [case4.element(which).ledger]
+
+
+def audit_ledgers():
+    """``build.py audit case4``: the configuration the simulator runs and the section's ledgers in its
+    order (the seven elements, the 8400's chain, the lifted loop, the simulator's agreement)."""
+    ledgers = [L for _, which, *_ in ELEMENT_ORDER for L in _element_ledgers(which)]
+    ledgers += [case4.chain_ledger(), case4_loop.verified_loop()[0], _agreement()[1]]
+    return case4_response.simulation_configuration(), ledgers
+
+
+def _element(prefix: str, which, title: str, symbol: str, checks: list[CheckResult], row) -> dict:
+    ledgers = _element_ledgers(which)
     own = [row(c) for c in checks if c.id == prefix or c.id.startswith(prefix + ".")]
     return {"title": title, "symbol": Math(symbol), "ledgers": [L.to_data() for L in ledgers], "checks": own,
             "counts": count_statuses(c["status"] for c in own), "steps": sum(len(L.steps) for L in ledgers)}
@@ -158,6 +170,13 @@ def section(checks: list[CheckResult], row) -> Section:
                                     columns, Prose("Cases 1-4 together: the fundamental of $d/d_c$ (curve1..curve4 = "
                                                    "Cases 1..4 in the CSV)"))
     artifacts += arts
+    explanation, arts = excess_delay.section_data(
+        ("case4",), "excess_delay_case4", "Case 4 against Case 1: phase and equivalent delay",
+        Prose("Case 4 against Case 1: the phase difference (top) and the equivalent delay $\\tau(b) = -\\Delta\\varphi(b)/b$ "
+              "(bottom); solid as programmed, dashed with the output sampled and SMART's $\\dot{d}$ integration "
+              "trapezoidal; dotted horizontal: the excess delay's fit over its band; dash-dotted vertical: Case 1's gain "
+              "crossover $\\omega_c$; dotted vertical: $\\omega_c/30$ and $10\\omega_c$"))
+    artifacts += arts
     big = poles[np.abs(poles) > 1e-3]
     return Section("case4", "Case 4: two computers at 75 ms and 50 ms (vector switch decomposition)",
                    "Sec. III, Case 4; Table 15; Figs. 23-24 (lost)", artifacts=artifacts, template="case4",
@@ -170,5 +189,5 @@ def section(checks: list[CheckResult], row) -> Section:
                        "poles": [_pole(q, m4.T) for q in sorted(big, key=lambda q: (-abs(q), q.imag))],
                        "near_zero": int(np.sum(np.abs(poles) <= 1e-3)),
                        "system": system, "agreement": agreement, "overlay": overlay,
-                       "comparison": comparison_rows(), "band": f"{COMPARISON_BAND[0]:g} to {COMPARISON_BAND[1]:g}",
+                       "comparison": comparison_rows(), "excess_delay": explanation, "band": f"{COMPARISON_BAND[0]:g} to {COMPARISON_BAND[1]:g}",
                    })

@@ -38,6 +38,7 @@ from ..report.response_figures import (figure_with_csv, frequency_grid, overlay_
                                        system_data)
 from ..responses.hybrid import hybrid_model
 from ..responses import fidelity as F
+from . import excess_delay
 from .sources import BUILTIN, REGISTRY_DIR, builtin_configuration
 from .translation import seed_translations
 
@@ -132,6 +133,14 @@ def section(checks: list[CheckResult]) -> Section:
                                     header, columns, "Cases 1-3 together: the fundamental of d/d_c "
                                     "(curve1 = Case 1, curve2 = Case 2, curve3 = Case 3 in the CSV)")
     artifacts += arts
+    explanation, arts = excess_delay.section_data(
+        ("case2", "case3"), "excess_delay_cases_2_3", "Cases 2 and 3 against Case 1: phase and equivalent delay",
+        Prose("Cases 2 and 3 against Case 1: the phase difference (top) and the equivalent delay "
+              "$\\tau(b) = -\\Delta\\varphi(b)/b$ (bottom); solid as programmed, dashed with the output sampled and "
+              "SMART's $\\dot{d}$ integration trapezoidal (the hold and the lead removed); dotted horizontal: each excess "
+              "delay's straight-line fit over its band; dash-dotted vertical: Case 1's gain crossover $\\omega_c$; "
+              "dotted vertical: $\\omega_c/30$ and $10\\omega_c$"))
+    artifacts += arts
     return Section("responses", "Fidelity of the simulations: Figs. 14-22 regenerated and the metrics of Sec. IV.A",
                    "Eqs. 16-19; Figs. 14, 15, 17, 18, 21, 22; Sec. IV.A", artifacts=artifacts, template="responses",
                    data={"intro": "The continuous frequency response of d/d_c with its aliases (Eqs. 16-17) and the "
@@ -148,5 +157,5 @@ def section(checks: list[CheckResult]) -> Section:
                                    "rad/s, gain crossovers at 0.300 rad/s). The attenuation tables give other b too."),
                                    "Mismatch and excess delay of Cases 2 and 3 are measured against Case 1, the "
                                    "system the simulations imitate."],
-                         "systems": systems, "overlay": overlay,
+                         "systems": systems, "overlay": overlay, "excess_delay": explanation,
                          "claims": [c.to_json() for c in checks if c.id.startswith("responses.")]})

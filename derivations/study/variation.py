@@ -40,7 +40,7 @@ from ..program.config import Configuration, configuration_from_data
 from ..program.fortran import FREE_FORM_SUFFIXES, FortranName, parse_program
 from ..responses.integration import DELTA_EQ13, Recursion, fortran_statement, integration_recursion, integrator_z
 
-__all__ = ["Rewrite", "Variant", "load_variant", "integrate", "frame_time", "frame", "calls",
+__all__ = ["Rewrite", "Variant", "load_variant", "integrate", "integration_delta", "frame_time", "frame", "calls",
            "ALGORITHMS", "advance_ratio", "algorithm_label", "spaced"]
 
 #: Table 1's family by name (and Eq. 13's fifth value); any number is an advance ratio too.
@@ -263,6 +263,13 @@ def integrate(variant: Variant, target: str, algorithm, where: str) -> Variant:
                  _statement_transfer(new_sub, names),
                  next(a.equation() for a in new_sub.assignments if a.target == q.target))
     return variant.with_rewrite(variant.name, sources={**variant.sources, path: new}, rewrite=rw)
+
+
+def integration_delta(variant: Variant, target: str, where: str = "") -> sp.Expr:
+    """The advance ratio Δ of ``target``'s (``SUBROUTINE:Y``) integration statement as its program
+    states it (Table 1's family, Eq. 10): SMART's ``DDOT=DDOT+DT/2*(3*DDDOT-DDDOTP)`` is 3/2."""
+    owner, sub, q, X, XP, DT = _integration(variant.configuration(), target, where or target)
+    return _parsed_delta(sub, q.target, str(X), str(DT))
 
 
 def _parsed_delta(sub, Y: str, X: str, DT: str) -> sp.Expr:
