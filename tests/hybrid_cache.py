@@ -1,6 +1,6 @@
 """Configurations and compiled hybrid models shared by the response tests (not a test module).
 
-``configuration(name)`` is a built-in case (case1..case3) or ``"pi_euler"`` (the example);
+``configuration(name)`` is a built-in case (case1..case3) or an example (``"pi_euler"``);
 ``scaled_gain(tmp_path, case, factor)`` writes a copy of a case with its gain RK multiplied.
 """
 import functools
@@ -15,18 +15,22 @@ from derivations.seed.sources import CONFIGS_DIR, builtin_configuration
 
 from translation_cache import translated
 
-EXAMPLE = Path(__file__).resolve().parent.parent / "examples" / "pi_euler" / "system.toml"
+EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
+EXAMPLE = EXAMPLES / "pi_euler" / "system.toml"
 NAMES = ("case1", "case2", "case3", "pi_euler")
 
 
 @functools.lru_cache(maxsize=None)
 def configuration(name: str):
-    return load_configuration(EXAMPLE) if name == "pi_euler" else builtin_configuration(name)
+    """A built-in case, or an example by its directory's name (``pi_euler``, ``double_integrator``)."""
+    if (EXAMPLES / name / "system.toml").is_file():
+        return load_configuration(EXAMPLES / name / "system.toml")
+    return builtin_configuration(name)
 
 
 @functools.lru_cache(maxsize=None)
 def translation(name: str):
-    return translate(configuration(name)) if name == "pi_euler" else translated(name)
+    return translate(configuration(name)) if (EXAMPLES / name).is_dir() else translated(name)
 
 
 @functools.lru_cache(maxsize=None)

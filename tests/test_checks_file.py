@@ -1,11 +1,23 @@
 """derivations.report.checks_file: checks.json's one layout, for the seed's report and a user's."""
 import json
+from pathlib import Path
 
 import numpy as np
+import pytest
 
 from derivations.core.ledger import Ledger
 from derivations.core.symbols import z
-from derivations.report.checks_file import SCHEMA_VERSION, checks_artifact, verification_rows
+from derivations.report.checks_file import SCHEMA_FILE, SCHEMA_VERSION, checks_artifact, verification_rows
+
+jsonschema = pytest.importorskip("jsonschema")
+EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
+
+
+def validate(document: dict) -> None:
+    """``document`` against the shipped schema (raises jsonschema.ValidationError)."""
+    schema = json.loads(SCHEMA_FILE.read_text(encoding="utf-8"))
+    jsonschema.Draft202012Validator.check_schema(schema)
+    jsonschema.Draft202012Validator(schema).validate(document)
 
 
 def _ledger(title):
@@ -36,3 +48,28 @@ def test_the_document_has_both_lists():
     data = json.loads(art.data)
     assert data["schema"] == SCHEMA_VERSION == 1 and data["published"][0]["id"] == "x"
     assert len(data["verifications"]) == 2
+
+
+def test_a_users_checks_json_matches_the_shipped_schema():
+    from derivations.loops.translate import translate
+    from derivations.program.config import load_configuration
+
+    tr = translate(load_configuration(EXAMPLES / "double_integrator" / "system.toml"))
+    document = json.loads(checks_artifact([], verification_rows(tr.ledgers, "translation")).data)
+    validate(document)
+    assert {r["kind"] for r in document["verifications"]} >= {"exact", "cross-check"}
+
+
+@pytest.mark.parametrize("change", [
+    lambda d: d["verifications"][0].update(status="passed"),        # only "verified" is written
+    lambda d: d["verifications"][0].pop("ratio"),
+    lambda d: d["published"].append({"id": "x", "where": "", "quantity": "", "published": "1", "computed": "1",
+                                     "status": "within rounding", "note": ""}),
+    lambda d: d.update(schema=2),
+])
+def test_the_schema_refuses_another_layout(change):
+    document = json.loads(checks_artifact([], verification_rows([_ledger("t")])).data)
+    validate(document)
+    change(document)
+    with pytest.raises(jsonschema.ValidationError):
+        validate(document)

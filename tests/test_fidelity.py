@@ -110,6 +110,9 @@ def test_standards_table_and_verdicts():
     verdicts = F.delay_against_standards(0.2)
     assert [(v.limit, v.within) for v in verdicts] == [(0.1, False), (0.3, True)]
     assert all(v.within for v in F.delay_against_standards(0.05))
+    # issue 21: a negative excess delay is a lead, never a pass
+    lead = F.delay_against_standards(-0.0743)
+    assert all(v.lead and not v.within and v.verdict == "not judged: a lead, not a delay" for v in lead)
 
 
 def test_bad_standards_file(tmp_path):

@@ -71,6 +71,13 @@ def test_checks_json_rows(built):
 
 
 @pytest.mark.slow  # a full report build
+def test_checks_json_matches_the_shipped_schema(built):
+    from test_checks_file import validate
+
+    validate(json.loads((built / "checks.json").read_text()))
+
+
+@pytest.mark.slow  # a full report build
 def test_rebuild_gives_the_same_bytes(built, tmp_path):
     again = tmp_path / "report"
     assert build.main(["--out", str(again)]) == 0

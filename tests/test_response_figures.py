@@ -39,9 +39,38 @@ def test_sinusoid_data_matches_the_phantom_sampler_and_plot_has_two_curves():
     assert d["t"][1] == pytest.approx(m.T / 4) and d["t"][-1] >= 2 * np.pi
     # at frame starts the held output equals the amplitude/phase of the fundamental and aliases summed
     from derivations.responses.intersample import intersample_model
-    assert np.allclose(d["output"], intersample_model(cfg, 4, hybrid=m).sinusoid(1.0, d["t"]))
+    assert np.allclose(d["outputs"][0], intersample_model(cfg, 4, hybrid=m).sinusoid(1.0, d["t"]))
     fig = RF.sinusoid_plot(d, "t")
     assert [len(ax.get_lines()) for ax in fig.axes] == [1, 1]
+
+
+def test_sinusoids_at_several_b_share_one_grid_and_a_column_each():
+    cfg, m = configuration("case3"), model("case3")
+    d = RF.sinusoid_data(cfg, m, (1.0, 10.0), periods=1.0, N=4)
+    from derivations.responses.intersample import intersample_model
+    assert np.allclose(d["outputs"][1], intersample_model(cfg, 4, hybrid=m).sinusoid(10.0, d["t"]))
+    fig = RF.sinusoid_plot(d, "t", ("y_c", "y"))
+    assert len(fig.axes) == 4 and fig.axes[0].get_ylabel() == "$y_c = \\sin(bt)$"
+    header, columns = RF.sinusoid_columns(d)
+    assert header == ["t_s", "input_b1", "output_b1", "input_b10", "output_b10"] and len(columns) == 5
+
+
+def test_a_users_names_reach_the_figures_and_captions():
+    # issue 21: a configuration whose closed loop is y/y_c must not get the seed's d/d_c
+    cfg, m = configuration("double_integrator"), model("double_integrator")
+    data, artifacts = RF.system_data(cfg, m, translation("double_integrator"), cfg.title, "u")
+    captions = " ".join(f["caption"].source for f in data["figures"])
+    assert "d/d_c" not in captions and "d_c" not in captions and f"${cfg.names['Y']}/{cfg.names['YC']}$" in captions
+    svg = next(a for a in artifacts if a.name == "figures/u_frequency.svg").data.decode()
+    assert "D/DC" not in svg and "Y/YC" not in svg
+
+
+def test_the_amplitude_axis_holds_every_finite_alias_level():
+    # issue 21: Fig. 14 clipped its aliases below -257 dB though its CSV holds them
+    d = RF.frequency_data(model("case1"), RF.frequency_grid(0.05), aliases=2)
+    amp = RF.frequency_plot(d, "t").axes[0]
+    levels = np.concatenate([d["fundamental_db"], *d["alias_db"].values()])
+    assert amp.get_ylim()[0] <= np.min(levels[np.isfinite(levels)])
 
 
 def test_overlay_data_and_plot_one_curve_per_case():
@@ -81,10 +110,19 @@ def test_metrics_rows_come_from_the_fidelity_module():
     assert out["stable"] and out["values"]["largest_pole"] == F.stability(cfg, tr).largest
     assert out["values"]["attenuation_db"][0.3] == pytest.approx(F.alias_attenuation(m, [0.3]).attenuation_db[0])
     assert out["values"]["excess_delay_s"] == pytest.approx(F.effective_delay(m, model("case1")).delay)
-    assert out["standards"]["what"].startswith("the excess delay against Case 1")
+    # the excess delay is negative, a lead: the limits do not judge it, and the text says why
+    assert out["values"]["excess_delay_s"] < 0 and out["standards"]["applies"]
+    assert {r["verdict"] for r in out["standards"]["rows"]} == {"not judged: a lead, not a delay"}
+    assert "stands in here for the transport-delay (latency) test" in out["standards"]["text"].plain
+    assert "A lead is not a delay" in out["standards"]["text"].plain
     assert [r["loop"] for r in out["margins"]] == ["G"]
     alone = RF.metrics_data(cfg, m, tr, [0.3])
     assert alone["reference"] == "no reference given" and "mismatch" not in alone
+    # issue 21: without a reference Part 60 does not apply (its delay is the one the simulator adds)
+    assert not alone["standards"]["applies"] and alone["standards"]["rows"] == []
+    assert "do not apply" in alone["standards"]["text"].plain
+    other = RF.metrics_data(cfg, m, tr, [0.3], reference=model("case3"), reference_label="Case 3", simulated=False)
+    assert not other["standards"]["applies"] and "another implementation" in other["standards"]["text"].plain
 
 
 def test_unstable_loop_gets_poles_and_no_figures():

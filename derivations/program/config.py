@@ -112,8 +112,10 @@ _LATEX_COMMANDS = {
     "varphi", "chi", "psi", "omega", "Gamma", "Delta", "Theta", "Lambda", "Xi", "Pi", "Sigma",
     "Upsilon", "Phi", "Psi", "Omega", "dot", "ddot", "dddot", "hat", "widehat", "bar", "overline",
     "tilde", "widetilde", "vec", "check", "breve", "acute", "grave", "mathrm", "mathit", "mathbf",
-    "mathsf", "mathtt", "prime", "frac", "left", "right", "cdot", "ast", "star", "circ", "infty"}
-_LATEX_TOKEN = re.compile(r"\\([A-Za-z]+)|\\(.)|([A-Za-z0-9_^{}()\[\]',+\-/.*|: ])|(.)", re.S)
+    "mathsf", "mathtt", "prime", "frac", "left", "right", "cdot", "ast", "star", "circ", "infty",
+    # a printed formula's ([[note]] printed) marks and spacing
+    "intercal", "vdots", "ldots", "cdots", "quad"}
+_LATEX_TOKEN = re.compile(r"\\([A-Za-z]+)|\\(.)|([A-Za-z0-9_^{}()\[\]',+\-/.*|:;=<> ])|(.)", re.S)
 
 
 # --------------------------------------------------------------------------- reading
@@ -150,7 +152,7 @@ class _Reader:
         if not isinstance(value, str) or not value.strip():
             self.fail(where, "expected a non-empty string")
         text = check_text(value.strip(), f"{self.name}: {where}", lines=lines)
-        if sub in ("title", "description"):
+        if sub in ("title", "description", "text"):
             self.formulas(text, where)
         return text
 
@@ -764,6 +766,9 @@ def _parse(data: dict, name: str, path: Path | None, base: Path, allow_outside: 
         for k in ("where", "printed", "text", "computer", "variable"):
             if k in note:
                 r.string(note, f"note[{i}]", k, lines="paragraph" if k == "text" else "one")
+        if "printed" in note:
+            # set as a formula in both formats: held to the names' grammar, as a title's $...$ is
+            check_latex(note["printed"], f"{r.name}: note[{i}].printed")
         if note.get("form", "z_domain") not in ("difference", "z_domain"):
             r.fail(f"note[{i}].form", 'expected "difference" or "z_domain"')
         if "variable" in note:

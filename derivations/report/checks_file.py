@@ -21,15 +21,18 @@ so no other status is written).  A premise (``given``) is not a check and is not
 from __future__ import annotations
 
 import re
+from pathlib import Path
 
 from ..core.agreement import ratio
 from ..core.ledger import Ledger
 from .output import Artifact
 from .render import json_bytes
 
-__all__ = ["SCHEMA_VERSION", "verification_rows", "section_verifications", "checks_document", "checks_artifact"]
+__all__ = ["SCHEMA_VERSION", "SCHEMA_FILE", "verification_rows", "section_verifications", "checks_document", "checks_artifact"]
 
 SCHEMA_VERSION = 1
+#: The layout as a JSON Schema (draft 2020-12), shipped with the package (pyproject's package-data).
+SCHEMA_FILE = Path(__file__).with_name("checks.schema.json")
 
 
 def _text(value) -> str:

@@ -74,7 +74,7 @@ def multirate_sections(cfg: Configuration, progress) -> tuple[list[Section], lis
     data = {"intro": "The continuous response of the closed loop with its aliases (Eqs. 16-17), its steady-state "
                      "response to a sinusoid, and the fidelity metrics of Sec. IV.A.",
             "systems": [], "overlay": None, "claims": [], "notes": notes}
-    system, artifacts = system_data(None, model, None, cfg.title, "responses", sinusoid_n=48)
+    system, artifacts = system_data(None, model, None, cfg.title, "responses", sinusoid_n=48, names=cfg.names)
     data["systems"].append(system)
     ledgers = []
     if model.stable:

@@ -32,8 +32,8 @@ from ..responses.intersample import intersample_model
 from .output import Artifact, figure_with_data
 from .render import Section
 
-__all__ = ["pyplot", "frequency_data", "frequency_plot", "sinusoid_data", "sinusoid_plot", "overlay_data", "overlay_plot",
-           "equivalent_delay_plot",
+__all__ = ["pyplot", "frequency_data", "frequency_plot", "sinusoid_data", "sinusoid_plot", "sinusoid_columns",
+           "overlay_data", "overlay_plot", "equivalent_delay_plot", "signal_names", "signal_latex", "mathtext",
            "figure_with_csv", "frequency_grid", "bandwidth", "metrics_data", "system_data", "response_section",
            "HOLD_NOTES", "ALIASES", "PHANTOM_N", "MISMATCH_POINTS"]
 
@@ -68,6 +68,32 @@ def pyplot():
 def _db(x) -> np.ndarray:
     with np.errstate(divide="ignore"):
         return 20 * np.log10(np.abs(x))
+
+
+def signal_names(cfg=None, names: dict | None = None) -> dict:
+    """FORTRAN name -> its report name in LaTeX: the configuration's ``[names]`` (or ``names``)."""
+    return dict(names if names is not None else (cfg.names if cfg is not None else {}))
+
+
+def signal_latex(names: dict, variable: str) -> str:
+    """A variable's report name in LaTeX, ``\\mathrm{NAME}`` without a ``[names]`` entry (as the
+    translator names it: :mod:`derivations.difference.signals`)."""
+    return names.get(variable) or r"\mathrm{%s}" % variable.replace("_", r"\_")
+
+
+def mathtext(tex: str) -> str:
+    """A formula for a figure: ``$tex$`` for matplotlib's mathtext where it can set it, else the
+    formula as Unicode text (:func:`~derivations.core.terminal.latex_text`): a figure never shows
+    LaTeX source."""
+    from matplotlib.mathtext import MathTextParser
+
+    try:
+        MathTextParser("path").parse(f"${tex}$")
+    except ValueError:
+        from ..core.terminal import latex_text
+
+        return latex_text(tex)
+    return f"${tex}$"
 
 
 def _unwrapped_deg(values) -> np.ndarray:
@@ -128,13 +154,13 @@ def frequency_plot(data: dict, title: str):
     for n, (i, level) in enumerate(sorted(data["alias_db"].items(), key=lambda q: (abs(q[0]), q[0]))):
         amp.plot(w, level, color="C0" if i > 0 else "C3", lw=0.9, ls=styles[(abs(i) - 1) % len(styles)],
                  label=f"alias i = {i:+d}")
-    amp.set_ylabel("|A_i + jB_i| (dB)")
-    # a zero of H on the unit circle (z = -1 for a trapezoidal integrator) sends every curve to
-    # -inf at pi/T; keep the axis on the curves' span above it
+    amp.set_ylabel("$|A_i + jB_i|$ (dB)")
+    # every finite level the CSV holds is on the axis (a zero of H on the unit circle, z = -1 for a
+    # trapezoidal integrator, sends the curves to -inf at pi/T: those points only are left off)
     levels = np.concatenate([data["fundamental_db"], *data["alias_db"].values()])
     top = float(np.max(data["fundamental_db"][np.isfinite(data["fundamental_db"])]))
     finite = levels[np.isfinite(levels)]
-    amp.set_ylim(max(float(np.percentile(finite, 1.0)), top - 250.0) - 10.0, top + 10.0)
+    amp.set_ylim(float(np.min(finite)) - 10.0, top + 10.0)
     amp.legend(fontsize=7, loc="lower left", ncol=2)
     ph.plot(w, data["phase_deg"], color="k", lw=1.3)
     return _finish_bode(fig, amp, ph, w, "phase of i = 0 (deg)")
@@ -142,34 +168,54 @@ def frequency_plot(data: dict, title: str):
 
 # --------------------------------------------------------------------------- sinusoids
 
-def sinusoid_data(cfg, model: HybridModel, b: float, periods: float = 2.0, N: int = PHANTOM_N) -> dict:
-    """Eq. 18: the steady-state d(kT/N) for d_c = sin(bt) over ``periods`` periods from t = 0.
+def sinusoid_data(cfg, model: HybridModel, b, periods: float = 2.0, N: int = PHANTOM_N) -> dict:
+    """Eq. 18: the steady-state d(kT/N) for d_c = sin(bt), each b of ``b`` (one or several), on one
+    time grid from t = 0 over ``periods`` periods of the lowest b.
 
     ``cfg`` None: ``model`` is a lifted loop (:class:`~derivations.responses.lifted.LiftedModel`),
     whose held steady state is exact at any t (T its common period)."""
-    count = int(np.ceil(periods * 2 * np.pi / b / (model.T / N))) + 1
+    bs = tuple(float(q) for q in np.atleast_1d(b))
+    count = int(np.ceil(periods * 2 * np.pi / min(bs) / (model.T / N))) + 1
     t = np.arange(count) * model.T / N
-    output = model.sinusoid(b, t) if cfg is None else intersample_model(cfg, N, hybrid=model).sinusoid(b, t)
-    return {"t": t, "input": np.sin(b * t), "output": output, "b": float(b), "N": int(N),
+    inter = None if cfg is None else intersample_model(cfg, N, hybrid=model)
+    outputs = [model.sinusoid(q, t) if inter is None else inter.sinusoid(q, t) for q in bs]
+    return {"t": t, "b": bs, "inputs": [np.sin(q * t) for q in bs], "outputs": outputs, "N": int(N),
             "names": (model.input, model.output)}
 
 
-def sinusoid_plot(data: dict, title: str):
-    """Two panels against t: the command sin(bt) and the continuous d at the phantom instants."""
+def sinusoid_plot(data: dict, title: str, names: tuple[str, str] = ("d_c", "d")):
+    """For each b a column of two panels against t: the command sin(bt) over the continuous output at
+    the phantom instants (each column over as many periods as fit the lowest b's two).  ``names``:
+    (input, output) in LaTeX."""
     plt = pyplot()
-    fig, (top, bottom) = plt.subplots(2, 1, figsize=(6.4, 4.6), sharex=True)
+    columns = len(data["b"])
+    fig, axes = plt.subplots(2, columns, figsize=(6.4 if columns == 1 else 7.6, 4.6), sharex="col", squeeze=False)
     fig.suptitle(title, fontsize=10)
-    top.plot(data["t"], data["input"], color="0.4", lw=1.0)
-    names = data.get("names", ("d_c", "d"))
-    top.set_ylabel(f"{names[0]} = sin(bt)")
-    bottom.plot(data["t"], data["output"], color="k", lw=1.0)
-    bottom.set_ylabel(f"{names[1]} (steady state)")
-    bottom.set_xlabel("t (s)")
-    for ax in (top, bottom):
-        ax.grid(True, lw=0.3, color="0.85")
-    bottom.set_xlim(data["t"][0], data["t"][-1])
+    for k, (b, u, y) in enumerate(zip(data["b"], data["inputs"], data["outputs"])):
+        top, bottom = axes[0][k], axes[1][k]
+        # the higher b: four of its periods, so that its steps can be seen
+        end = data["t"][-1] if k == 0 else min(data["t"][-1], 4 * 2 * np.pi / b)
+        shown = data["t"] <= end
+        top.plot(data["t"][shown], u[shown], color="0.4", lw=1.0)
+        top.set_title(f"$b$ = {b:.4g} rad/s", fontsize=9)
+        bottom.plot(data["t"][shown], y[shown], color="k", lw=1.0, drawstyle="default")
+        bottom.set_xlabel("$t$ (s)")
+        for ax in (top, bottom):
+            ax.grid(True, lw=0.3, color="0.85")
+        bottom.set_xlim(data["t"][0], end)
+    axes[0][0].set_ylabel(mathtext(f"{names[0]} = \\sin(bt)"))
+    axes[1][0].set_ylabel(f"{mathtext(names[1])} (steady state)")
     fig.tight_layout()
     return fig
+
+
+def sinusoid_columns(data: dict) -> tuple[list[str], list]:
+    """CSV header and columns of :func:`sinusoid_data`: t, then input and output per b."""
+    header, columns = ["t_s"], [data["t"]]
+    for b, u, y in zip(data["b"], data["inputs"], data["outputs"]):
+        header += [f"input_b{b:g}", f"output_b{b:g}"]
+        columns += [u, y]
+    return header, columns
 
 
 # --------------------------------------------------------------------------- equivalent delay
@@ -213,14 +259,15 @@ def overlay_data(models: dict, omega) -> dict:
     return out
 
 
-def overlay_plot(data: dict, title: str):
-    """Amplitude and phase of every curve on shared axes, one colour each."""
+def overlay_plot(data: dict, title: str, ratio: str = "d/d_c"):
+    """Amplitude and phase of every curve on shared axes, one colour each; ``ratio`` the response's
+    name in LaTeX."""
     fig, amp, ph = _bode_panels(title)
     w = data["omega"]
     for n, (label, (level, phase)) in enumerate(data["curves"].items()):
         amp.plot(w, level, color=f"C{n}", lw=1.1, label=label)
         ph.plot(w, phase, color=f"C{n}", lw=1.1)
-    amp.set_ylabel("|d/d_c| (dB)")
+    amp.set_ylabel(f"{mathtext(f'|{ratio}|')} (dB)")
     amp.legend(fontsize=8, loc="lower left")
     return _finish_bode(fig, amp, ph, w, "phase (deg)")
 
@@ -265,14 +312,16 @@ def _pole(p: complex, var: str = "z") -> str:
 
 
 def metrics_data(cfg, model: HybridModel, translation, alias_b, reference=None, reference_label: str = "",
-                 band: tuple[float, float] | None = None) -> dict:
+                 band: tuple[float, float] | None = None, simulated: bool = True) -> dict:
     """The Sec. IV.A metrics of one configuration as table rows (strings), and the raw values.
 
     ``alias_b``: the test frequencies (rad/s) of the first-alias attenuation; ``reference``: a
     :class:`HybridModel` or (num, den) in s to measure the mismatch and the excess delay against
     (``reference_label`` names it), or None; ``band``: the mismatch band (default 1e-3 pi/T to the first -180 deg of the phase of d/d_c, or pi/T).
     ``cfg`` None: ``model`` is a lifted loop; its poles (in p = e^{sT}) are the closed loop's and
-    no open-loop margins are computed.
+    no open-loop margins are computed.  ``simulated``: the reference is the system simulated (its
+    excess delay is what the simulator adds, which transport-delay limits bound), not another
+    implementation.
     """
     if cfg is None:
         poles = np.array(sorted(model.poles, key=lambda q: (-abs(q), q.real, q.imag)), dtype=complex)
@@ -319,6 +368,12 @@ def metrics_data(cfg, model: HybridModel, translation, alias_b, reference=None, 
                        "excess_band": f"{rel.band[0]:.4g} to {rel.band[1]:.4g}"}
     out["values"].update(max_amplitude_db=mm.max_amplitude_db, max_phase_deg=mm.max_phase_deg,
                          excess_delay_s=rel.delay)
+    if not simulated:
+        out["standards"] = {"source": source, "applies": False, "rows": [], "text": Prose(Prose.quote(
+            f"The reference, {reference_label}, is another implementation, not the system simulated: the excess delay "
+            f"against it, {rel.delay * 1000:.1f} ms, is a difference between two simulators, so transport-delay limits, "
+            "which bound the delay a simulator adds to the system it simulates, do not apply to it."))}
+        return out
     verdicts = F.delay_against_standards(rel.delay)
     text = (f"The excess delay against {reference_label}, {rel.delay * 1000:.1f} ms, stands in here for the "
             "transport-delay (latency) test: it is the phase slope of the computed loop against the system it "
@@ -336,47 +391,60 @@ def metrics_data(cfg, model: HybridModel, translation, alias_b, reference=None, 
 
 # --------------------------------------------------------------------------- one configuration
 
-def system_data(cfg, model: HybridModel, translation, label: str, stem: str | tuple[str, str], *, sinusoid_b: float | None = None,
-                alias_b=None, reference=None, reference_label: str = "", frequency_caption: str = "",
-                sinusoid_caption: str = "", aliases: int = ALIASES, sinusoid_n: int = PHANTOM_N) -> tuple[dict, list[Artifact]]:
-    """One configuration's figures (frequency response with aliases, sinusoid) and metrics.
+def system_data(cfg, model: HybridModel, translation, label: str, stem: str | tuple[str, str], *, sinusoid_b=None,
+                alias_b=None, reference=None, reference_label: str = "", simulated: bool = True,
+                frequency_caption=None, sinusoid_caption=None, aliases: int = ALIASES, sinusoid_n: int = PHANTOM_N,
+                names: dict | None = None) -> tuple[dict, list[Artifact]]:
+    """One configuration's figures (frequency response with aliases, sinusoids) and metrics.
 
     ``stem``: the figures' file stem (``<stem>_frequency``, ``<stem>_sinusoid``) or both stems.
+    ``sinusoid_b``: the sinusoids' b (one or several, rad/s); default the loop's bandwidth and, where
+    it is three times higher, a quarter of the folding frequency, pi/(4T) (eight samples a period,
+    where the held output's steps show).  ``names``: FORTRAN name -> LaTeX (default the
+    configuration's ``[names]``): the figures and captions name the signals as the report does.
     An unstable loop gets its metrics (poles, margins) and no figure.
     """
     stems = (f"{stem}_frequency", f"{stem}_sinusoid") if isinstance(stem, str) else tuple(stem)
+    tex = signal_names(cfg, names)
+    output, input_ = signal_latex(tex, model.output), signal_latex(tex, model.input)
+    ratio = f"{output}/{input_}"
     # a configuration's title may carry $...$ formulas (validated when read): set as mathematics in
     # the text and by matplotlib's mathtext in the figures' titles
-    data = {"label": configured(label), "output": model.output, "input": model.input, "hold": model.hold,
+    source = label.source if isinstance(label, Prose) else label
+    data = {"label": configured(source), "output": model.output, "input": model.input, "hold": model.hold,
             "hold_note": HOLD_NOTES[model.hold], "T": f"{model.T:g}", "figures": [],
             # a multirate loop's T is its common period, the period of its aliases
             "T_name": "frame time" if cfg is not None else "common period"}
     artifacts: list[Artifact] = []
-    b_sin = sinusoid_b
-    if model.stable:
-        b_sin = b_sin or bandwidth(model)
-    alias_b = alias_b if alias_b is not None else ([b_sin] if b_sin else [])
-    data["metrics"] = metrics_data(cfg, model, translation, alias_b, reference, reference_label)
+    bs = tuple(np.atleast_1d(sinusoid_b)) if sinusoid_b is not None else ()
+    if model.stable and not bs:
+        bw, quarter = bandwidth(model), np.pi / (4 * model.T)
+        bs = (bw, quarter) if quarter > 3 * bw else (bw,)
+    alias_b = alias_b if alias_b is not None else list(bs[:1])
+    data["metrics"] = metrics_data(cfg, model, translation, alias_b, reference, reference_label, simulated=simulated)
     if not model.stable or not data["metrics"]["stable"]:
         return data, artifacts
     fd = frequency_data(model, frequency_grid(model.T), aliases)
     header, columns = frequency_columns(fd)
-    title = f"{label}\nd/d_c = {model.output}/{model.input} with aliases"
+    title = f"{source}\n{mathtext(ratio)} with aliases"
     f, arts = figure_with_csv(frequency_plot(fd, title), stems[0], header, columns,
-                              frequency_caption or Prose(f"Frequency response $d/d_c$ = {model.output}/{model.input} "
-                                                         f"with aliases (Eqs. 16-17): {label}"))
+                              frequency_caption or Prose(f"Frequency response ${ratio}$ with aliases (Eqs. 16-17): "
+                                                         f"{source}"))
     data["figures"].append(f)
     artifacts += arts
     if model.hold != "impulse":
-        sd = sinusoid_data(cfg, model, b_sin, N=sinusoid_n)
-        title = f"{label}\n{model.output} for {model.input} = sin({b_sin:.4g} t), steady state"
-        f, arts = figure_with_csv(sinusoid_plot(sd, title), stems[1], ["t_s", "input", "output"],
-                                  [sd["t"], sd["input"], sd["output"]],
-                                  sinusoid_caption or configured(f"{title.replace(chr(10), ': ')}, exact at t = "
-                                                                 f"kT/{sd['N']} (Eqs. 18-19)"))
+        sd = sinusoid_data(cfg, model, bs, N=sinusoid_n)
+        b_text = " and ".join(f"{b:.4g}" for b in bs)
+        command = mathtext(input_ + r" = \sin(bt)")
+        title = f"{source}\n{mathtext(output)} for {command}, steady state"
+        header, columns = sinusoid_columns(sd)
+        f, arts = figure_with_csv(sinusoid_plot(sd, title, (input_, output)), stems[1], header, columns,
+                                  sinusoid_caption or Prose(f"{source}: the steady-state ${output}$ for "
+                                                            f"${input_} = \\sin(bt)$, $b$ = {b_text} rad/s, exact at "
+                                                            f"$t = kT/{sd['N']}$ (Eqs. 18-19)"))
         data["figures"].append(f)
         artifacts += arts
-    data["sinusoid_b"] = f"{b_sin:.4g}"
+    data["sinusoid_b"] = ", ".join(f"{b:.4g}" for b in bs)
     return data, artifacts
 
 

@@ -103,7 +103,10 @@ def _note(tr: Translation, note: dict) -> dict:
             for q, zq in zip(ct.equations.equations, ct.z_equations):
                 if q.assignment.target == note["variable"]:
                     derived = zq.math if note.get("form", "z_domain") == "z_domain" else Math.of(q.equation)
-    return {"where": note["where"], "printed": note.get("printed", ""), "text": note["text"], "derived": derived}
+    # the printed form is a formula (checked by the names' grammar when read), the text has its
+    # formulas between $ signs: both typeset, never shown as LaTeX source
+    printed = Math(note["printed"]) if note.get("printed") else ""
+    return {"where": note["where"], "printed": printed, "text": configured(note["text"]), "derived": derived}
 
 
 def _shown(label, expr) -> list:

@@ -163,20 +163,22 @@ def _figures() -> tuple[dict[str, list[dict]], list]:
             fig = figs.fig2_plot(data, f"Fig. {letters[case.key]} regenerated: {case.label}")
             header, cols = (["omegaT", "amplitude_dB", "phase_no_delay_deg", "phase_T_delay_deg"],
                             [data["omegaT"], data["amplitude_db"], data["phase_no_delay"], data["phase_delay"]])
-            caption = Prose(f"Fig. {letters[case.key]} regenerated, {case.label}: amplitude ratio and phase "
+            caption = Prose(f"{case.label}: amplitude ratio and phase "
                        r"difference of $(1/T)\,G(z, \Delta)$ at $z = e^{j\omega T}$ relative to the ideal integrator $1/(j\omega T)$; "
                        "phase without (solid) and with (dashed) the one-frame delay. "
                        f"Dotted: ±{AMPLITUDE_DB:g} dB and ±{PHASE_DEG:g} deg; "
-                       "dash-dot: the folding frequency ωT = π; dots: the computed Table 2 limits.")
+                       "dash-dot: the folding frequency ωT = π; dots: the computed Table 2 limits. "
+                       f"Regenerates Fig. {letters[case.key]} of the source.")
         else:
             data = figs.fig3_data(*d, limits)
             fig = figs.fig3_plot(data, f"Fig. {letters[case.key]} regenerated: {case.label}")
             header, cols = (["omegaT", "amplitude_dB", "phase_T_delay_deg"],
                             [data["omegaT"], data["amplitude_db"], data["phase_delay"]])
-            caption = Prose(f"Fig. {letters[case.key]} regenerated, {case.label}: "
+            caption = Prose(f"{case.label}: "
                        r"$(1/T)G_1\,(1/T)G_2\,e^{-j\omega T}$ (Eq. 14) relative to the ideal double integrator $1/(j\omega T)^2$. "
                        f"Dotted: ±{AMPLITUDE_DB:g} dB and ±{PHASE_DEG:g} deg; "
-                       "dash-dot: ωT = π; dots: the computed Table 2 limits.")
+                       "dash-dot: ωT = π; dots: the computed Table 2 limits. "
+                       f"Regenerates Fig. {letters[case.key]} of the source.")
         arts += figs.artifacts(fig, stem, header, cols)
         out.append({"pdf": f"figures/{stem}.pdf", "svg": f"figures/{stem}.svg", "csv": f"figures/{stem}.csv",
                     "caption": caption, "width": "0.62"})

@@ -23,6 +23,7 @@ import sympy as sp
 from ..checks.routes import fundamental_rows, simulator_ledger
 from ..core.agreement import TOLERANCES, paired_poles
 from ..core.errors import DerivationError
+from ..core.printing import Prose
 from ..core.ledger import Ledger
 from ..program.config import Configuration, load_configuration
 from ..report.output import Artifact
@@ -78,8 +79,11 @@ def _fifty_seventy() -> tuple[dict, list[Artifact], Ledger]:
     system, artifacts = system_data(
         None, model, None, "Case 3's programs at 50 ms and 70 ms", ("beyond_50_70_frequency", "beyond_50_70_sinusoid"),
         sinusoid_b=SINUSOID_B, reference=models()["case3"][2], reference_label="Case 3 (both computers at 50 ms)",
-        frequency_caption="50 ms against 70 ms: d/d_c with aliases (T = 350 ms, the common period)",
-        sinusoid_caption=f"50 ms against 70 ms: d for d_c = sin({SINUSOID_B:g} t), steady state, exact at every t",
+        simulated=False,
+        frequency_caption=Prose("50 ms against 70 ms: $d/d_c$ with aliases ($T$ = 350 ms, the common period)"),
+        sinusoid_caption=Prose(f"50 ms against 70 ms: $d$ for $d_c = \\sin(bt)$, $b$ = "
+                               f"{' and '.join(f'{b:g}' for b in SINUSOID_B)} rad/s, steady state, exact at every $t$"),
+        names=cfg.names,
         sinusoid_n=70)
     return {"phases": ", ".join(f"{k} {v}" for k, v in cfg.timing.phases.items()),
             "period_ms": f"{float(cfg.timing.period) * 1000:g}", "system": system,

@@ -160,13 +160,15 @@ def section(checks: list[CheckResult], row) -> Section:
         frequency_caption=Prose("Case 4 frequency response of $d/d_c$, the fundamental and the aliases "
                                 "$i = \\pm 1, \\pm 2, \\pm 3$ ($T$ = 150 ms, the common period): the even aliases are "
                                 "the 8400's hold at $T/2$"),
-        sinusoid_caption=Prose(f"Case 4 response of $d$ to the sinusoidal input $d_c = \\sin({SINUSOID_B:g} t)$, "
-                               "steady state, exact at every $t$ (the 8400's held output)"),
+        sinusoid_caption=Prose("Case 4 response of $d$ to sinusoidal inputs $d_c = \\sin(bt)$, "
+                               f"$b$ = {' and '.join(f'{b:g}' for b in SINUSOID_B)} rad/s, steady state, exact at every "
+                               "$t$ (the 8400's held output)"),
+        names=case4_response.simulation_configuration().names,
         aliases=case4_response.ALIASES, sinusoid_n=48)
     grid = frequency_grid(reference.T)
     od = overlay_data({**{f"Case {k[-1]}": m for k, (_, _, m) in models().items()}, "Case 4": m4}, grid)
     header, columns = overlay_columns(od)
-    overlay, arts = figure_with_csv(overlay_plot(od, "Cases 1-4: d/d_c, fundamental"), "case4_overlay", header,
+    overlay, arts = figure_with_csv(overlay_plot(od, "Cases 1-4: $d/d_c$, fundamental"), "case4_overlay", header,
                                     columns, Prose("Cases 1-4 together: the fundamental of $d/d_c$ (curve1..curve4 = "
                                                    "Cases 1..4 in the CSV)"))
     artifacts += arts

@@ -285,7 +285,7 @@ def figure_data(cases, points: int = 400) -> dict:
     return {"omega": omega, "curves": curves, "fits": fits, "crossover": crossover(), "probes": (lo, hi)}
 
 
-def section_data(cases, stem: str, title: str, caption) -> tuple[dict, list]:
+def section_data(cases, stem: str, title: str, caption: Prose) -> tuple[dict, list]:
     """The template's data (macro ``delay_parts``) and the figure's artifacts (PDF, SVG, CSV)."""
     from ..report.response_figures import equivalent_delay_plot, figure_with_csv
 
@@ -294,7 +294,7 @@ def section_data(cases, stem: str, title: str, caption) -> tuple[dict, list]:
     header = ["omega_rad_s"] + [f"curve{k}_ms" for k in range(1, len(names) + 1)]
     figure, artifacts = figure_with_csv(equivalent_delay_plot(d, title), stem, header,
                                         [d["omega"]] + [d["curves"][n][0] for n in names],
-                                        Prose(f"{caption} (" + "; ".join(f"curve{k} = {Prose.quote(n)}"
+                                        Prose(f"{caption.source} (" + "; ".join(f"curve{k} = {Prose.quote(n)}"
                                                                         for k, n in enumerate(names, 1)) + " in the CSV)"))
     lo, hi = probes()
     return {"text": summary(cases), "rows": rows(cases), "figure": figure, "low": f"{lo:.3g}", "high": f"{hi:.3g}"}, artifacts

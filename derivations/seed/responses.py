@@ -49,9 +49,11 @@ __all__ = ["ALIAS_B", "ALIAS_TABLE_B", "SINUSOID_B", "FIGURES", "CLAIMS_FILE", "
 ALIAS_B = 0.3
 #: The frequencies of the attenuation table (ALIAS_B among them).
 ALIAS_TABLE_B = (0.1, ALIAS_B, 1.0, 3.0)
-#: The sinusoid of Figs. 15, 18, 22 (rad/s): above the resonance near 0.3 rad/s, where the
-#: held output's steps show, within a decade of it.
-SINUSOID_B = 1.0
+#: The sinusoids of Figs. 15, 18, 22 ("Sinusoidal Inputs", rad/s): 1 rad/s, above the resonance
+#: near 0.3 rad/s and within a decade of it, where a held output's step is about bT = 5 % of its
+#: amplitude; and 10 rad/s (bT = 0.5 at 50 ms: about 13 samples a period), where the digital effects
+#: the seed calls prominent -- the hold's steps -- can be seen.
+SINUSOID_B = (1.0, 10.0)
 #: Case -> (frequency-response figure, sinusoid figure), the seed's numbers.
 FIGURES = {"case1": (14, 15), "case2": (17, 18), "case3": (21, 22)}
 CLAIMS_FILE = REGISTRY_DIR / "responses.toml"
@@ -119,17 +121,18 @@ def section(checks: list[CheckResult]) -> Section:
             cfg, model, tr, f"{label} (Figs. {f_freq}, {f_sin})", (f"fig{f_freq}_{key}_frequency", f"fig{f_sin}_{key}_sinusoid"),
             sinusoid_b=SINUSOID_B, alias_b=ALIAS_TABLE_B, reference=ref,
             reference_label="Case 1, the system to be simulated" if ref is not None else "",
-            frequency_caption=f"The seed's Figure {f_freq} regenerated: {label} frequency response of d/d_c, the fundamental "
-                              "and the aliases i = ±1, ±2 (Eqs. 16-17)",
-            sinusoid_caption=f"The seed's Figure {f_sin} regenerated: {label} response of d to the sinusoidal input "
-                             f"d_c = sin({SINUSOID_B:g} t), steady state, exact at t = kT/16 (Eqs. 18-19)")
+            frequency_caption=Prose(f"{label} frequency response of $d/d_c$: the fundamental and the aliases "
+                                    f"$i = \\pm 1, \\pm 2$ (Eqs. 16-17). Regenerates Fig. {f_freq} of the source"),
+            sinusoid_caption=Prose(f"{label} response of $d$ to sinusoidal inputs $d_c = \\sin(bt)$, "
+                                   f"$b$ = {' and '.join(f'{b:g}' for b in SINUSOID_B)} rad/s, steady state, exact at "
+                                   f"$t = kT/16$ (Eqs. 18-19). Regenerates Fig. {f_sin} of the source"))
         if key == "case1":
             data["metrics"]["reference"] = "Case 1 is the reference itself (the system to be simulated)"
         systems.append(data)
         artifacts += arts
     od = overlay_data({_LABELS[k]: m for k, (_, _, m) in ms.items()}, frequency_grid(reference.T))
     header, columns = overlay_columns(od)
-    overlay, arts = figure_with_csv(overlay_plot(od, "Cases 1-3: d/d_c, fundamental"), "responses_overlay",
+    overlay, arts = figure_with_csv(overlay_plot(od, "Cases 1-3: $d/d_c$, fundamental"), "responses_overlay",
                                     header, columns, "Cases 1-3 together: the fundamental of d/d_c "
                                     "(curve1 = Case 1, curve2 = Case 2, curve3 = Case 3 in the CSV)")
     artifacts += arts
@@ -156,6 +159,10 @@ def section(checks: list[CheckResult]) -> Section:
                                    "around ($K = 0.3^2\\sqrt{2}$, $Z_w = -0.3$; dominant closed-loop poles near 0.32 "
                                    "rad/s, gain crossovers at 0.300 rad/s). The attenuation tables give other b too."),
                                    "Mismatch and excess delay of Cases 2 and 3 are measured against Case 1, the "
-                                   "system the simulations imitate."],
+                                   "system the simulations imitate.",
+                                   "Figs. 16, 19 and 20 of the source, between these, are diagrams: the block diagrams "
+                                   "of Cases 2 and 3 and the two-computer timing diagram. They are not redrawn: what "
+                                   "they show is each case's configuration (its computers, programs, reads and writes), "
+                                   "set out with the case's translation, and the timing rules of Sec. II.D."],
                          "systems": systems, "overlay": overlay, "excess_delay": explanation,
                          "claims": [c.to_json() for c in checks if c.id.startswith("responses.")]})
