@@ -566,16 +566,19 @@ def _compare(args) -> int:
 
 
 def _compare_text(results) -> str:
+    from .core.terminal import prose_text
     from .report.study import columns, conclusion, table_rows
 
     rows, shown = results.rows, columns(results.study)
-    head = ["rank", "candidate"] + [h for _, h, _ in shown]
-    table = [[r["rank"], r["name"].source] + r["cells"] for r in table_rows(rows, shown)]
+    head = ["rank", "candidate"] + [prose_text(h) for _, h, _ in shown]
+    # formulas between $ signs (a reference "$1/s^2$") as text, never as LaTeX source
+    table = [[r["rank"], prose_text(r["name"])] + [prose_text(c) for c in r["cells"]]
+             for r in table_rows(rows, shown)]
     widths = [max(len(str(x[i])) for x in [head] + table) for i in range(len(head))]
     lines = ["  ".join(str(x).ljust(w) if i < 2 else str(x).rjust(w) for i, (x, w) in enumerate(zip(row, widths)))
              for row in [head] + table]
-    errors = [f"  {r['name']}: {r['error']}" for r in rows if r["error"]]
-    return "\n".join(lines + (["failed:"] + errors if errors else []) + ["", conclusion(results), ""])
+    errors = [f"  {prose_text(r['name'])}: {r['error']}" for r in rows if r["error"]]
+    return "\n".join(lines + (["failed:"] + errors if errors else []) + ["", prose_text(conclusion(results)), ""])
 
 
 # --- parser ------------------------------------------------------------------------------

@@ -16,7 +16,7 @@ from derivations.seed.causes import CAUSE_CHARS, likely_cause
     ("identical to the derived formula if read so: sign lost: (a - Z_w) printed as (a + Z_w)", "sign lost in print"),
     ("differs by 0.858 units of the last printed digit; moving the root that far takes a relative error of 2.3e-09 "
      "in the polynomial's coefficients (single precision on the PDP-10 is about 1.5e-08)",
-     "within rounding (2e-09)"),
+     "1980 float rounding (2e-09)"),
     ("differs by 1.25 units of the last printed digit; moving the root that far takes a relative error of 2.0e-05 "
      "in the polynomial's coefficients", "1.2 off; not 1980 rounding"),
     ("differs by 84.8 units of the last printed digit; no OCR reading of '9.0' is stated",
@@ -35,3 +35,14 @@ def test_an_unknown_note_is_cut_to_its_first_clause():
     assert likely_cause("another has a larger band; more") == "another has a larger band"
     long = likely_cause("a reason nobody wrote down before " * 4)
     assert long.endswith(" …") and len(long) <= CAUSE_CHARS + 2
+
+
+#: Words that would have a cause say the value agrees: a cause of a disagreement never uses them.
+AGREEING = ("within", "agrees", "identical")
+
+
+def test_a_disagreements_cause_never_reads_as_agreement():
+    # issue 21: two errata rows said "disagrees" with the cause "within rounding"
+    note = ("differs by 0.858 units of the last printed digit; moving the root that far takes a relative error of "
+            "2.3e-09 in the polynomial's coefficients")
+    assert not any(word in likely_cause(note) for word in AGREEING)

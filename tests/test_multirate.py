@@ -2,6 +2,7 @@
 import json
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from derivations import cli
@@ -73,3 +74,27 @@ def test_frame_slip_configurations_build_their_reports(tmp_path, fast):
     assert len(rows) == 3 and all(r["ratio"] <= MARGIN for r in rows)
     poles = json.loads(next(a for a in artifacts if a.name == "results.json").data)["multirate"]["poles"]
     assert any(abs(im) > 0.1 for _, im in poles)           # the complex pair is there
+
+
+def test_results_json_of_a_multirate_configuration_gives_what_exists(configuration):
+    # issue 21: results.json listed no transfer functions for a multirate configuration
+    from derivations.loops.elements import computer_transfers
+
+    model = transition_model(configuration)
+    transfers = computer_transfers(configuration)
+    out = json.loads(json.dumps(multirate.multirate_results(configuration, model, transfers)))
+    ids = {r["id"] for r in out["transfer_functions"]}
+    assert ids == {f"{name}.{w}_FROM_{r}" for name, c in configuration.computers.items()
+                   for w in c.writes for r in c.reads}
+    # each computer's own functions at its own frame time, whose poles are the lifted loop's elements'
+    times = {r["id"].split(".")[0]: r["frame_time"]["value"] for r in out["transfer_functions"]}
+    assert times == out["multirate"]["frame_times_s"] == {"FCC": 0.05, "SIM": 0.07}
+    m = out["multirate"]
+    assert len(m["poles"]) == len(model.poles) and m["stable"] and m["period_s"] == pytest.approx(0.35)
+    # the response is the transition matrix's fundamental
+    f = model.response(m["response"]["omega_rad_s"][:3]).fundamental
+    assert m["response"]["magnitude_db"][:3] == pytest.approx(list(20 * np.log10(np.abs(f))))
+    assert [q["what"] for q in m["not_derived"]] == ["the closed loop's transfer function in z"]
+    # with a plant path there are no per-computer functions, and the file says why
+    plain = multirate.multirate_results(configuration, model, None)
+    assert plain["transfer_functions"] == [] and len(plain["multirate"]["not_derived"]) == 2

@@ -71,6 +71,19 @@ def test_checks_json_rows(built):
 
 
 @pytest.mark.slow  # a full report build
+def test_no_errata_row_contradicts_its_status(built):
+    # issue 21: a row "disagrees" whose cause said "within rounding"
+    from derivations.seed.causes import likely_cause
+    from test_causes import AGREEING
+
+    rows = json.loads((built / "checks.json").read_text())["published"]
+    disagreeing = [r for r in rows if r["status"] == "disagrees"]
+    assert disagreeing
+    for r in disagreeing:
+        assert not any(word in likely_cause(r["note"]) for word in AGREEING), r["id"]
+
+
+@pytest.mark.slow  # a full report build
 def test_checks_json_matches_the_shipped_schema(built):
     from test_checks_file import validate
 

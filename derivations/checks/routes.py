@@ -62,12 +62,13 @@ def simulator_ledger(title: str, cfg, model, omega, settle: float, cite: str = "
     return ledger, ours, simulated
 
 
-def vector_switch_ledger(cfg, model, omega) -> Ledger:
+def vector_switch_ledger(cfg, model, omega, transfers=None) -> Ledger:
     """The closed-loop poles (paired by assignment) and the fundamental at ``omega`` by the transition
-    matrix ``model`` and by vector switch decomposition of ``cfg``: two cross-checks."""
+    matrix ``model`` and by vector switch decomposition of ``cfg`` (its computers' ``transfers``, if
+    already translated): two cross-checks."""
     from ..responses.lifted import vector_switch_model
 
-    other = vector_switch_model(cfg)
+    other = vector_switch_model(cfg, transfers)
     title = "transition matrix against vector switch decomposition"
     try:
         ours, theirs = paired_poles(model.poles, other.poles)

@@ -53,8 +53,14 @@ _LATEX_RE = re.compile("|".join(re.escape(k) for k in _LATEX_SPECIALS))
 
 
 def escape_latex(text) -> str:
-    """Escape text that is not ours (titles, program variable names) for LaTeX."""
-    return _LATEX_RE.sub(lambda m: _LATEX_SPECIALS[m.group()], str(text))
+    """Escape text that is not ours (titles, program variable names) for LaTeX: shown as written,
+    so ``--`` stays two hyphens (``build.py --full``), never TeX's en dash ligature.
+
+    >>> escape_latex("build.py --full, 50%")
+    'build.py -{}-full, 50\\\\%'
+    """
+    escaped = _LATEX_RE.sub(lambda m: _LATEX_SPECIALS[m.group()], str(text))
+    return escaped.replace("--", "-{}-").replace("--", "-{}-")
 
 
 class Prose:

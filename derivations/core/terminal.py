@@ -13,11 +13,12 @@ bracketed (``\\frac{a}{b}`` -> ``(a)/(b)``) so that its grouping survives on one
 ─
 2
 >>> prose_text("the shift $z^{-1}$ and $\\\\frac{T}{2}$")
-'the shift z^-1 and (T)/(2)'
+'the shift z⁻¹ and (T)/(2)'
 """
 from __future__ import annotations
 
 import functools
+import re
 
 import sympy as sp
 from sympy.printing.pretty.pretty import PrettyPrinter
@@ -53,7 +54,12 @@ def latex_text(tex: str) -> str:
 
     text, walker_db = _converter()
     nodes, _, _ = LatexWalker(tex, latex_context=walker_db, tolerant_parsing=True).get_latex_nodes()
-    return " ".join(text.nodelist_to_text(nodes).split())
+    flat = " ".join(text.nodelist_to_text(nodes).split())
+    # an integer power as Unicode superscripts (s^2 -> s², z^-1 -> z⁻¹); others stay as ^x
+    return re.sub(r"\^(-?[0-9]+)(?![0-9.])", lambda m: m.group(1).translate(_SUPERSCRIPTS), flat)
+
+
+_SUPERSCRIPTS = str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹")
 
 
 class _Printer(PrettyPrinter):
@@ -80,5 +86,8 @@ def pretty(expr) -> str:
 
 def prose_text(text) -> str:
     """Text with ``$...$`` formulas (a :class:`Prose` or its source) with every formula as text."""
-    prose = text if isinstance(text, Prose) else Prose(str(text))
+    try:
+        prose = text if isinstance(text, Prose) else Prose(str(text))
+    except ValueError:      # an unpaired $: the text has no formulas, it is shown as written
+        return str(text)
     return "".join(latex_text(q.tex) if isinstance(q, Math) else q for q in prose.parts)

@@ -23,7 +23,7 @@ from .render import Section, json_bytes
 from .checks_file import checks_artifact, section_verifications
 from .response_figures import bandwidth, system_data
 
-__all__ = ["multirate_sections", "simulator_checks", "route_checks"]
+__all__ = ["multirate_sections", "multirate_results", "simulator_checks", "route_checks", "RESPONSE_POINTS"]
 
 #: The settling time: e^{-30} of the slowest pole, at most this many periods.
 _MAX_PERIODS = 4000
@@ -53,11 +53,59 @@ def simulator_checks(cfg: Configuration, model: TransitionModel) -> Ledger:
                             _test_frequencies(model), periods * model.T)[0]
 
 
-def route_checks(cfg: Configuration, model: TransitionModel) -> Ledger:
+def route_checks(cfg: Configuration, model: TransitionModel, transfers=None) -> Ledger:
     """The closed-loop poles and the fundamental at the test frequencies by vector switch decomposition
     (each computer translated alone, lifted, joined by its buffer registers): a ledger of cross-checks
     (:func:`~derivations.checks.routes.vector_switch_ledger`)."""
-    return vector_switch_ledger(cfg, model, _test_frequencies(model))
+    return vector_switch_ledger(cfg, model, _test_frequencies(model), transfers)
+
+
+#: Frequencies of ``results.json``'s response: geometric from 1e-3 pi/T to pi/T (T the common period).
+RESPONSE_POINTS = 60
+
+
+def multirate_results(cfg: Configuration, model: TransitionModel, transfers=None) -> dict:
+    """``results.json`` of a multirate configuration: what exists, and what does not, said in the file.
+
+    ``transfer_functions``: each computer's own, translated alone at its frame time (the vector
+    switch route's elements, :func:`~derivations.loops.elements.computer_transfers`; ids
+    ``COMPUTER.WRITTEN_FROM_READ``), when ``transfers`` were derived; ``multirate``: the common
+    period, each computer's frames and frame time, the closed-loop poles in p = e^{sT} and as
+    s = ln(p)/T, the stability, the fundamental of the compared output over a grid, and
+    ``not_derived``: what this route does not give, each with why."""
+    from .results import transfer_results
+
+    poles = sorted(model.poles, key=lambda q: (-abs(q), q.real, q.imag))
+    T = float(cfg.timing.period)
+    missing = [{"what": "the closed loop's transfer function in z",
+                "why": "computers at different rates make the loop periodically time-varying: it has no single "
+                       "z-domain transfer function; its lifted form over the common period is a matrix in "
+                       "p = e^{sT}, whose closed-loop poles are listed"}]
+    if transfers is None:
+        why = ("a continuous plant between two rates needs its own lift: the vector switch route splits computers "
+               "only" if cfg.plant else "data skew reads inputs between frame starts, which the translator does "
+               "not model" if cfg.skewed else "not derived in this build")
+        missing.append({"what": "each computer's own transfer functions (the vector switch route's elements)",
+                        "why": why})
+    out = {"transfer_functions": [] if transfers is None else
+           [row for name, ct in transfers.items() for row in transfer_results(ct.translation, [name])]}
+    out["multirate"] = {
+        "period_s": T, "phases": dict(cfg.timing.phases),
+        "frame_times_s": {name: float(q.value) for name, q in cfg.timing.schedules.items()},
+        "poles": [[float(q.real), float(q.imag)] for q in poles],
+        "poles_s": [[float(np.log(complex(q)).real / T), float(np.log(complex(q)).imag / T)]
+                    for q in poles if abs(q) > 0],
+        "stable": model.stable, "output": model.output, "input": model.input,
+        "not_derived": missing}
+    if model.stable:
+        omega = np.geomspace(1e-3 * np.pi / model.T, np.pi / model.T, RESPONSE_POINTS)
+        f = model.response(omega).fundamental
+        out["multirate"]["response"] = {"omega_rad_s": [float(w) for w in omega],
+                                        "magnitude_db": [float(v) for v in 20 * np.log10(np.abs(f))],
+                                        "phase_deg": [float(v) for v in np.angle(f, deg=True)],
+                                        "what": f"the fundamental of {model.output}/{model.input} "
+                                                "(Eq. 16: the continuous output's component at b)"}
+    return out
 
 
 def multirate_sections(cfg: Configuration, progress) -> tuple[list[Section], list[Artifact]]:
@@ -83,17 +131,20 @@ def multirate_sections(cfg: Configuration, progress) -> tuple[list[Section], lis
         step = ledgers[-1].steps[-1]
         notes.append(f"Checked against the event-driven simulator: {step.action}: {step.measured:.1e} "
                      "(normwise relative).")
-        if not cfg.plant and not cfg.skewed:
+    transfers = None
+    if not cfg.plant and not cfg.skewed:
+        from ..loops.elements import computer_transfers
+
+        progress("translating each computer alone at its frame time (vector switch decomposition)")
+        transfers = computer_transfers(cfg)
+        if model.stable:
             progress("checking the transition matrix against vector switch decomposition")
-            ledgers.append(route_checks(cfg, model))
+            ledgers.append(route_checks(cfg, model, transfers))
             poles, fundamental = ledgers[-1].steps
             notes.append("Checked against vector switch decomposition (each computer translated alone at its "
                          f"frame time, lifted, joined by its buffer registers): poles {poles.measured:.1e}, "
                          f"the fundamental {fundamental.measured:.1e} (normwise relative).")
-    results = {"multirate": {"period_s": float(cfg.timing.period), "phases": dict(cfg.timing.phases),
-                             "poles": [[float(q.real), float(q.imag)] for q in
-                                       sorted(model.poles, key=lambda q: (-abs(q), q.real, q.imag))],
-                             "stable": model.stable}}
+    results = multirate_results(cfg, model, transfers)
     section = Section("responses", "Fidelity: hybrid frequency response, response between samples, metrics",
                       "Eqs. 16-19; Sec. IV.A-B", data, artifacts, template="responses",
                       ledgers=[L.to_data() for L in ledgers])

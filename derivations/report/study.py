@@ -157,6 +157,17 @@ def _overlay(results: StudyResults, stem: str):
     return figure_with_csv(fig, stem, header, columns, Prose(caption))
 
 
+def _compared(study) -> Prose:
+    """The compared ratio under the report names of the first configuration the study names (the
+    reference's, else a candidate's), with its program variables: never ASCII ``D/DC``."""
+    from .response_figures import signal_latex
+
+    variant = study.reference.variant or (study.candidates[0].base if study.candidates else None)
+    names = variant.configuration().names if variant is not None else {}
+    out, inp = study.comparison.output, study.comparison.input
+    return Prose(f"${signal_latex(names, out)}/{signal_latex(names, inp)}$ (the programs' {out} against {inp})")
+
+
 def study_section(results: StudyResults, key: str = "study", stem: str | None = None,
                   findings: str = "") -> Section:
     """The study's section; ``findings`` (the seed's reading of the numbers) follows the conclusion."""
@@ -172,7 +183,7 @@ def study_section(results: StudyResults, key: str = "study", stem: str | None = 
         "reference": Prose(study.reference.name),
         "signal": "the continuous (held) output, the fundamental of Eq. 16" if comparison.signal == "held"
                   else "the output at the frame starts, as Eqs. 12 and 14 compare",
-        "compared": f"{comparison.output}/{comparison.input}",
+        "compared": _compared(study),
         "band": f"{comparison.band[0]:g} to {comparison.band[1]:g} rad/s",
         "criterion": CRITERIA[comparison.criterion][3],
         "columns": [h for _, h, _ in columns(study)],

@@ -134,19 +134,23 @@ class TransitionModel:
         if len(omega):
             walks = [self._walk(b) for b in omega]
             ws = omega[:, None] + 2 * np.pi * idx[None, :] / self.T
+            # a segment's kernel depends on its length and w only: two rates' period has few
+            # distinct lengths (30/100 ms: 13 segments of 3 lengths), each computed once
+            kernels: dict[float, np.ndarray] = {}
             for k, (start, h, _) in enumerate(walks[0]):   # every walk has the same segments
-                out += self._integrals(start, h, np.array([walk[k][2] for walk in walks]), ws)
+                key = round(h / self.T, 12)
+                if key not in kernels:
+                    kernels[key] = self._kernel(h, ws)
+                out += self._integrals(start, kernels[key], np.array([walk[k][2] for walk in walks]), ws)
         return HybridResponse(omega, idx, out / self.T, self.T, self.output, self.input, self.hold)
 
-    def _integrals(self, start: float, h: float, S: np.ndarray, ws: np.ndarray) -> np.ndarray:
-        """int_start^{start+h} g(tau) e^{-j w tau} d tau on one segment, for each test frequency's
-        state (rows of ``S``) and each of its frequencies w (the row of ``ws``)."""
-        shift = np.exp(-1j * ws * start)
+    def _kernel(self, h: float, ws: np.ndarray) -> np.ndarray:
+        """What int_0^h g(tau) e^{-j w tau} d tau takes from a segment of length ``h`` for each w of
+        ``ws``: a held value's int_0^h e^{-j w tau} d tau, or for a plant output the last row of Van
+        Loan's block exponential (the integrals of C e^{A tau} and of C Gamma(tau) against e^{-j w tau})."""
         if self.readout[0] == "held":
-            v = S[:, self.readout[1]][:, None]
             with np.errstate(divide="ignore", invalid="ignore"):
-                piece = np.where(ws == 0, h, (1 - np.exp(-1j * ws * h)) / (1j * np.where(ws == 0, 1, ws)))
-            return v * shift * piece
+                return np.where(ws == 0, h, (1 - np.exp(-1j * ws * h)) / (1j * np.where(ws == 0, 1, ws)))
         _, xs, u, plant = self.readout
         m = len(xs)
         flat = ws.reshape(-1)
@@ -156,9 +160,19 @@ class TransitionModel:
         block[:, :m, m] = plant.B[:, 0][None]
         block[:, m, m] = -1j * flat
         block[:, m + 1, :m] = plant.C[0][None]
-        rows = scipy.linalg.expm(block * h)[:, m + 1, :m + 1].reshape(ws.shape + (m + 1,))
+        return scipy.linalg.expm(block * h)[:, m + 1, :m + 1].reshape(ws.shape + (m + 1,))
+
+    def _integrals(self, start: float, kernel: np.ndarray, S: np.ndarray, ws: np.ndarray) -> np.ndarray:
+        """int_start^{start+h} g(tau) e^{-j w tau} d tau on one segment, for each test frequency's
+        state (rows of ``S``) and each of its frequencies w (the row of ``ws``); ``kernel`` the
+        segment's :meth:`_kernel`."""
+        shift = np.exp(-1j * ws * start)
+        if self.readout[0] == "held":
+            return S[:, self.readout[1]][:, None] * shift * kernel
+        _, xs, u, _ = self.readout
+        m = len(xs)
         x0, u0 = S[:, list(xs)], S[:, u]
-        return shift * (np.einsum("fam,fm->fa", rows[..., :m], x0) + rows[..., m] * u0[:, None])
+        return shift * (np.einsum("fam,fm->fa", kernel[..., :m], x0) + kernel[..., m] * u0[:, None])
 
     def sampled(self, omega) -> np.ndarray:
         """d(kT)/d_c(kT) for d_c = e^{jbt}: the output just after the period's first frame start,

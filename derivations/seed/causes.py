@@ -30,7 +30,9 @@ def _ocr(m: re.Match) -> str:
 def _root(m: re.Match) -> str:
     needed = float(m["needed"])
     if needed <= 10 * SINGLE_PRECISION:
-        return f"within rounding ({needed:.0e})"
+        # the cause of a disagreement, never a verdict: the printed root disagrees, and 1980's
+        # single-precision arithmetic could move it that far (issue 21: not "within rounding")
+        return f"1980 float rounding ({needed:.0e})"
     return f"{float(m['units']):.2g} off; not 1980 rounding"
 
 

@@ -46,7 +46,7 @@ from . import responses
 from . import studies
 from . import translation as seed_translation
 from .case_result import CaseResult
-from .display import displayed
+from .display import NOTATION, displayed
 from .outline import SECTION_KEYS
 from .table2 import transcribed
 from .sources import BUILTIN, REGISTRY_DIR, SEED_SOURCES
@@ -56,6 +56,7 @@ from .formulation import control_ledger
 from ..report.cache import OFF, Cache
 from ..report.output import Artifact
 from .parameters import infer_T_L, seed_parameters
+from ..report.response_figures import mathtext
 from ..report.pole_zero import pole_zero_artifacts
 from ..report.checks_file import checks_artifact, section_verifications
 from ..report.results import results_artifact
@@ -95,7 +96,7 @@ def _case_section(result: CaseResult, title: str, cite: str, checks: list[CheckR
         figure, artifacts = pole_zero_artifacts(
             result.forms[label], entries, f"{result.key}.{name}",
             f"{title.split(':')[0]}: poles and zeros of {label}, computed (blue) and as printed (red)",
-            f"{result.key}_pole_zero", short_title=f"{title.split(':')[0]}: {label}")
+            f"{result.key}_pole_zero", short_title=f"{title.split(':')[0]}: {mathtext(NOTATION.get(label, label))}")
         return figure, artifacts, [L.to_data() for L in result.ledgers], [
             {"label": Math(label.replace("^T", "^{T}")), "math": form.math()} for label, form in result.forms.items()]
     # the figure and the typeset ledgers are functions of the case's derivation and the

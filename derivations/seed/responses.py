@@ -152,7 +152,7 @@ def section(checks: list[CheckResult]) -> Section:
                          "notes": [Prose("In Case 1 $d$ is the airframe's continuous flight path. In Cases 2 and 3 $d$ is a "
                                    "computer's variable: the continuous $d$ here is the simulator computer's output "
                                    "$d^T$, the value computed in the previous frame and written at frame start, held "
-                                   "by the DAC, a zero-order hold $M_0(s)$ (Eq. 17) -- what a display or motion base "
+                                   "by the DAC, a zero-order hold $M_0(s)$ (Eq. 17): what a display or motion base "
                                    "receives."),
                                    Prose(f"The printed claim on the first alias gives no frequency; it is checked at "
                                    f"b = {ALIAS_B} rad/s, stated before computing: the frequency the design is built "

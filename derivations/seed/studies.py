@@ -81,8 +81,8 @@ def _frames(results: StudyResults) -> str:
     both = sorted((r for r in results.rows if r["name"].startswith("Case 3, both")), key=_ms)
     return ("With the flight control computer at its 50 ms and the simulation computer at "
             + ", ".join(f"{_ms(r):g} ms: fidelity {r['fidelity']:.4f}" for r in sim)
-            + (" -- the faster simulation computer is the more faithful." if better else
-               " -- a faster simulation computer is not always the more faithful.")
+            + (": the faster simulation computer is the more faithful." if better else
+               ": a faster simulation computer is not always the more faithful.")
             + " Changing both computers' frame time also changes the flight control law's own discretisation "
             "(its derivative (E - EP)/DT), which Case 1 runs at 50 ms; that comparison ("
             + ", ".join(f"{_ms(r):g} ms: {r['fidelity']:.4f}" for r in both)
