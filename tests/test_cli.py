@@ -335,15 +335,32 @@ def test_audit_prints_every_step_and_its_verification():
     from derivations.loops.translate import translate
     from derivations.program.config import load_configuration
 
+    from derivations.core.terminal import prose_text
+
     ledgers = translate(load_configuration(EXAMPLE)).ledgers
     text = result.stdout
     assert text.count("\nLedger ") == len(ledgers)
     for ledger in ledgers:
-        assert ledger.title in text
+        assert prose_text(ledger.title) in text
         for step in ledger.steps:
-            assert f"{step.check}: {step.evidence}" in text
+            assert f"{step.check}: {prose_text(step.evidence)}" in text
     steps = sum(len(L.steps) for L in ledgers)
     assert f"{steps} steps in {len(ledgers)} ledgers" in text
+
+
+@pytest.mark.slow   # the seed's translation, and Case 4's lifts and simulation
+@pytest.mark.parametrize("case", ["case1", "case4"])
+def test_audit_of_a_seed_case_reads_as_text(case, capsys):
+    # issue 21: audit printed a mix of sympy and LaTeX, and exited 2 on Case 4
+    assert cli.main(["audit", case]) == 0
+    text = capsys.readouterr().out
+    results = [line for line in text.split("\n") if line.startswith("        ")]
+    assert results and not any("\\" in line or "{}" in line for line in results)
+    assert "$" not in text
+    if case == "case4":
+        assert "Case 4 buffer register" in text and "the event-driven simulator" in text
+    else:
+        assert "δ_T_c[n + 1]" in text and "ė̂[n + 1]" in text
 
 
 def test_audit_into_a_closed_pipe_stops_quietly():
@@ -421,7 +438,7 @@ def test_a_full_tmpdir_is_exit_2_in_one_line(report, tmp_path):
 def test_audit_of_a_missing_target_is_one_line(capsys):
     assert cli.main(["audit", "case9"]) == 2
     assert capsys.readouterr().err.splitlines() == [
-        "case9: neither a built-in case (case1, case2, case3) nor a configuration file"]
+        "case9: neither a built-in case (case1, case2, case3, case4) nor a configuration file"]
 
 
 def test_check_with_an_unreadable_pinned_file_is_one_line(tmp_path, capsys):

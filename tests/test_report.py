@@ -297,6 +297,49 @@ def test_no_ascii_math_reaches_the_reader(built, built_full):
     assert found == {name: {} for name in found}
 
 
+#: What must not reach a reader of the PDF's text layer (issue 21): LaTeX source, the spacing caret
+#: U+02C6 of a caret set as text, an en dash where a command's "--" was meant.
+PDF_SOURCE = {"LaTeX command": r"\\[A-Za-z]+", "modifier caret": "\u02c6", "en dash option": r"\u2013[a-z]"}
+
+
+def _pdf_text(pdf: Path) -> str:
+    """The PDF's text as a reader copies it (poppler's pdftotext), file names and check ids taken out."""
+    import re
+    import shutil
+    import subprocess
+
+    if shutil.which("pdftotext") is None:
+        pytest.skip("pdftotext (poppler) is not installed")
+    text = subprocess.run(["pdftotext", str(pdf), "-"], capture_output=True, text=True, check=True).stdout
+    text = re.sub(r"\S*(?:figures/|\.csv|\.toml|\.f\b|\.py\b)\S*", " ", text)
+    # check ids (t2.best.single_T, case1.gm0.zero1) are names, not formulas
+    return re.sub(r"\b[a-z][a-z0-9]*(?:\.[A-Za-z0-9_{},]+)+", " ", text)
+
+
+def _pdf_issues(text: str) -> dict:
+    import re
+
+    found = dict(_ascii_math(text))
+    for name, pattern in PDF_SOURCE.items():
+        hits = [text[max(0, m.start() - 50):m.end() + 20] for m in re.finditer(pattern, text)]
+        if hits:
+            found[name] = hits[:5]
+    return found
+
+
+def test_the_pdf_scan_finds_source_where_there_is_some():
+    text = "Printed: \\hat{e}_{n+1}; s\u02c62 d(s); build.py \u2013full; d/d_c = D/DC; |A_i + jB_i|"
+    assert set(_pdf_issues(text)) >= set(PDF_SOURCE) | {"subscript"}
+    assert _pdf_issues("z ė̂n+1 = dcn − dn and build.py --full") == {}
+
+
+@pytest.mark.slow  # full report builds
+def test_no_source_or_ascii_math_in_the_pdf_text(built, built_full):
+    # the done criterion of issue 21: the default and --full PDF as text, figures included
+    found = {name: _pdf_issues(_pdf_text(d / "report.pdf")) for name, d in (("default", built), ("--full", built_full))}
+    assert found == {name: {} for name in found}
+
+
 @pytest.mark.slow  # a full report build
 def test_the_untypeset_sections_are_still_listed_for_a_reason(built):
     html = (built / "report.html").read_text()
@@ -421,6 +464,21 @@ def test_a_users_formulas_in_titles_are_typeset(tmp_path):
     assert _ascii_math(_html_prose(html)) == {} and _ascii_math(_tex_prose(tex)) == {}
     assert r"closed loop \(y/y_c\)" in tex and "closed loop <math" in html
     assert "$" not in _html_prose(html) and "$y" not in tex
+    # and its PDF's text layer, figures included: the user's symbols, never the seed's d/d_c
+    text = _pdf_text(out / "report.pdf")
+    assert _pdf_issues(text) == {} and "D/DC" not in text
+
+
+@pytest.mark.slow  # a report build with its PDF
+@pytest.mark.parametrize("name", ["pi_euler", "case3_50_70"])
+def test_more_users_reports_have_no_source_or_ascii_math(tmp_path, name):
+    # issue 21: one more example beside double_integrator, single-rate and multirate
+    example = EXAMPLE.parent.parent / name / "system.toml"
+    out = tmp_path / "report"
+    assert build.main(["--config", str(example), "--out", str(out), "--quiet"]) == 0
+    html, tex = (out / "report.html").read_text(), (out / "report.tex").read_text()
+    assert _ascii_math(_html_prose(html)) == {} and _ascii_math(_tex_prose(tex)) == {}
+    assert _pdf_issues(_pdf_text(out / "report.pdf")) == {}
 
 
 @pytest.mark.slow  # a full report build

@@ -50,3 +50,26 @@ def test_section_has_the_seed_figures_with_csvs_and_the_zoh_statement():
     assert [s["hold"] for s in systems] == ["plant", "zoh", "zoh"]
     assert [s["metrics"]["has_reference"] for s in systems] == [False, True, True]
     assert len(sec.data["claims"]) == 3
+    # the regenerated figures say which of the source's they regenerate (issue 21)
+    captions = [f["caption"].source for q in systems for f in q["figures"]]
+    assert [c.rsplit("Regenerates ", 1)[1] for c in captions] == [
+        f"Fig. {n} of the source." for f in R.FIGURES.values() for n in f]
+    # and the response between samples is checked against the simulator: rows of checks.json
+    (ledger,) = sec.ledgers
+    assert len(ledger["steps"]) == 3 * len(R.SINUSOID_B)
+
+
+def test_the_response_between_samples_agrees_with_the_simulator():
+    from derivations.core.agreement import MARGIN
+
+    ledger = R.intersample_ledger(R.models())
+    assert [q.check for q in ledger.steps] == ["cross-check"] * 3 * len(R.SINUSOID_B)
+    assert all(q.measured / q.tolerance <= MARGIN for q in ledger.steps)
+    # the comparison can fail: a model a hundredth of a frame late is refused
+    import dataclasses
+    from derivations.core.errors import DerivationError
+
+    cfg, tr, m = R.models()["case1"]
+    late = {"case1": (cfg, tr, dataclasses.replace(m, T=m.T * 1.01))}
+    with pytest.raises(DerivationError, match="disagrees"):
+        R.intersample_ledger(late)

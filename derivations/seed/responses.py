@@ -26,12 +26,15 @@ from __future__ import annotations
 
 import functools
 import re
+
+import numpy as np
 import tomllib
 from decimal import Decimal
 from pathlib import Path
 
 from ..checks.registry import CheckResult
 from ..checks.status import Status
+from ..core.ledger import Ledger
 from ..core.printing import Prose
 from ..report.render import Section
 from ..report.response_figures import (figure_with_csv, frequency_grid, overlay_columns, overlay_data, overlay_plot,
@@ -108,6 +111,40 @@ def claim_checks(path: Path = CLAIMS_FILE) -> list[CheckResult]:
     return [check_claim(c, computed) for c in claims]
 
 
+#: Settling of the simulator before its samples are compared (s): the slowest closed-loop pole,
+#: |z| = 0.9927 per 50 ms, is a time constant of 6.9 s; e^{-30} of it has passed after 210 s.
+INTERSAMPLE_SETTLE = 210.0
+
+
+def intersample_ledger(ms: dict) -> Ledger:
+    """Eqs. 18-19's steady state between samples against the event-driven simulator, for each case
+    and each b of :data:`SINUSOID_B`: one ledger cross-check per pair (the simulator's tolerance).
+
+    The simulator (:mod:`derivations.simulation.events`) runs each case's configuration from rest
+    with d_c = sin(bt) and records d (the plant's output, or the DAC's held register) at the middle
+    of each of 16 steps per frame, t = (2k + 1)T/32, over one period of the sinusoid after
+    :data:`INTERSAMPLE_SETTLE`; the phantom sampler at N = 32 is exact there."""
+    from ..simulation.events import simulate
+    from ..responses.intersample import intersample_model
+
+    ledger = Ledger("Figs. 15, 18, 22: the response between samples against the event-driven simulator",
+                    "Eqs. 18-19; Figs. 15, 18, 22")
+    for key, (cfg, _, model) in ms.items():
+        inter = intersample_model(cfg, 32, hybrid=model)
+        for b in SINUSOID_B:
+            start = np.ceil(INTERSAMPLE_SETTLE / model.T) * model.T
+            k = np.arange(1, 2 * 16 * int(np.ceil(2 * np.pi / b / model.T)), 2)
+            t = start + k * model.T / 32
+            run = simulate(cfg, float(t[-1]) + model.T, {model.input: lambda q, b=b: np.sin(b * q)},
+                           record=[model.output], instants=t)
+            ledger.cross_check(f"{_LABELS[key]}: $d(t)$ for $d_c = \\sin({b:g} t)$ at "
+                               f"{len(t)} instants between the frame starts", "Eqs. 18-19",
+                               (), inter.sinusoid(b, t), run.samples[model.output], "simulator",
+                               f"the event-driven simulator ({cfg.path.name if cfg.path else key}), settled "
+                               f"{start:g} s")
+    return ledger
+
+
 def section(checks: list[CheckResult]) -> Section:
     """The section after Cases 1-3: the regenerated figures, the overlay, the metrics and the claim."""
     ms = models()
@@ -122,10 +159,10 @@ def section(checks: list[CheckResult]) -> Section:
             sinusoid_b=SINUSOID_B, alias_b=ALIAS_TABLE_B, reference=ref,
             reference_label="Case 1, the system to be simulated" if ref is not None else "",
             frequency_caption=Prose(f"{label} frequency response of $d/d_c$: the fundamental and the aliases "
-                                    f"$i = \\pm 1, \\pm 2$ (Eqs. 16-17). Regenerates Fig. {f_freq} of the source"),
+                                    f"$i = \\pm 1, \\pm 2$ (Eqs. 16-17). Regenerates Fig. {f_freq} of the source."),
             sinusoid_caption=Prose(f"{label} response of $d$ to sinusoidal inputs $d_c = \\sin(bt)$, "
                                    f"$b$ = {' and '.join(f'{b:g}' for b in SINUSOID_B)} rad/s, steady state, exact at "
-                                   f"$t = kT/16$ (Eqs. 18-19). Regenerates Fig. {f_sin} of the source"))
+                                   f"$t = kT/16$ (Eqs. 18-19). Regenerates Fig. {f_sin} of the source."))
         if key == "case1":
             data["metrics"]["reference"] = "Case 1 is the reference itself (the system to be simulated)"
         systems.append(data)
@@ -146,6 +183,7 @@ def section(checks: list[CheckResult]) -> Section:
     artifacts += arts
     return Section("responses", "Fidelity of the simulations: Figs. 14-22 regenerated and the metrics of Sec. IV.A",
                    "Eqs. 16-19; Figs. 14, 15, 17, 18, 21, 22; Sec. IV.A", artifacts=artifacts, template="responses",
+                   ledgers=[intersample_ledger(ms).to_data()],
                    data={"intro": "The continuous frequency response of d/d_c with its aliases (Eqs. 16-17) and the "
                                   "steady-state response to sinusoids between samples by the phantom sampler "
                                   "(Eqs. 18-19), for each case; then the fidelity metrics of Sec. IV.A.",
