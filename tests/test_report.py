@@ -366,8 +366,10 @@ def test_damaged_ocr_cells_are_glyphs_or_described(built):
     rows = {r["id"]: r for r in json.loads((built / "checks.json").read_text())["published"]}
     assert "[U+" in rows["t2.eq13.amp"]["published"]   # checks.json keeps the escaped form
     assert "illegible in the transcription" in tex and r"\(\alpha\)" in tex
-    # the HTML shows the Ethiopic glyph itself, titled with its name
-    assert "\u1270" in html and 'title="illegible in the transcription: U+1270 ETHIOPIC' in html
+    # the HTML shows the PDF's note where no font of the page has the glyph (issue 21: Debian's
+    # chromium showed two empty boxes), the glyph and its name kept in the element
+    assert 'title="illegible in the transcription: U+1270 ETHIOPIC' in html and 'data-glyph="\u1270"' in html
+    assert "<em>(illegible in the transcription)</em>" in html
 
 
 @pytest.mark.slow  # a report build with its PDF

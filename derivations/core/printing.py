@@ -139,8 +139,9 @@ class Transcribed(str):
     """Text exactly as the OCR transcription holds it, damaged cells included (Table 2).
 
     The PDF sets a glyph where its fonts have it (Latin-1, the declared symbols, Greek letters,
-    a bullet) and a run of the others as the placeholder :data:`ILLEGIBLE`; the HTML shows
-    the glyphs themselves, each titled with its Unicode name.  Never a code point in brackets.
+    a bullet) and a run of the others as the placeholder :data:`ILLEGIBLE`; the HTML follows the
+    same rule (a browser without the font would show empty boxes), each other glyph kept in its
+    element's ``data-glyph`` and titled with its Unicode name.  Never a code point in brackets.
 
     >>> print(Transcribed("\u1270 \u2022 \u1270").tex)
     \\allowbreak{}\\textnormal{\\emph{(illegible in the transcription)}}\\allowbreak{} \\textbullet{} \\allowbreak{}\\textnormal{\\emph{(illegible in the transcription)}}\\allowbreak{}
@@ -178,8 +179,11 @@ class Transcribed(str):
         return "".join(out)
 
     def __html__(self) -> str:
+        # the PDF's rule: a glyph no font of the report is known to have (Debian's chromium has no
+        # Ethiopic font) is the same note as in the PDF; the glyph and its name stay in the element
         import unicodedata
         from markupsafe import escape
         return "".join(
-            f'<span class="ocr" title="{ILLEGIBLE}: U+{ord(ch):04X} {unicodedata.name(ch, "")}">{escape(ch)}</span>'
+            f'<span class="ocr" title="{ILLEGIBLE}: U+{ord(ch):04X} {unicodedata.name(ch, "")}" '
+            f'data-glyph="{escape(ch)}"><em>({ILLEGIBLE})</em></span>'
             if ord(ch) > 0xFF and self._glyph_tex(ch) is None else str(escape(ch)) for ch in self)

@@ -97,7 +97,7 @@ def check_claim(entry: dict, computed: dict) -> CheckResult:
     """One ``[[claim]]`` against ``computed[entry["source"]]``: agrees, or disagrees (no reading stated)."""
     value = computed[entry["source"]]
     ok = _holds(entry["printed"], value)
-    note = f"first-alias attenuation at b = {ALIAS_B} rad/s (stated in derivations.seed.responses)"
+    note = f"first-alias attenuation at b = {ALIAS_B} rad/s, the frequency stated before computing (the section's notes)"
     if not ok:
         note += "; the claim does not hold there"
     return CheckResult(entry["id"], entry["where"], entry["quantity"], entry["printed"], f"{value:.4g}",
