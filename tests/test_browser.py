@@ -102,3 +102,15 @@ def test_every_formula_takes_room_and_the_console_is_clean(page):
     assert errors == []
     driver.execute_script("window.scrollTo(0, 0)")
     assert driver.save_screenshot(str(out.parent / "report.png"))
+
+
+def test_the_errata_fit_a_1400_px_window(page):
+    # issue 21: the errata table was clipped at the right at 1400 px ("Sec. 2, Tabl")
+    driver, _ = page
+    driver.set_window_size(1400, 1000)
+    table, box = driver.execute_script(
+        "const t = document.getElementById('errata-table'); return [t.scrollWidth, t.parentElement.clientWidth];")
+    assert table <= box
+    # and a glyph no font has (U+1270) is the PDF's note, not an empty box
+    notes = driver.execute_script("return Array.from(document.querySelectorAll('span.ocr')).map(s => s.textContent)")
+    assert notes and set(notes) == {"(illegible in the transcription)"}

@@ -270,11 +270,12 @@ def _html_prose(html: str, skip=NOT_YET_TYPESET) -> str:
     return " ".join(parser.parts)
 
 
-def _ascii_math(text: str) -> dict:
+def _ascii_math(text: str, patterns: dict = ASCII_MATH) -> dict:
+    """Each pattern's first five hits in ``text``, with their context."""
     import re
 
     found = {}
-    for name, pattern in ASCII_MATH.items():
+    for name, pattern in patterns.items():
         hits = [text[max(0, m.start() - 50):m.end() + 20] for m in re.finditer(pattern, text)]
         if hits:
             found[name] = hits[:5]
@@ -317,14 +318,7 @@ def _pdf_text(pdf: Path) -> str:
 
 
 def _pdf_issues(text: str) -> dict:
-    import re
-
-    found = dict(_ascii_math(text))
-    for name, pattern in PDF_SOURCE.items():
-        hits = [text[max(0, m.start() - 50):m.end() + 20] for m in re.finditer(pattern, text)]
-        if hits:
-            found[name] = hits[:5]
-    return found
+    return _ascii_math(text, {**ASCII_MATH, **PDF_SOURCE})
 
 
 def test_the_pdf_scan_finds_source_where_there_is_some():

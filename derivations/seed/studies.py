@@ -104,7 +104,8 @@ def _four(results: StudyResults) -> str:
             f"(fidelity {four['fidelity']:.4f}), against Case 3's {three['amplitude_db']:+.2f} dB and "
             f"{three['phase_deg']:+.2f} deg ({three['fidelity']:.4f}). Case 3 with its simulation computer alone "
             f"rewritten to 75 ms, Case 4's rates, gives {rewritten['fidelity']:.4f} "
-            + (f"(within {same:.1e} of Case 4: the rewrite is Case 4, whose elements sit on the computers as Case 3's "
+            + (f"({'the same as Case 4' if same == 0 else f'within {same:.1e} of Case 4'}: the rewrite is Case 4, "
+               "whose elements sit on the computers as Case 3's "
                f"do), so the {'loss' if rate > 0 else 'gain'} of {abs(rate):.4f} from Case 3 to Case 4 is the slower "
                "simulation frame alone. " if same < 1e-6 else
                f"({same:.4f} from Case 4: the rewrite does not reproduce Case 4's loop). ")
