@@ -215,7 +215,8 @@ NOT_YET_TYPESET: tuple[str, ...] = ()
 
 def _tex_prose(tex: str, skip=NOT_YET_TYPESET) -> str:
     """The .tex body a reader reads as text: formulas and \\texttt{...} (code, ids, file names)
-    taken out, LaTeX's own escapes (\\_ and \\^{}) turned back into the characters they print."""
+    taken out, LaTeX's own escapes (\\_, \\^{} and \\textasciicircum{}) turned back into the characters
+    they print."""
     import re
 
     body = tex[tex.index(r"\begin{document}"):]
@@ -232,7 +233,7 @@ def _tex_prose(tex: str, skip=NOT_YET_TYPESET) -> str:
         out.append(body[k:m.start()])
         k = _braced(body, m.end() - 1)
     out.append(body[k:])
-    return "".join(out).replace(r"\_", "_").replace(r"\^{}", "^")
+    return "".join(out).replace(r"\_", "_").replace(r"\^{}", "^").replace(r"\textasciicircum{}", "^")
 
 
 def _html_prose(html: str, skip=NOT_YET_TYPESET) -> str:
@@ -284,7 +285,7 @@ def _ascii_math(text: str, patterns: dict = ASCII_MATH) -> dict:
 
 def test_the_scan_finds_ascii_math_where_there_is_some():
     # the scan itself can fail: each pattern is seen in text, none in formulas or code
-    text = _tex_prose(r"\begin{document} gain of (GM\_0)\^{}T, exp(st), sqrt 2, Z\_w, [U+1270] "
+    text = _tex_prose(r"\begin{document} gain of (GM\_0)\textasciicircum{}T, exp(st), sqrt 2, Z\_w, [U+1270] "
                       r"$z^{-1}$ \(z_1\) \texttt{t2.adams\_trap.x_1} adams\_trap")
     assert set(_ascii_math(text)) == set(ASCII_MATH)
     assert _ascii_math(_html_prose("<p><math><msup><mi>z</mi></msup></math> <code>x_1^2</code> adams_trap</p>")) == {}
@@ -329,9 +330,13 @@ def test_the_pdf_scan_finds_source_where_there_is_some():
 
 @pytest.mark.slow  # full report builds
 def test_no_source_or_ascii_math_in_the_pdf_text(built, built_full):
-    # the done criterion of issue 21: the default and --full PDF as text, figures included
-    found = {name: _pdf_issues(_pdf_text(d / "report.pdf")) for name, d in (("default", built), ("--full", built_full))}
-    assert found == {name: {} for name in found}
+    # the done criterion of issue 21: the default PDF as text, figures included, holds no LaTeX source
+    # and no ASCII mathematics; the full view's text also lists the programs and configurations as
+    # written (code, LaTeX names and all: its prose is scanned in its .tex above), and holds neither a
+    # modifier caret nor an en-dashed option anywhere
+    assert _pdf_issues(_pdf_text(built / "report.pdf")) == {}
+    full = _pdf_text(built_full / "report.pdf")
+    assert _ascii_math(full, {k: PDF_SOURCE[k] for k in ("modifier caret", "en dash option")}) == {}
 
 
 @pytest.mark.slow  # a full report build

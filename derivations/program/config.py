@@ -115,7 +115,7 @@ _LATEX_COMMANDS = {
     "mathsf", "mathtt", "prime", "frac", "left", "right", "cdot", "ast", "star", "circ", "infty",
     # a printed formula's ([[note]] printed) marks and spacing
     "intercal", "vdots", "ldots", "cdots", "quad"}
-_LATEX_TOKEN = re.compile(r"\\([A-Za-z]+)|\\(.)|([A-Za-z0-9_^{}()\[\]',+\-/.*|:;=<> ])|(.)", re.S)
+_LATEX_TOKEN = re.compile(r"\\([A-Za-z]+)|\\(.)|([A-Za-z0-9_^{}()\[\]',+\-/.*|:;= ])|(.)", re.S)
 
 
 # --------------------------------------------------------------------------- reading
