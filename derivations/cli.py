@@ -246,9 +246,14 @@ def _audit_ledgers(target: str, allow_outside: bool = False, candidate: str | No
         configuration = builtin_configuration(target)
         translation = translate(configuration)
         return configuration, translation.ledgers + [seed_comparison(target, translation)]
+    if target == "case4" and candidate is None:
+        # two rates: vector switch decomposition's ledgers, not the single-rate translator's
+        from .seed.case4_section import audit_ledgers
+
+        return audit_ledgers()
     path = Path(target)
     if not path.is_file():
-        raise InputError(target, f"neither a built-in case ({', '.join(BUILTIN)}) nor a configuration file")
+        raise InputError(target, f"neither a built-in case ({', '.join(BUILTIN)}, case4) nor a configuration file")
     if candidate is not None:
         return _candidate_ledgers(path, candidate, allow_outside)
     configuration = load_configuration(path, allow_outside=allow_outside)
@@ -312,14 +317,21 @@ def _audit(args) -> int:
         if args.json:
             print(json.dumps(_audit_json(configuration, ledgers), indent=1, ensure_ascii=False, allow_nan=False))
             return 0
-        print(f"{configuration.title} ({configuration.path or args.target})")
+        from .core.ledger import _shown
+        from .core.terminal import pretty, prose_text
+
+        def indented(text: str, by: str) -> str:
+            return "\n".join(by + line.rstrip() for line in text.split("\n"))
+
+        print(f"{prose_text(configuration.title)} ({configuration.path or args.target})")
         for number, ledger in enumerate(ledgers, 1):
-            print(f"\nLedger {number}/{len(ledgers)}: {ledger.title}" + (f"  [{ledger.cite}]" if ledger.cite else ""))
+            print(f"\nLedger {number}/{len(ledgers)}: {prose_text(ledger.title)}"
+                  + (f"  [{ledger.cite}]" if ledger.cite else ""))
             for q in ledger.steps:
-                print(f"  {q.index:>2}. {q.action}" + (f"  [{q.cite}]" if q.cite else ""))
-                for text in _shown_text(q):
-                    print(f"        {text}")
-                print(f"      {q.check}: {q.evidence}")
+                print(f"  {q.index:>2}. {prose_text(q.action)}" + (f"  [{q.cite}]" if q.cite else ""))
+                for item in (q.result if isinstance(q.result, (list, tuple)) else [q.result]):
+                    print(indented(pretty(_shown(item)), "        "))
+                print(f"      {q.check}: {prose_text(q.evidence)}")
         counts = _counts(ledgers)
         print(f"\n{sum(counts.values())} steps in {len(ledgers)} ledgers, each verified when recorded: "
               + ", ".join(f"{n} {kind}" for kind, n in counts.items()))
@@ -554,16 +566,19 @@ def _compare(args) -> int:
 
 
 def _compare_text(results) -> str:
+    from .core.terminal import prose_text
     from .report.study import columns, conclusion, table_rows
 
     rows, shown = results.rows, columns(results.study)
-    head = ["rank", "candidate"] + [h for _, h, _ in shown]
-    table = [[r["rank"], r["name"].source] + r["cells"] for r in table_rows(rows, shown)]
+    head = ["rank", "candidate"] + [prose_text(h) for _, h, _ in shown]
+    # formulas between $ signs (a reference "$1/s^2$") as text, never as LaTeX source
+    table = [[r["rank"], prose_text(r["name"])] + [prose_text(c) for c in r["cells"]]
+             for r in table_rows(rows, shown)]
     widths = [max(len(str(x[i])) for x in [head] + table) for i in range(len(head))]
     lines = ["  ".join(str(x).ljust(w) if i < 2 else str(x).rjust(w) for i, (x, w) in enumerate(zip(row, widths)))
              for row in [head] + table]
-    errors = [f"  {r['name']}: {r['error']}" for r in rows if r["error"]]
-    return "\n".join(lines + (["failed:"] + errors if errors else []) + ["", conclusion(results), ""])
+    errors = [f"  {prose_text(r['name'])}: {r['error']}" for r in rows if r["error"]]
+    return "\n".join(lines + (["failed:"] + errors if errors else []) + ["", prose_text(conclusion(results)), ""])
 
 
 # --- parser ------------------------------------------------------------------------------
@@ -631,7 +646,7 @@ def _parser() -> argparse.ArgumentParser:
         epilog="examples:\n  python build.py audit case2\n  python build.py audit examples/pi_euler/system.toml --json\n"
                "  python build.py audit examples/pi_euler/study.toml --candidate 'PI: Adams, 50 ms'")
     audit.add_argument("target", metavar="CASE_OR_CONFIG",
-                       help="case1, case2 or case3 (the seed's cases), or a configuration file")
+                       help="case1 to case4 (the seed's cases), or a configuration file")
     audit.add_argument("--json", action="store_true", help="the ledgers as JSON on stdout")
     audit.add_argument("--candidate", metavar="NAME",
                        help="with a study file as the target: that candidate's ledgers (its rewrites, verified "

@@ -71,6 +71,26 @@ def test_checks_json_rows(built):
 
 
 @pytest.mark.slow  # a full report build
+def test_no_errata_row_contradicts_its_status(built):
+    # issue 21: a row "disagrees" whose cause said "within rounding"
+    from derivations.seed.causes import likely_cause
+    from test_causes import AGREEING
+
+    rows = json.loads((built / "checks.json").read_text())["published"]
+    disagreeing = [r for r in rows if r["status"] == "disagrees"]
+    assert disagreeing
+    for r in disagreeing:
+        assert not any(word in likely_cause(r["note"]) for word in AGREEING), r["id"]
+
+
+@pytest.mark.slow  # a full report build
+def test_checks_json_matches_the_shipped_schema(built):
+    from test_checks_file import validate
+
+    validate(json.loads((built / "checks.json").read_text()))
+
+
+@pytest.mark.slow  # a full report build
 def test_rebuild_gives_the_same_bytes(built, tmp_path):
     again = tmp_path / "report"
     assert build.main(["--out", str(again)]) == 0
@@ -195,7 +215,8 @@ NOT_YET_TYPESET: tuple[str, ...] = ()
 
 def _tex_prose(tex: str, skip=NOT_YET_TYPESET) -> str:
     """The .tex body a reader reads as text: formulas and \\texttt{...} (code, ids, file names)
-    taken out, LaTeX's own escapes (\\_ and \\^{}) turned back into the characters they print."""
+    taken out, LaTeX's own escapes (\\_, \\^{} and \\textasciicircum{}) turned back into the characters
+    they print."""
     import re
 
     body = tex[tex.index(r"\begin{document}"):]
@@ -212,7 +233,7 @@ def _tex_prose(tex: str, skip=NOT_YET_TYPESET) -> str:
         out.append(body[k:m.start()])
         k = _braced(body, m.end() - 1)
     out.append(body[k:])
-    return "".join(out).replace(r"\_", "_").replace(r"\^{}", "^")
+    return "".join(out).replace(r"\_", "_").replace(r"\^{}", "^").replace(r"\textasciicircum{}", "^")
 
 
 def _html_prose(html: str, skip=NOT_YET_TYPESET) -> str:
@@ -250,11 +271,12 @@ def _html_prose(html: str, skip=NOT_YET_TYPESET) -> str:
     return " ".join(parser.parts)
 
 
-def _ascii_math(text: str) -> dict:
+def _ascii_math(text: str, patterns: dict = ASCII_MATH) -> dict:
+    """Each pattern's first five hits in ``text``, with their context."""
     import re
 
     found = {}
-    for name, pattern in ASCII_MATH.items():
+    for name, pattern in patterns.items():
         hits = [text[max(0, m.start() - 50):m.end() + 20] for m in re.finditer(pattern, text)]
         if hits:
             found[name] = hits[:5]
@@ -263,7 +285,7 @@ def _ascii_math(text: str) -> dict:
 
 def test_the_scan_finds_ascii_math_where_there_is_some():
     # the scan itself can fail: each pattern is seen in text, none in formulas or code
-    text = _tex_prose(r"\begin{document} gain of (GM\_0)\^{}T, exp(st), sqrt 2, Z\_w, [U+1270] "
+    text = _tex_prose(r"\begin{document} gain of (GM\_0)\textasciicircum{}T, exp(st), sqrt 2, Z\_w, [U+1270] "
                       r"$z^{-1}$ \(z_1\) \texttt{t2.adams\_trap.x_1} adams\_trap")
     assert set(_ascii_math(text)) == set(ASCII_MATH)
     assert _ascii_math(_html_prose("<p><math><msup><mi>z</mi></msup></math> <code>x_1^2</code> adams_trap</p>")) == {}
@@ -275,6 +297,46 @@ def test_no_ascii_math_reaches_the_reader(built, built_full):
              "report.tex": _ascii_math(_tex_prose((built / "report.tex").read_text())),
              "report.tex (--full)": _ascii_math(_tex_prose((built_full / "report.tex").read_text()))}
     assert found == {name: {} for name in found}
+
+
+#: What must not reach a reader of the PDF's text layer (issue 21): LaTeX source, the spacing caret
+#: U+02C6 of a caret set as text, an en dash where a command's "--" was meant.
+PDF_SOURCE = {"LaTeX command": r"\\[A-Za-z]+", "modifier caret": "\u02c6", "en dash option": r"\u2013[a-z]"}
+
+
+def _pdf_text(pdf: Path) -> str:
+    """The PDF's text as a reader copies it (poppler's pdftotext), file names and check ids taken out."""
+    import re
+    import shutil
+    import subprocess
+
+    if shutil.which("pdftotext") is None:
+        pytest.skip("pdftotext (poppler) is not installed")
+    text = subprocess.run(["pdftotext", str(pdf), "-"], capture_output=True, text=True, check=True).stdout
+    text = re.sub(r"\S*(?:figures/|\.csv|\.toml|\.f\b|\.py\b)\S*", " ", text)
+    # check ids (t2.best.single_T, case1.gm0.zero1) are names, not formulas
+    return re.sub(r"\b[a-z][a-z0-9]*(?:\.[A-Za-z0-9_{},]+)+", " ", text)
+
+
+def _pdf_issues(text: str) -> dict:
+    return _ascii_math(text, {**ASCII_MATH, **PDF_SOURCE})
+
+
+def test_the_pdf_scan_finds_source_where_there_is_some():
+    text = "Printed: \\hat{e}_{n+1}; s\u02c62 d(s); build.py \u2013full; d/d_c = D/DC; |A_i + jB_i|"
+    assert set(_pdf_issues(text)) >= set(PDF_SOURCE) | {"subscript"}
+    assert _pdf_issues("z ė̂n+1 = dcn − dn and build.py --full") == {}
+
+
+@pytest.mark.slow  # full report builds
+def test_no_source_or_ascii_math_in_the_pdf_text(built, built_full):
+    # the done criterion of issue 21: the default PDF as text, figures included, holds no LaTeX source
+    # and no ASCII mathematics; the full view's text also lists the programs and configurations as
+    # written (code, LaTeX names and all: its prose is scanned in its .tex above), and holds neither a
+    # modifier caret nor an en-dashed option anywhere
+    assert _pdf_issues(_pdf_text(built / "report.pdf")) == {}
+    full = _pdf_text(built_full / "report.pdf")
+    assert _ascii_math(full, {k: PDF_SOURCE[k] for k in ("modifier caret", "en dash option")}) == {}
 
 
 @pytest.mark.slow  # a full report build
@@ -303,8 +365,10 @@ def test_damaged_ocr_cells_are_glyphs_or_described(built):
     rows = {r["id"]: r for r in json.loads((built / "checks.json").read_text())["published"]}
     assert "[U+" in rows["t2.eq13.amp"]["published"]   # checks.json keeps the escaped form
     assert "illegible in the transcription" in tex and r"\(\alpha\)" in tex
-    # the HTML shows the Ethiopic glyph itself, titled with its name
-    assert "\u1270" in html and 'title="illegible in the transcription: U+1270 ETHIOPIC' in html
+    # the HTML shows the PDF's note where no font of the page has the glyph (issue 21: Debian's
+    # chromium showed two empty boxes), the glyph and its name kept in the element
+    assert 'title="illegible in the transcription: U+1270 ETHIOPIC' in html and 'data-glyph="\u1270"' in html
+    assert "<em>(illegible in the transcription)</em>" in html
 
 
 @pytest.mark.slow  # a report build with its PDF
@@ -401,6 +465,21 @@ def test_a_users_formulas_in_titles_are_typeset(tmp_path):
     assert _ascii_math(_html_prose(html)) == {} and _ascii_math(_tex_prose(tex)) == {}
     assert r"closed loop \(y/y_c\)" in tex and "closed loop <math" in html
     assert "$" not in _html_prose(html) and "$y" not in tex
+    # and its PDF's text layer, figures included: the user's symbols, never the seed's d/d_c
+    text = _pdf_text(out / "report.pdf")
+    assert _pdf_issues(text) == {} and "D/DC" not in text
+
+
+@pytest.mark.slow  # a report build with its PDF
+@pytest.mark.parametrize("name", ["pi_euler", "case3_50_70"])
+def test_more_users_reports_have_no_source_or_ascii_math(tmp_path, name):
+    # issue 21: one more example beside double_integrator, single-rate and multirate
+    example = EXAMPLE.parent.parent / name / "system.toml"
+    out = tmp_path / "report"
+    assert build.main(["--config", str(example), "--out", str(out), "--quiet"]) == 0
+    html, tex = (out / "report.html").read_text(), (out / "report.tex").read_text()
+    assert _ascii_math(_html_prose(html)) == {} and _ascii_math(_tex_prose(tex)) == {}
+    assert _pdf_issues(_pdf_text(out / "report.pdf")) == {}
 
 
 @pytest.mark.slow  # a full report build

@@ -47,14 +47,21 @@ class Math:
 
 _LATEX_SPECIALS = {
     "\\": r"\textbackslash{}", "{": r"\{", "}": r"\}", "$": r"\$", "&": r"\&",
-    "#": r"\#", "^": r"\^{}", "_": r"\_", "%": r"\%", "~": r"\textasciitilde{}",
+    # a caret as the ASCII glyph (copied from the PDF as "^"), never the circumflex accent \^{}
+    "#": r"\#", "^": r"\textasciicircum{}", "_": r"\_", "%": r"\%", "~": r"\textasciitilde{}",
 }
 _LATEX_RE = re.compile("|".join(re.escape(k) for k in _LATEX_SPECIALS))
 
 
 def escape_latex(text) -> str:
-    """Escape text that is not ours (titles, program variable names) for LaTeX."""
-    return _LATEX_RE.sub(lambda m: _LATEX_SPECIALS[m.group()], str(text))
+    """Escape text that is not ours (titles, program variable names) for LaTeX: shown as written,
+    so ``--`` stays two hyphens (``build.py --full``), never TeX's en dash ligature.
+
+    >>> escape_latex("build.py --full, 50%")
+    'build.py -{}-full, 50\\\\%'
+    """
+    escaped = _LATEX_RE.sub(lambda m: _LATEX_SPECIALS[m.group()], str(text))
+    return escaped.replace("--", "-{}-").replace("--", "-{}-")
 
 
 class Prose:
@@ -133,8 +140,9 @@ class Transcribed(str):
     """Text exactly as the OCR transcription holds it, damaged cells included (Table 2).
 
     The PDF sets a glyph where its fonts have it (Latin-1, the declared symbols, Greek letters,
-    a bullet) and a run of the others as the placeholder :data:`ILLEGIBLE`; the HTML shows
-    the glyphs themselves, each titled with its Unicode name.  Never a code point in brackets.
+    a bullet) and a run of the others as the placeholder :data:`ILLEGIBLE`; the HTML follows the
+    same rule (a browser without the font would show empty boxes), each other glyph kept in its
+    element's ``data-glyph`` and titled with its Unicode name.  Never a code point in brackets.
 
     >>> print(Transcribed("\u1270 \u2022 \u1270").tex)
     \\allowbreak{}\\textnormal{\\emph{(illegible in the transcription)}}\\allowbreak{} \\textbullet{} \\allowbreak{}\\textnormal{\\emph{(illegible in the transcription)}}\\allowbreak{}
@@ -172,8 +180,11 @@ class Transcribed(str):
         return "".join(out)
 
     def __html__(self) -> str:
+        # the PDF's rule: a glyph no font of the report is known to have (Debian's chromium has no
+        # Ethiopic font) is the same note as in the PDF; the glyph and its name stay in the element
         import unicodedata
         from markupsafe import escape
         return "".join(
-            f'<span class="ocr" title="{ILLEGIBLE}: U+{ord(ch):04X} {unicodedata.name(ch, "")}">{escape(ch)}</span>'
+            f'<span class="ocr" title="{ILLEGIBLE}: U+{ord(ch):04X} {unicodedata.name(ch, "")}" '
+            f'data-glyph="{escape(ch)}"><em>({ILLEGIBLE})</em></span>'
             if ord(ch) > 0xFF and self._glyph_tex(ch) is None else str(escape(ch)) for ch in self)
