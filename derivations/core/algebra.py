@@ -11,7 +11,7 @@ import functools
 
 import sympy as sp
 
-__all__ = ["generic_atoms", "canonical", "presented", "LONG"]
+__all__ = ["generic_atoms", "canonical", "factored", "vanishes", "presented", "LONG"]
 
 
 def generic_atoms(exprs):
@@ -52,6 +52,64 @@ def generic_atoms(exprs):
     return forward, backward
 
 
+class _NotRational(Exception):
+    pass
+
+
+def vanishes(expr) -> bool | None:
+    """Whether ``expr`` is zero as a rational function, its non-rational atoms held as symbols
+    (:func:`generic_atoms`).
+
+    ``True``: zero (an identity for every value of the atoms, so in particular for theirs);
+    ``False``: a nonzero rational function of its symbols (no atoms); ``None``: undecided, either
+    not a rational function (``I``, a symbolic power) or nonzero only generically (a relation among
+    the atoms, cos^2 + sin^2 = 1, may still make it vanish).  The expression is brought to one
+    fraction N/D over the polynomial ring of its symbols without a gcd, and N = 0 is the test:
+    a product of sparse polynomials, where ``cancel(together(...))`` of the expression tree
+    builds the same fraction as expressions and then reduces it by multivariate gcds.
+
+    >>> from derivations.core.symbols import z
+    >>> vanishes((z**2 - 1)/(z - 1) - (z + 1)), vanishes(1/(z - 1) - 1/z), vanishes(sp.sin(z)**2 + sp.cos(z)**2 - 1)
+    (True, False, None)
+    """
+    expr = sp.sympify(expr)
+    forward, _ = generic_atoms([expr])
+    e = expr.xreplace(forward)
+    gens = sorted(e.free_symbols, key=sp.default_sort_key)
+    R = sp.QQ[tuple(gens)] if gens else sp.QQ
+
+    def fraction(q):
+        if q.is_Rational or q.is_Symbol:
+            return R.from_sympy(q), R.one
+        if q.is_Add:
+            num, den = R.zero, R.one
+            for term in q.args:
+                n, d = fraction(term)
+                num, den = (num + n, den) if d == den else (num * d + n * den, den * d)
+            return num, den
+        if q.is_Mul:
+            num, den = R.one, R.one
+            for factor in q.args:
+                n, d = fraction(factor)
+                num, den = num * n, den * d
+            return num, den
+        if q.is_Pow and q.exp.is_Integer:
+            n, d = fraction(q.base)
+            k = int(q.exp)
+            return (n ** k, d ** k) if k >= 0 else (d ** -k, n ** -k)
+        raise _NotRational
+
+    try:
+        num, den = fraction(e)
+    except _NotRational:
+        return None
+    if den == R.zero:   # a division by zero in the expression itself
+        return None
+    if num == R.zero:
+        return True
+    return False if not forward else None
+
+
 def canonical(expr) -> sp.Expr:
     """``expr`` as one cancelled fraction, reduced with its non-rational atoms held as symbols."""
     return _canonical(sp.sympify(expr))
@@ -63,10 +121,22 @@ def _canonical(expr):
     return sp.cancel(sp.together(expr.xreplace(forward))).xreplace(backward)
 
 
+def factored(expr) -> sp.Expr:
+    """``sp.factor(expr)``, computed once per expression: a derivation factors the same transfer
+    function for its step, its check and its display, and factoring a high-degree polynomial
+    (its square-free part, a multivariate gcd) is the costliest step of a translation."""
+    return _factored(sp.sympify(expr))
+
+
+@functools.lru_cache(maxsize=1024)
+def _factored(expr):
+    return sp.factor(expr)
+
+
 @functools.lru_cache(maxsize=1024)
 def _shown(c):
     """The factored form of a cancelled fraction and whether it is short enough to print."""
-    f = sp.factor(c)
+    f = factored(c)
     return f, len(sp.latex(f)) <= LONG
 
 

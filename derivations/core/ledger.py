@@ -32,6 +32,7 @@ import numpy as np
 import sympy as sp
 
 from .agreement import TOLERANCES, Tolerance, normwise
+from .algebra import vanishes
 from .errors import DerivationError
 from .printing import Math, Prose, to_latex
 
@@ -105,6 +106,11 @@ def _parts(obj) -> list:
 def _exactly_zero(diff: sp.Expr) -> bool:
     if diff == 0:
         return True
+    # a rational function first, as one fraction over the polynomial ring (cheap, exact); then
+    # the reductions that know relations among transcendental atoms
+    verdict = vanishes(diff)
+    if verdict is not None:
+        return verdict
     for reduce in (sp.expand, lambda e: sp.cancel(sp.together(e)), sp.simplify):
         if reduce(diff) == 0:
             return True

@@ -20,7 +20,7 @@ from ..core.ledger import Ledger
 from .algebra import frequency_values, unit_circle_points
 from ..difference.signals import SignalTable
 from ..core.symbols import s, z
-from ..core.algebra import presented
+from ..core.algebra import canonical, factored, presented
 from ..transforms.z_domain import ZEquation
 from .solve import linear_part, solve_linear
 
@@ -150,14 +150,16 @@ def ratio(ledger: Ledger, wanted: Wanted, solution: dict, signals: SignalTable, 
         H = sp.diff(expr, u)
         try:
             ledger.step(f"{wanted.name}: {wanted.output} depends on {wanted.input} and the cut signal "
-                        "only through their difference", cite, presented(name, sp.factor(H)),
+                        "only through their difference", cite, presented(name, H),
                         presented(name, -sp.diff(expr, v)))
         except DerivationError:
             raise InputError(signals.where(f"{wanted.key}.cut"),
                              f"{wanted.output} is not a function of {wanted.input} - {wanted.cut.variable} "
                              f"alone: give input = \"{wanted.cut.variable}\" for the ratio to the cut "
                              "signal") from None
-    H = sp.cancel(sp.together(H))
+    # cancelled with the atoms held as symbols (e^{aT} and e^{-aT} one symbol), so that the ledger,
+    # the display and the returned form factor one fraction, once
+    H = canonical(H)
     # an untitled ratio's title is its name: say it once
-    ledger.step(wanted.name if wanted.title == wanted.name else f"{wanted.name}: {wanted.title}", cite, presented(name, sp.factor(H)), presented(name, H))
-    return sp.factor(H)
+    ledger.step(wanted.name if wanted.title == wanted.name else f"{wanted.name}: {wanted.title}", cite, presented(name, factored(H)), presented(name, H))
+    return factored(H)

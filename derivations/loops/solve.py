@@ -33,31 +33,42 @@ def solve_numeric(equations: list[sp.Eq], unknowns: list[sp.Symbol]) -> list[sp.
     from sympy.polys.matrices.exceptions import DMError
 
     try:
-        solved = _domain_solve(A, b, "lu")
+        A_K, _, x = _lu(A, b)
     except (ZeroDivisionError, DMError) as exc:
         raise NoUniqueSolution("numeric solve", f"the equations have no unique solution: {exc!r}") from None
-    return [sp.cancel(v).xreplace(backward) for v in solved]
+    return [A_K.domain.to_sympy(v).xreplace(backward) for v in x.to_list_flat()]
 
 
-def _domain_solve(A: sp.Matrix, b: sp.Matrix, method: str):
+def _system(A: sp.Matrix, b: sp.Matrix):
+    """``A`` and ``b`` as domain matrices over their polynomial ring R (the coefficients' ring)."""
     from sympy.polys.matrices import DomainMatrix
 
     M = DomainMatrix.from_Matrix(A.row_join(b))
-    if method == "lu":
-        M = M.convert_to(M.domain.get_field())
-        return list(M[:, :A.cols].lu_solve(M[:, A.cols:]).to_Matrix())
-    num, den = M[:, :A.cols].solve_den(M[:, A.cols:], method="rref")   # fraction-free
-    return [q / M.domain.to_sympy(den) for q in num.to_Matrix()]
+    return M[:, :A.cols], M[:, A.cols:]
+
+
+def _lu(A: sp.Matrix, b: sp.Matrix):
+    """``(A_K, b_K, x)``: the system over the fraction field K of its ring, and x by LU over K (field
+    elements are cancelled fractions)."""
+    A_R, b_R = _system(A, b)
+    K = A_R.domain.get_field()
+    A_K, b_K = A_R.convert_to(K), b_R.convert_to(K)
+    return A_K, b_K, A_K.lu_solve(b_K)
 
 
 def solve_linear(ledger: Ledger, equations: list[sp.Eq], unknowns: list[sp.Symbol], show: list[sp.Symbol],
                  action: str, cite: str) -> dict[sp.Symbol, sp.Expr]:
-    """Solve linear z-domain equations for ``unknowns``; record and verify the solve.
+    """Solve linear z-domain equations for ``unknowns``; record and verify the solve; return the
+    signals in ``show`` (cancelled fractions).
 
-    Two ledger steps: the solution for the signals in ``show`` (LU solve over the field of
-    rational functions, checked against fraction-free Gauss-Jordan elimination), and the
-    substitution of the whole solution back into every equation, each residual reducing
-    to zero.
+    The system is solved once, by LU over the field K of rational functions of z, the symbols and
+    the atoms held as symbols (:func:`~derivations.core.algebra.generic_atoms`).  Two ledger steps:
+    the signals in ``show`` as the report shows them (factored, checked against K's cancelled
+    fraction), and the substitution of the whole solution back into every equation, on the matrix
+    already built: A x - b computed in K, whose elements are cancelled fractions, so that each
+    residual is exactly zero.  With A square, that proves x the solution.  (A second,
+    fraction-free elimination as the check, and the residuals reduced as expressions, grew as a
+    high power of the number of signals: issue 22.)
 
     Raises
     ------
@@ -71,22 +82,21 @@ def solve_linear(ledger: Ledger, equations: list[sp.Eq], unknowns: list[sp.Symbo
     from sympy.polys.matrices.exceptions import DMError
 
     try:
-        by_lu = _domain_solve(A, b, "lu")
-        by_rref = _domain_solve(A, b, "rref")
+        A_K, b_K, x = _lu(A, b)
     except (ZeroDivisionError, ValueError, DMError) as exc:   # sympy's ways of saying "singular"
         raise NoUniqueSolution(f"{ledger.title}: {action}", f"the equations have no unique solution: {exc!r}") \
             from None
-    # factored only where shown (factoring is for the reader, and costs)
-    solution = {u: (sp.factor(v) if u in show else v).xreplace(backward) for u, v in zip(unknowns, by_lu)}
-    check = {u: sp.cancel(v).xreplace(backward) for u, v in zip(unknowns, by_rref) if u in show}
-    ledger.step(action + " (LU solve over the rational functions; fraction-free Gauss-Jordan as the check)",
-                cite, [q for u in show for q in presented(u, solution[u])],
-                [q for u in show for q in presented(u, check[u])])
+    K = A_K.domain
+    # only the shown signals leave the field: the others' expressions are never read
+    solution = {u: K.to_sympy(q).xreplace(backward) for u, q in zip(unknowns, x.to_list_flat()) if u in show}
+    # the shown signals as the report shows them (factored where short), against the solved values
+    shown = {u: presented(u, solution[u]) for u in show}
+    ledger.step(action + " (LU solve over the rational functions; each shown signal factored)", cite,
+                [q for u in show for q in shown[u]],
+                [q for u in show for q in ([sp.Eq(u, solution[u], evaluate=False)] if len(shown[u]) == 1
+                                           else shown[u])])
     # in the generic field (atoms as symbols): the identities hold for every value of the atoms
-    generic_solution = dict(zip(unknowns, by_lu))
-    back = [r.xreplace(generic_solution) for r in generic]
+    back = [K.to_sympy(q) for q in (A_K * x - b_K).to_list_flat()]
     ledger.step(f"substitute the solution back into the {len(equations)} equations: every residual is zero",
                 cite, sp.zeros(1, len(back)), sp.Matrix([back]))
     return solution
-
-
