@@ -146,3 +146,42 @@ def test_the_translator_refuses_skew(tmp_path):
     cfg = _case1_with(tmp_path, 'reads = { DC = "outside", D = { from = "plant", skew = 0.001 } }')
     with pytest.raises(InputError, match=r"^case1\.toml: computer\.FCC\.reads\.D\.skew: the translation .* has no data skew"):
         translate(cfg)
+
+
+def _van_loan(model, omega, aliases):
+    """The plant readout's segment integrals by Van Loan's block exponential, one expm per frequency
+    (the route the quadrature replaced): the reference for the quadrature below."""
+    import scipy.linalg
+
+    _, xs, u, plant = model.readout
+    m = len(xs)
+    idx = np.arange(-aliases, aliases + 1)
+    ws = omega[:, None] + 2 * np.pi * idx[None, :] / model.T
+    out = np.zeros(ws.shape, dtype=complex)
+    for start, h, S in model._segments(omega):
+        for f in range(len(omega)):
+            for a, w in enumerate(ws[f]):
+                block = np.zeros((m + 2, m + 2), dtype=complex)
+                block[:m, :m] = plant.A - 1j * w * np.eye(m)
+                block[:m, m] = plant.B[:, 0]
+                block[m, m] = -1j * w
+                block[m + 1, :m] = plant.C[0]
+                row = scipy.linalg.expm(block * h)[m + 1, :m + 1]
+                out[f, a] += np.exp(-1j * w * start) * (row[:m] @ S[f, list(xs)] + row[m] * S[f, u])
+    return out / model.T
+
+
+@pytest.mark.parametrize("path", [EXAMPLES / "double_integrator/system.toml", EXAMPLES / "pid_lightly_damped/system.toml",
+                                  EXAMPLES.parent / "derivations/seed/configs/case1.toml"])
+def test_the_plant_readout_by_quadrature_agrees_with_van_loans_exponential(path):
+    # a double integrator (a Jordan block: no eigenvector basis), complex poles, and Case 1's plant;
+    # frequencies from 1e-4 of the folding frequency to beyond it, with aliases to +-4
+    model = transition_model(load_configuration(path, allow_outside=True))
+    omega = np.geomspace(1e-4 * np.pi / model.T, 2 * np.pi / model.T, 40)
+    reference = _van_loan(model, omega, 4)
+    values = model.response(omega, 4).coefficients
+    assert normwise(values, reference) < 1e-13
+    # below the folding frequency, each value to itself (at 2 pi/T the hold's zero leaves rounding)
+    below = omega <= np.pi / model.T
+    fundamental, expected = values[below, 4], reference[below, 4]
+    assert np.max(np.abs(fundamental - expected) / np.abs(expected)) < 1e-12

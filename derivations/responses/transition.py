@@ -17,8 +17,11 @@ tau_j the instants in [0, T) where d_c is read.  The closed-loop poles are the e
 Phi (in p = e^{sT}); for d_c = e^{jbt} the steady state is S_k = p^k (pI - Phi)^{-1}
 sum_j Gamma_j e^{jb tau_j}, p = e^{jbT}, and walking one period from it gives the output
 d(kT + tau) = p^k g(tau), whose Fourier coefficients are the A_i + jB_i of Eq. 16 at
-omega_i = b + 2 pi i/T:  (1/T) int_0^T g(tau) e^{-j omega_i tau} d tau, in closed form piece
-by piece (a held register: constant; a plant output C x: Van Loan's block exponential).
+omega_i = b + 2 pi i/T:  (1/T) int_0^T g(tau) e^{-j omega_i tau} d tau, piece by piece (a held
+register: constant, in closed form; a plant output C x: Gauss-Legendre quadrature of its exact
+held-input trajectory, exact to rounding).  Every test frequency is walked at once (one batched
+solve, one matrix product per event), so the cost is linear in the events per period and nearly
+flat in the number of frequencies.
 
 It shares nothing with the residue route (translator, z-domain, vector switch) but the
 FORTRAN parser, the configuration model and the one held-input plant
@@ -26,6 +29,7 @@ FORTRAN parser, the configuration model and the one held-input plant
 """
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 from fractions import Fraction
 
@@ -100,25 +104,28 @@ class TransitionModel:
             return
         raise UnstableLoopError(self.where, self.poles)
 
-    def _steady(self, b: float) -> np.ndarray:
-        p = np.exp(1j * b * self.T)
-        return np.linalg.solve(p * np.eye(len(self.Phi)) - self.Phi, self.Gamma @ np.exp(1j * b * self.taus))
+    def _steady(self, omega: np.ndarray) -> np.ndarray:
+        """S_0 for d_c = e^{jbt}, one row per b of ``omega``: (pI - Phi) S_0 = sum_j Gamma_j e^{jb tau_j}."""
+        p = np.exp(1j * omega * self.T)
+        lhs = p[:, None, None] * np.eye(len(self.Phi))[None] - self.Phi[None]
+        rhs = np.exp(1j * np.outer(omega, self.taus)) @ self.Gamma.T
+        return np.linalg.solve(lhs, rhs[..., None])[..., 0]
 
-    def _walk(self, b: float):
-        """(start, h, state after the event) for each segment of the period, for d_c = e^{jbt}."""
-        S, t, out = self._steady(b), 0.0, []
+    def _segments(self, omega: np.ndarray):
+        """(start, h, states) for each segment of the period, for d_c = e^{jbt} at every b of ``omega``
+        at once: ``states[k]`` the state just after the segment's event for the k-th b."""
+        S, t = self._steady(omega), 0.0
         for step in self.steps:
             if step[0] == "event":
                 _, M, G, at = step
-                S = M @ S + G @ np.exp(1j * b * at)
+                S = S @ M.T + np.exp(1j * np.outer(omega, at)) @ G.T
             else:
-                out.append((t, step[1], S))
-                S = step[2] @ S
+                yield t, step[1], S
+                S = S @ step[2].T
                 t += step[1]
-        return out
 
     def response(self, omega, aliases: int = 0) -> HybridResponse:
-        """A_i + jB_i for i = -N..N at the test frequencies ``omega`` (rad/s).
+        """A_i + jB_i for i = -N..N at the test frequencies ``omega`` (rad/s), all at once.
 
         Raises
         ------
@@ -132,15 +139,22 @@ class TransitionModel:
         idx = np.arange(-aliases, aliases + 1)
         out = np.zeros((len(omega), len(idx)), dtype=complex)
         if len(omega):
-            walks = [self._walk(b) for b in omega]
             ws = omega[:, None] + 2 * np.pi * idx[None, :] / self.T
-            for k, (start, h, _) in enumerate(walks[0]):   # every walk has the same segments
-                out += self._integrals(start, h, np.array([walk[k][2] for walk in walks]), ws)
+            for start, h, S in self._segments(omega):
+                out += self._integrals(start, h, S, ws)
         return HybridResponse(omega, idx, out / self.T, self.T, self.output, self.input, self.hold)
 
     def _integrals(self, start: float, h: float, S: np.ndarray, ws: np.ndarray) -> np.ndarray:
         """int_start^{start+h} g(tau) e^{-j w tau} d tau on one segment, for each test frequency's
-        state (rows of ``S``) and each of its frequencies w (the row of ``ws``)."""
+        state (rows of ``S``) and each of its frequencies w (the row of ``ws``).
+
+        A held register is constant on the segment: the integral in closed form.  A plant output
+        C x(tau) is C e^{K tau} [x; u] with K = [[A, B], [0, 0]] (the held input), an entire
+        function of tau: integrated by Gauss-Legendre quadrature on [0, h], its nodes' propagators
+        exact (:meth:`~derivations.difference.held_plant.HeldPlant.propagator`) and as many nodes as
+        make the rule exact to rounding (:func:`_quadrature`).  Van Loan's block exponential, one per
+        frequency, gives the same to rounding (tests/test_transition.py) at a thousand times the cost.
+        """
         shift = np.exp(-1j * ws * start)
         if self.readout[0] == "held":
             v = S[:, self.readout[1]][:, None]
@@ -148,17 +162,11 @@ class TransitionModel:
                 piece = np.where(ws == 0, h, (1 - np.exp(-1j * ws * h)) / (1j * np.where(ws == 0, 1, ws)))
             return v * shift * piece
         _, xs, u, plant = self.readout
-        m = len(xs)
-        flat = ws.reshape(-1)
-        # Van Loan's block exponential, one per frequency, computed as one stacked expm
-        block = np.zeros((len(flat), m + 2, m + 2), dtype=complex)
-        block[:, :m, :m] = plant.A[None] - 1j * flat[:, None, None] * np.eye(m)[None]
-        block[:, :m, m] = plant.B[:, 0][None]
-        block[:, m, m] = -1j * flat
-        block[:, m + 1, :m] = plant.C[0][None]
-        rows = scipy.linalg.expm(block * h)[:, m + 1, :m + 1].reshape(ws.shape + (m + 1,))
-        x0, u0 = S[:, list(xs)], S[:, u]
-        return shift * (np.einsum("fam,fm->fa", rows[..., :m], x0) + rows[..., m] * u0[:, None])
+        nodes, weights = _quadrature(h, float(np.max(np.abs(ws))) + _norm(plant))
+        rows = np.array([plant.C[0] @ np.hstack(plant.propagator(q)) for q in nodes])   # C e^{K tau_i}, (nodes, m + 1)
+        y = S[:, [*xs, u]] @ rows.T                                       # C x(tau_i) per b, (b, nodes)
+        kernel = np.exp(-1j * ws[..., None] * nodes) * weights            # (b, alias, nodes)
+        return shift * np.einsum("fai,fi->fa", kernel, y)
 
     def sampled(self, omega) -> np.ndarray:
         """d(kT)/d_c(kT) for d_c = e^{jbt}: the output just after the period's first frame start,
@@ -170,20 +178,17 @@ class TransitionModel:
             an eigenvalue of Phi with |p| >= 1 (> 1 if :attr:`marginal`).
         """
         self._require_steady_state()
-        out = []
-        for b in np.atleast_1d(np.asarray(omega, dtype=float)):
-            _, _, S = self._walk(b)[0]
-            if self.readout[0] == "held":
-                out.append(S[self.readout[1]])
-            else:
-                _, xs, _, plant = self.readout
-                out.append(plant.C[0] @ S[list(xs)])
-        return np.array(out, dtype=complex)
+        omega = np.atleast_1d(np.asarray(omega, dtype=float))
+        _, _, S = next(self._segments(omega))
+        if self.readout[0] == "held":
+            return S[:, self.readout[1]].astype(complex)
+        _, xs, _, plant = self.readout
+        return (S[:, list(xs)] @ plant.C[0]).astype(complex)
 
     def sinusoid(self, omega: float, t) -> np.ndarray:
         """The steady state d(t) for d_c = sin(bt), exact at every t."""
         t = np.asarray(t, dtype=float)
-        segments = self._walk(omega)
+        segments = [(start, h, S[0]) for start, h, S in self._segments(np.array([float(omega)]))]
         starts = np.array([q[0] for q in segments])
         k, tau = np.divmod(t, self.T)
         # a sample at a segment's start belongs to it (after the event), rounded so that t = kT lands there
@@ -201,6 +206,30 @@ class TransitionModel:
                 g = plant.C[0] @ (Phi @ S[list(xs)] + Gamma[:, 0] * S[u])
             out[n] = np.imag(g * np.exp(1j * omega * kk * self.T))
         return out
+
+
+def _norm(plant: HeldPlant) -> float:
+    """||K||_1 of the held plant's K = [[A, B], [0, 0]]: with |w| it bounds how fast the integrand
+    C e^{K tau} e^{-j w tau} turns."""
+    return float(np.linalg.norm(plant._augmented, 1))
+
+
+def _quadrature(h: float, rate: float) -> tuple[np.ndarray, np.ndarray]:
+    """Gauss-Legendre nodes on [0, h] and their weights for an integrand e^{X tau} with ||X|| <= ``rate``.
+
+    On [-1, 1] the integrand is e^{beta x}-like with beta = rate h / 2; the n-point rule's error for
+    it falls as (e beta / 4n)^{2n}: n = beta + 16 puts it below 1e-30 for every beta (1e-29 at
+    beta = 30, an alias beyond the fifth), far under the double-precision rounding of the nodes'
+    values.
+    """
+    n = int(np.ceil(rate * h / 2)) + 16
+    x, w = _legendre(n)
+    return h * (1 + x) / 2, w * h / 2
+
+
+@functools.lru_cache(maxsize=64)
+def _legendre(n: int) -> tuple[np.ndarray, np.ndarray]:
+    return np.polynomial.legendre.leggauss(n)
 
 
 def _event_map(cfg, index, starting, floats, plants, input_name):

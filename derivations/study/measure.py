@@ -146,7 +146,8 @@ def reference_function(reference: Reference, comparison: Comparison):
     """The reference's response as a function of omega (rad/s), complex.
 
     Every candidate evaluates the reference on the same grids: the values are kept per process
-    (keyed by the reference and comparison's pickled bytes), each omega computed once."""
+    (keyed by the reference and comparison's pickled bytes), per grid (its bytes), each grid
+    computed once, in one vectorized evaluation."""
     key = hashlib.sha256(pickle.dumps((reference, comparison))).digest()
     if key not in _MEMO:
         _MEMO.clear()   # one study at a time
@@ -155,10 +156,10 @@ def reference_function(reference: Reference, comparison: Comparison):
 
     def F(w):
         w = np.atleast_1d(np.asarray(w, dtype=float))
-        missing = np.array(sorted({float(q) for q in w} - memo["values"].keys()))
-        if len(missing):
-            memo["values"].update(zip(missing.tolist(), memo["f"](missing)))
-        return np.array([memo["values"][float(q)] for q in w], dtype=complex)
+        grid = w.tobytes()
+        if grid not in memo["values"]:
+            memo["values"][grid] = np.asarray(memo["f"](w), dtype=complex)
+        return memo["values"][grid].copy()
 
     return F
 
