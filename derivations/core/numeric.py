@@ -4,9 +4,10 @@ Three kinds of numbers are made from exact results:
 
 coefficients
     :func:`coefficients` (a rational function's numerator and denominator as float arrays,
-    highest power first) and :func:`coefficients_at` (one polynomial's, after substituting
-    parameter values); both round from ``dps``-digit values, since the coefficients hold
-    exact exponentials e^{pT} whose float evaluation must not depend on sympy's order of
+    highest power first), :func:`fraction_at` (a symbolic transfer function's at the parameter
+    values, without an exact gcd there) and :func:`coefficients_at` (one polynomial's, after
+    substituting parameter values); all round from ``dps``-digit values, since the coefficients
+    hold exact exponentials e^{pT} whose float evaluation must not depend on sympy's order of
     operations.
 values at points
     :func:`evaluate` compiles an expression once (``lambdify``) and evaluates it over a
@@ -32,7 +33,8 @@ import sympy as sp
 from .algebra import generic_atoms
 from .symbols import z
 
-__all__ = ["require_numeric", "number", "FactoredRational", "factored", "coefficients", "coefficients_at", "compiled", "evaluate", "tf_eval",
+__all__ = ["require_numeric", "number", "FactoredRational", "factored", "coefficients", "coefficients_at", "fraction_at",
+           "compiled", "evaluate", "tf_eval",
            "product_values", "impulse_coefficients", "merged_poles"]
 
 
@@ -110,6 +112,70 @@ def coefficients(expr, var=z, *, dps: int = 30, cancel: bool = True, monic: bool
     if pad:
         cn = np.concatenate([np.zeros(len(cd) - len(cn)), cn])
     return cn, cd
+
+
+#: Two roots closer than this (relative, at ``dps`` digits) are taken as a common factor of N and D
+#: at the parameter values: a simple root is accurate to 10^-dps there, a triple one to 10^(-dps/3).
+_COMMON_ROOT = 1e-8
+
+
+def fraction_at(expr, values: dict, var=z, *, dps: int = 30) -> tuple[list, list]:
+    """Numerator and denominator coefficients (highest power first, ``dps``-digit mpmath numbers, the
+    denominator monic) of a symbolic rational function in ``var`` at the parameter ``values``.
+
+    ``expr`` is cancelled symbolically (:func:`~derivations.core.algebra.canonical`: one fraction,
+    its atoms generic, fast) and each coefficient of its N and D is substituted and evaluated: no
+    gcd at the values, where the exponentials of complex poles, written with symbolic parameters,
+    become e^{(-zeta omega_n + j omega_d) T} and an exact cancel is a multivariate gcd over the
+    Gaussian integers (minutes for a PID on a second-order plant, issue 22).  A factor common to N
+    and D only at these values (a zero placed on a pole) is what the exact cancel would remove:
+    when two roots coincide (:data:`_COMMON_ROOT`), the exact cancel at the values is the fallback.
+    An identically zero function gives ``([], [1])``.
+    """
+    from .algebra import canonical
+
+    expr = canonical(expr)
+    with mpmath.workdps(dps):
+        sides = _sides_at(expr, values, var, dps)
+        if sides is not None and not _common_roots(*sides):
+            return sides
+        at_values = canonical(sp.sympify(expr).subs(values))   # the exact fallback
+        return _sides_at(at_values, {}, var, dps) or ([], [mpmath.mpf(1)])
+
+
+def _sides_at(expr, values: dict, var, dps: int):
+    """(N, D) coefficients of the fraction ``expr`` at ``values`` (mpmath, D monic, real where the
+    imaginary parts are rounding); ``([], [1])`` when N vanishes there."""
+    num, den = sp.fraction(sp.sympify(expr))
+    sides = []
+    for side in (num, den):
+        coeffs = [require_numeric(sp.sympify(c).subs(values), var, "a coefficient at the parameter values")
+                  for c in sp.Poly(side, var).all_coeffs()]
+        sides.append([_mp(c, dps) for c in coeffs])
+    cn, cd = sides
+    while cn and cn[0] == 0:
+        cn = cn[1:]
+    if not cn:
+        return [], [mpmath.mpf(1)]
+    if cd[0] == 0:
+        return None     # D's leading coefficient vanishes at the values: let the exact cancel decide
+    lead = cd[0]
+    cn, cd = [c / lead for c in cn], [c / lead for c in cd]
+    if any(isinstance(q, mpmath.mpc) for q in cn + cd):
+        big = max(abs(q) for q in cn + cd)
+        if any(abs(mpmath.im(q)) > _IMAG_RTOL * big for q in cn + cd):
+            raise ValueError("the transfer function has complex coefficients at the parameter values")
+        cn, cd = [mpmath.re(q) for q in cn], [mpmath.re(q) for q in cd]
+    return cn, cd
+
+
+def _common_roots(cn: list, cd: list) -> bool:
+    """Whether N and D (mpmath coefficients) have a root in common, to :data:`_COMMON_ROOT`."""
+    if len(cn) < 2 or len(cd) < 2:
+        return False
+    zeros = mpmath.polyroots(cn, maxsteps=400, extraprec=200)
+    poles = mpmath.polyroots(cd, maxsteps=400, extraprec=200)
+    return any(abs(q - p) <= _COMMON_ROOT * max(1, abs(p)) for q in zeros for p in poles)
 
 
 def number(expr, *, dps: int = 30) -> float:
@@ -195,7 +261,9 @@ def impulse_coefficients(H, frames: int, var=z, digits: int = 40) -> np.ndarray:
     """
     H = require_numeric(H, var)
     forward, backward = generic_atoms([H])
-    num, den = sp.fraction(sp.cancel(sp.together(H.xreplace(forward))))
+    # no gcd: a factor common to N and D leaves the long division's quotient unchanged, and at
+    # numeric values with complex exponentials the gcd is over the Gaussian integers (issue 22)
+    num, den = sp.fraction(sp.together(H.xreplace(forward)))
     pn, pd = sp.Poly(num, var), sp.Poly(den, var)
     if pn.is_zero:
         return np.zeros(frames)

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import sympy as sp
 
-from ..core.algebra import canonical
+from ..core.numeric import fraction_at
 from ..core.printing import Math
 from ..core.symbols import z
 from ..loops.translate import Translation
@@ -33,20 +33,11 @@ _DIGITS = 40
 _ON_CIRCLE = 1e-12
 
 
-def _polynomials(at_values) -> tuple[list, list]:
+def _polynomials(H, values) -> tuple[list, list]:
     """Numerator and denominator coefficients (descending powers of z) at ``_DIGITS`` digits,
-    the denominator monic; ``([], [1])`` for an identically zero ratio."""
-    import mpmath
-
-    if at_values == 0:
-        return [], [mpmath.mpf(1)]
-    num, den = sp.fraction(sp.cancel(sp.together(at_values)))
-    with mpmath.workdps(_DIGITS):
-        # real parameter values give real coefficients: an imaginary part is rounding of I terms
-        sides = [[mpmath.mpf(str(sp.re(sp.N(c, _DIGITS)))) for c in sp.Poly(side, z).all_coeffs()]
-                 for side in (num, den)]
-        lead = sides[1][0]
-        return [c / lead for c in sides[0]], [c / lead for c in sides[1]]
+    the denominator monic, at the parameter values (no exact gcd there:
+    :func:`~derivations.core.numeric.fraction_at`); ``([], [1])`` for an identically zero ratio."""
+    return fraction_at(H, values, z, dps=_DIGITS)
 
 
 def _roots(coeffs: list) -> list[complex]:
@@ -83,8 +74,7 @@ def _one(tr: Translation, name: str, key: str | None) -> dict:
     cfg = tr.configuration
     w = cfg.transfer[name]
     H = tr.transfer_functions[name]
-    at_values = canonical(H.subs(cfg.values))
-    num, den = _polynomials(at_values)
+    num, den = _polynomials(H, cfg.values)
     zeros, poles = (_roots(num), _roots(den)) if num else ([], [])
     stability, largest = _stability(poles)
     return {

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import re
 
+import numpy as np
 import sympy as sp
 
 from ..program.model import Configuration
@@ -21,7 +22,7 @@ from ..core.errors import UnshowableResult
 from ..core.printing import Math, configured, escape_latex, to_latex
 from .render import FRACTION_CHARS, Section, TeX, widest_fraction
 from ..core.notation import seed_form
-from ..core.numeric import coefficients
+from ..core.numeric import fraction_at
 from ..core.symbols import s, z
 from ..loops.translate import Translation, translate
 from ..core.algebra import canonical, presented
@@ -73,6 +74,16 @@ def _computer_data(tr: Translation, ct) -> dict:
             "writes": writes, "rows": rows}
 
 
+def _at_values(H, cfg: Configuration):
+    """H's numerator and denominator coefficients (floats, highest power first) at the parameter
+    values, or ``None`` for a ratio that vanishes there: the symbolic fraction evaluated, no exact
+    gcd at the values (:func:`~derivations.core.numeric.fraction_at`)."""
+    num, den = fraction_at(H, cfg.values)
+    if not num:
+        return None
+    return np.array([float(c) for c in num]), np.array([float(c) for c in den])
+
+
 def _numeric(H, cfg: Configuration, where: str) -> Math:
     """H at the parameter values in the seed's factored notation (gain, roots, [a; b]_z).
 
@@ -83,14 +94,12 @@ def _numeric(H, cfg: Configuration, where: str) -> Math:
     UnshowableResult
         ``config.toml: key: ...`` when H at the values is not a rational function of z.
     """
-    at_values = canonical(H.subs(cfg.values))
-    if at_values == 0:
-        return Math.of(sp.Integer(0))
     try:
-        return seed_form(*coefficients(at_values)).math()
-    except (TypeError, sp.PolynomialError) as exc:
-        raise UnshowableResult(cfg.where(where), f"{sp.sstr(at_values)[:120]} has no factored form in z "
+        sides = _at_values(H, cfg)
+    except (TypeError, ValueError, sp.PolynomialError) as exc:
+        raise UnshowableResult(cfg.where(where), f"{sp.sstr(H)[:120]} has no factored form in z "
                                                  f"at the parameter values ({exc})") from None
+    return Math.of(sp.Integer(0)) if sides is None else seed_form(*sides).math()
 
 
 def _note(tr: Translation, note: dict) -> dict:
@@ -186,10 +195,10 @@ def _figure(H, cfg: Configuration, name: str, label: str, stem: str):
     """A pole-zero map of H at the parameter values (as the seed's cases have), or None for 0."""
     from .pole_zero import pole_zero_artifacts
 
-    at_values = canonical(H.subs(cfg.values))
-    if at_values == 0:
+    sides = _at_values(H, cfg)
+    if sides is None:
         return None, []
-    form = seed_form(*coefficients(at_values))
+    form = seed_form(*sides)
     return pole_zero_artifacts(form, [], name, configured(f"{label}: poles and zeros at the parameter values"),
                                stem, short_title=label, compare=False)
 
