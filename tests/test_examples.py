@@ -40,7 +40,8 @@ def _example(name):
 
 def test_the_examples_are_all_here():
     assert {"pi_euler", "pid_tustin", "io_front_end", "cascade_two_plants", "adams_host", "unstable_plant",
-            "double_integrator", "lightly_damped", "case3_50_70", "three_computers", "frame_slip_40_39"} <= set(EXAMPLES)
+            "double_integrator", "lightly_damped", "pid_lightly_damped", "case3_50_70", "three_computers",
+            "frame_slip_40_39"} <= set(EXAMPLES)
     assert not {"case3_50_70", "three_computers", "frame_slip_40_39"} & set(SINGLE_RATE)
 
 

@@ -53,3 +53,17 @@ def test_impulse_of_complex_looking_coefficients():
     np.testing.assert_allclose(h, r ** (k - 1.0) * np.sin(k * th) / np.sin(th), rtol=1e-13, atol=1e-16)
     with pytest.raises(ValueError, match="impulse response is not real"):
         impulse_coefficients(1 / (z - sp.I), 4)
+
+
+def test_fraction_at_values_without_a_gcd_there_and_the_exact_fallback():
+    from derivations.core.numeric import fraction_at
+
+    a, b = sp.symbols("a b", positive=True)
+    H = 2 * (z - a) / ((z - b) * (z - sp.Rational(1, 2)))
+    num, den = fraction_at(H, {a: sp.Rational(1, 5), b: sp.Rational(3, 10)})
+    assert [float(q) for q in num] == [2.0, -0.4] and np.allclose([float(q) for q in den], [1, -0.8, 0.15])
+    # a zero placed on a pole at these values: the exact cancel removes the common factor
+    num, den = fraction_at(H, {a: sp.Rational(3, 10), b: sp.Rational(3, 10)})
+    assert [float(q) for q in num] == [2.0] and [float(q) for q in den] == [1.0, -0.5]
+    # vanishing at the values
+    assert fraction_at(a * H, {a: 0, b: sp.Rational(3, 10)}) == ([], [1])
