@@ -728,6 +728,10 @@ def _optional_string(r: _Reader, data: dict, key: str, lines: str = "one") -> st
 
 def _parse(data: dict, name: str, path: Path | None, base: Path, allow_outside: bool = False,
            multirate: bool = False, sources: Mapping[Path, str] | None = None) -> Configuration:
+    if "jsbsim" in data:   # a JSBSim aircraft: its front end makes the computers (derivations.program.jsbsim)
+        from .jsbsim import jsbsim_configuration
+
+        return jsbsim_configuration(data, name, path, base)
     r = _Reader(name)
     r.keys(data, "", {"title", "cite", "description", "tables", "parameters", "names", "computer", "plant", "max_phases",
                       "transfer", "note"}, {"title", "computer", "transfer"})
