@@ -244,8 +244,9 @@ class _Component:
         d = int(float(amount.value) / self.ctx.dt_float) if kind == "time" else int(float(amount.value))
         if d <= 1:
             return value
+        # a shift register of D - 1 stages, read before it shifts: the oldest value leaves first
         stages = [self.state(f"delay_{k}") for k in range(1, d)]
-        out = self.ctx.symbol(stages[-1])
+        out = self.assign(self.state("delayed"), self.ctx.symbol(stages[-1]))
         for later, earlier in zip(stages[::-1], stages[-2::-1]):
             self.assign(later, self.ctx.symbol(earlier))
         self.assign(stages[0], value)
