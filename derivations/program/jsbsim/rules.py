@@ -148,8 +148,8 @@ def _discrete(kind: str, k):
 
 def filter_transfer(kind: str, dt=T, c=(C1, C2, C3, C4, C5, C6)):
     """The z-domain transfer function of a JSBSim filter at frame time ``dt``, coefficients ``c``."""
-    make, count = _COEFFICIENTS[kind]
-    return _discrete(kind, make(dt, *c[:count]))
+    name, count = _COEFFICIENTS[kind]
+    return _discrete(kind, globals()[name](dt, *c[:count]))
 
 
 def pid_transfer(integrator: str | None, kp=K_p, ki=K_i, kd=K_d, dt=T, standard: bool = False):
@@ -177,8 +177,9 @@ _CONTINUOUS = {
     "washout": s / (s + C1),
     "second_order": (C1 * s**2 + C2 * s + C3) / (C4 * s**2 + C5 * s + C6),
 }
-_COEFFICIENTS = {"lag": (lag_coefficients, 1), "lead_lag": (lead_lag_coefficients, 4),
-                 "washout": (washout_coefficients, 1), "second_order": (second_order_coefficients, 6)}
+#: The coefficient function of each filter (looked up when used) and its number of C's.
+_COEFFICIENTS = {"lag": ("lag_coefficients", 1), "lead_lag": ("lead_lag_coefficients", 4),
+                 "washout": ("washout_coefficients", 1), "second_order": ("second_order_coefficients", 6)}
 _NAMES = {"lag": "ca cb", "lead_lag": "ca cb cc", "washout": "ca cb", "second_order": "ca cb cc cd ce"}
 #: Coefficient values of the numeric cross-check (a stable, well-damped instance of each).
 _SAMPLE = {C1: sp.Rational(3, 2), C2: sp.Rational(7, 2), C3: sp.Integer(2), C4: sp.Integer(1),
@@ -205,7 +206,8 @@ def _iterate(equation, frames: int, values: dict) -> np.ndarray:
 
 
 def _filter_ledger(kind: str) -> Ledger:
-    make, count = _COEFFICIENTS[kind]
+    name, count = _COEFFICIENTS[kind]
+    make = globals()[name]
     cs = (C1, C2, C3, C4, C5, C6)[:count]
     names = sp.symbols(_NAMES[kind])
     L = Ledger(f"JSBSim {kind.replace('_', '-')} filter: its difference equation and z-domain form",

@@ -1,0 +1,90 @@
+"""The JSBSim front end proven by JSBSim itself (issue 24, item 3: the control system alone).
+
+Every linear component type, and a chain with a channel at execrate 4, is driven in JSBSim
+with its airframe frozen; the fundamental of its output at six frequencies up to 10/11 of the
+Nyquist frequency must agree with the toolkit's prediction of the sampled loop to 1e-9
+relative.  Needs the jsbsim package; skipped, saying so, without it.
+"""
+import numpy as np
+import pytest
+
+from derivations.program.config import load_configuration
+from derivations.responses.jsbsim_proof import RTOL, predict, prove
+from derivations.simulation.jsbsim_run import SineTest, measure
+
+from jsbsim_aircraft import HERE, ORDER, configuration
+
+pytest.importorskip("jsbsim", reason="the proof runs JSBSim: needs the jsbsim package (pip install .[jsbsim])")
+
+#: (input, output) of each channel of tests/jsbsim/aircraft/fcs_proof, one per component type.
+CASES = {
+    "lag": ("test/lag-in", "test/lag-out"), "lead_lag": ("test/leadlag-in", "test/leadlag-out"),
+    "washout": ("test/washout-in", "test/washout-out"), "second_order": ("test/order2-in", "test/order2-out"),
+    "integrator": ("test/integrator-in", "test/integrator-out"),
+    **{f"pid_{k}": ("test/pid-in", f"test/pid-{k}") for k in ("default", "rect", "trap", "ab2", "ab3", "standard")},
+    "pure_gain": ("test/gain-in", "test/gain-out"), "summer": ("test/gain-in", "test/summer-out"),
+    "actuator_lag": ("test/actuator-in", "test/actuator-out"), "sensor_lag": ("test/sensor-in", "test/sensor-out"),
+    "delay": ("test/delay-in", "test/delay-out"), "scheduled_gain": ("test/sched-in", "test/sched-out"),
+    "execrate": ("test/mr-in", "test/mr-out"),
+}
+
+
+def _agrees(proof):
+    step = proof.ledger.steps[-1]
+    assert step.check == "cross-check" and step.tolerance == RTOL
+    assert step.measured / step.tolerance <= 0.01, step.evidence     # a margin, not a hairline
+    assert len(proof.rows) >= 6 and all(r["id"].startswith("jsbsim.") and r["status"] == "agrees" for r in proof.rows)
+    top = max(2 * t.cycles / t.period * proof.prediction.modulus for t in (m.test for m in proof.measurements))
+    assert top > 0.9                                                 # up to near the Nyquist frequency
+
+
+@pytest.mark.parametrize("name", CASES)
+def test_every_component_type_agrees_with_jsbsim(name):
+    _agrees(prove(configuration(*CASES[name]), name))
+
+
+def test_an_aerosurface_scale_agrees_on_its_side_of_zero():
+    # nonlinear (two slopes), linear while the input (0.2 at the operating point) stays above 0
+    cfg = configuration("test/scale-in", "test/scale-out")
+    assert any(q.part == "aerosurface_scale" for q in cfg.jsbsim.linearized)
+    _agrees(prove(cfg, "aerosurface_scale", amplitude=0.1))
+
+
+def test_sections_run_in_jsbsims_order():
+    _agrees(prove(configuration("test/in", "test/fcs-out", aircraft=ORDER), "order"))
+
+
+def test_the_shipped_c172x_altitude_hold_agrees():
+    # lag, a table gain frozen at trim, a switch, the default (ab2) PID with kd, a gain
+    cfg = load_configuration(HERE / "c172x_altitude_hold" / "xml.toml")
+    _agrees(prove(cfg, "c172x_altitude_hold"))
+
+
+def test_the_comparison_sees_one_frame_and_the_wrong_integrator():
+    """The route can fail: JSBSim's default PID against trapezoidal integration's prediction,
+    and a prediction one frame late, both disagree by far more than the tolerance."""
+    tests = [SineTest(1, 60), SineTest(1, 8)]
+    default = configuration("test/pid-in", "test/pid-default")
+    trap = configuration("test/pid-in", "test/pid-trap")
+    fe = default.jsbsim
+    measured = np.array([q.ratio for q in measure(fe.source, fe.dt, fe.input, fe.output, tests, amplitude=1.0,
+                                                   settle=20)])
+    assert np.max(np.abs(predict(default, tests).values - measured) / np.abs(measured)) < RTOL
+    late = predict(default, tests).values * np.exp(-1j * np.array([t.theta for t in tests]))
+    assert np.min(np.abs(late - measured) / np.abs(measured)) > 1e3 * RTOL
+    assert np.min(np.abs(predict(trap, tests).values - measured) / np.abs(measured)) > 1e3 * RTOL
+
+
+def test_the_multirate_timing_is_resolved_residue_by_residue():
+    """At execrate 4 only frames k = 2 (mod 4) are the transition matrix's sampled view: the
+    other residues of the same run differ from it."""
+    cfg = configuration("test/mr-in", "test/mr-out")
+    tests = [SineTest(1, 96), SineTest(1, 16)]
+    p = predict(cfg, tests)
+    assert (p.modulus, p.residue) == (4, 2)
+    fe = cfg.jsbsim
+    for r in range(4):
+        got = np.array([q.ratio for q in measure(fe.source, fe.dt, fe.input, fe.output, tests, amplitude=1.0,
+                                                  settle=p.settle, modulus=4, residue=r)])
+        relative = np.max(np.abs(p.values - got) / np.abs(got))
+        assert (relative < RTOL) == (r == 2), (r, relative)
