@@ -10,6 +10,19 @@ HERE = Path(__file__).resolve().parent / "jsbsim"
 PROOF = "aircraft/fcs_proof/fcs_proof.xml"
 ORDER = "aircraft/fcs_order/fcs_order.xml"
 
+#: (input, output) of each channel of fcs_proof, one per linear component type, and the chain
+#: with a channel at execrate 4.
+CASES = {
+    "lag": ("test/lag-in", "test/lag-out"), "lead_lag": ("test/leadlag-in", "test/leadlag-out"),
+    "washout": ("test/washout-in", "test/washout-out"), "second_order": ("test/order2-in", "test/order2-out"),
+    "integrator": ("test/integrator-in", "test/integrator-out"),
+    **{f"pid_{k}": ("test/pid-in", f"test/pid-{k}") for k in ("default", "rect", "trap", "ab2", "ab3", "standard")},
+    "pure_gain": ("test/gain-in", "test/gain-out"), "summer": ("test/gain-in", "test/summer-out"),
+    "actuator_lag": ("test/actuator-in", "test/actuator-out"), "sensor_lag": ("test/sensor-in", "test/sensor-out"),
+    "delay": ("test/delay-in", "test/delay-out"), "scheduled_gain": ("test/sched-in", "test/sched-out"),
+    "execrate": ("test/mr-in", "test/mr-out"),
+}
+
 
 def configuration(input, output, aircraft=PROOF, base=HERE, name="test.toml", **more):
     """The configuration of ``aircraft`` (relative to ``base``) from ``input`` to ``output``."""

@@ -12,22 +12,9 @@ from derivations.program.config import load_configuration
 from derivations.responses.jsbsim_proof import RTOL, predict, prove
 from derivations.simulation.jsbsim_run import SineTest, measure
 
-from jsbsim_aircraft import HERE, ORDER, configuration
+from jsbsim_aircraft import CASES, HERE, ORDER, configuration
 
 pytest.importorskip("jsbsim", reason="the proof runs JSBSim: needs the jsbsim package (pip install .[jsbsim])")
-
-#: (input, output) of each channel of tests/jsbsim/aircraft/fcs_proof, one per component type.
-CASES = {
-    "lag": ("test/lag-in", "test/lag-out"), "lead_lag": ("test/leadlag-in", "test/leadlag-out"),
-    "washout": ("test/washout-in", "test/washout-out"), "second_order": ("test/order2-in", "test/order2-out"),
-    "integrator": ("test/integrator-in", "test/integrator-out"),
-    **{f"pid_{k}": ("test/pid-in", f"test/pid-{k}") for k in ("default", "rect", "trap", "ab2", "ab3", "standard")},
-    "pure_gain": ("test/gain-in", "test/gain-out"), "summer": ("test/gain-in", "test/summer-out"),
-    "actuator_lag": ("test/actuator-in", "test/actuator-out"), "sensor_lag": ("test/sensor-in", "test/sensor-out"),
-    "delay": ("test/delay-in", "test/delay-out"), "scheduled_gain": ("test/sched-in", "test/sched-out"),
-    "execrate": ("test/mr-in", "test/mr-out"),
-}
-
 
 def _agrees(proof):
     step = proof.ledger.steps[-1]

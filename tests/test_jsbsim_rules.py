@@ -49,3 +49,10 @@ def test_integrator_types_as_fgpid_reads_them():
 def test_pid_transfer_ab2_is_eq9_at_three_halves():
     ki = sp.Symbol("k_i")
     assert sp.cancel(rules.pid_transfer("ab2", 0, ki, 0) - ki * T * (sp.Rational(3, 2) * z - sp.Rational(1, 2)) / (z - 1)) == 0
+
+
+def test_eq9_is_the_seeds():
+    from derivations.core.symbols import Delta
+    from derivations.seed.integration_ledgers import eq9_printed
+
+    assert sp.simplify(rules.eq9(Delta) - eq9_printed(Delta)) == 0

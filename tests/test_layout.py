@@ -64,6 +64,15 @@ COVERED_BY = {
     "derivations.seed.table2": ("test_algorithmic_delay.py",),
     "derivations.seed.translation": ("test_translation_report.py",),
     "derivations.core.numeric": ("test_z_domain.py", "test_translator_properties.py"),
+    "derivations.program.jsbsim.xmlfile": ("test_jsbsim_xml.py",),
+    "derivations.program.jsbsim.rules": ("test_jsbsim_rules.py",),
+    **dict.fromkeys(("derivations.program.jsbsim.aircraft", "derivations.program.jsbsim.components",
+                     "derivations.program.jsbsim.front", "derivations.program.jsbsim.operating",
+                     "derivations.program.jsbsim.table", "derivations.program.jsbsim.values"),
+                    ("test_jsbsim_front.py",)),
+    "derivations.program.jsbsim.session": ("test_jsbsim_facts.py",),
+    "derivations.simulation.jsbsim_run": ("test_jsbsim_proof.py",),
+    "derivations.responses.jsbsim_proof": ("test_jsbsim_proof.py",),
 }
 
 

@@ -60,4 +60,4 @@ EOF
 then
     pip_args+=(--break-system-packages)
 fi
-run python -m pip install "${pip_args[@]}" -e '.[test]'
+run python -m pip install "${pip_args[@]}" -e '.[test,jsbsim]'

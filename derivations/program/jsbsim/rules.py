@@ -55,7 +55,7 @@ from ...core.symbols import T, s, z
 
 __all__ = ["lag_coefficients", "lead_lag_coefficients", "washout_coefficients", "second_order_coefficients",
            "INTEGRATOR_WEIGHTS", "DEFAULT_PID_INTEGRATOR", "INTEGRATOR_DEFAULT", "integrator_type",
-           "filter_transfer", "pid_transfer", "tustin", "rule_ledgers", "SOURCE"]
+           "filter_transfer", "pid_transfer", "tustin", "eq9", "rule_ledgers", "SOURCE"]
 
 #: Where the formulas are read (the JSBSim git mirror's master; see the module docstring).
 SOURCE = "JSBSim master 0b688c80"
@@ -250,9 +250,13 @@ def _lagrange_weights(k: int, lo, hi):
     return tuple(weights)
 
 
-def _pid_ledger() -> Ledger:
-    from ...seed.integration_ledgers import eq9_printed
+def eq9(delta):
+    """The seed's Eq. 9 as printed, G(z, Delta) = T[Delta z + (1 - Delta)]/(z - 1): the
+    integrator of Table 1's family (tests/test_jsbsim_rules.py checks it is the seed's)."""
+    return T * (delta * z + (1 - delta)) / (z - 1)
 
+
+def _pid_ledger() -> Ledger:
     L = Ledger("JSBSim PID and integrator: difference equations and z-domain forms",
                f"{SOURCE}: src/models/flight_control/FGPID.cpp, src/models/FGFCS.cpp")
     I, D, dl = sp.IndexedBase("I"), sp.IndexedBase("D"), sp.Symbol("delta_n")
@@ -280,7 +284,7 @@ def _pid_ledger() -> Ledger:
         integral = pid_transfer(kind, 0, K_i, 0)
         L.step(f"{kind}: the integral part is the seed's Eq. 9 $G(z, \\Delta)$ at $\\Delta = {sp.latex(delta)}$, "
                "times $K_i$", "Eq. 9; FGPID::Run", sp.Eq(sp.Symbol(f"H_{{{kind}}}(z)"), integral),
-               sp.Eq(sp.Symbol(f"H_{{{kind}}}(z)"), sp.cancel(K_i * eq9_printed(delta))))
+               sp.Eq(sp.Symbol(f"H_{{{kind}}}(z)"), sp.cancel(K_i * eq9(delta))))
     L.step("trap: the integral part is the Tustin transform of $K_i/s$", "bilinear transform",
            sp.Eq(sp.Symbol("H_{trap}(z)"), pid_transfer("trap", 0, K_i, 0)),
            sp.Eq(sp.Symbol("H_{trap}(z)"), tustin(K_i / s)))
