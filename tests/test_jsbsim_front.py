@@ -59,6 +59,16 @@ def test_every_nonlinearity_is_listed_with_its_range(c172x):
     assert by[("fcs/windup-trigger", "deadband")].slope.startswith("0: inside the band")
 
 
+def test_the_front_end_data_is_plain(c172x):
+    import json
+
+    data = json.loads(json.dumps(c172x.jsbsim.to_data()))
+    assert data["input"] == "ap/altitude_setpoint" and data["dt"] == "1/120"
+    assert data["held"]["position/h-sl-ft"] == 4000.0
+    assert {"component": "fcs/elevator-actuator", "part": "hysteresis_width"}.items() <= next(
+        q for q in data["linearized"] if q["part"] == "hysteresis_width").items()
+
+
 def test_the_statements_are_jsbsims_equations(c172x):
     values = {a.target: a.value for a in c172x.computers["FCS"].assignments}
     x, x1, y = (FortranName(q) for q in ("FCS_ALTITUDE_ERROR", "FCS_ALT_ERROR_LAG__INPUT_1", "FCS_ALT_ERROR_LAG"))

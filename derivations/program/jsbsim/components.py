@@ -106,10 +106,12 @@ class Context:
 
 def component_property(node: Node) -> str:
     """The property a component's output is bound to (FGFCSComponent::bind): its name, or
-    ``fcs/`` + the name lower-cased with blanks as ``-`` (mkPropertyName) when it has no ``/``."""
+    ``fcs/`` + the name lower-cased with blanks as ``-`` (mkPropertyName) when it has no ``/``;
+    a component without a name has a placeholder no other property can be."""
     name = node.get("name")
     if not name:
-        raise InputError(node.where, f"<{node.tag}> without a name")
+        # JSBSim binds such a component to "fcs/" itself; only its <output>s are of use
+        return f"fcs/(unnamed {node.tag} at {node.where})"
     if "/" in name:
         return split_sign(name)[1]
     return "fcs/" + "".join("-" if c.isspace() else c.lower() for c in name)

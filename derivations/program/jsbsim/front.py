@@ -95,6 +95,15 @@ class FrontEnd:
     def _name(self, prop: str) -> str:
         return next(k for k, v in self.variables.items() if v == prop)
 
+    def to_data(self) -> dict:
+        """Plain data for the report and ``results.json``: the path's channels, every
+        linearization with where it holds, the held properties and their operating values."""
+        return {"aircraft": self.aircraft, "dt": str(self.dt), "input": self.input, "output": self.output,
+                "channels": [{"name": n, "section": s, "execrate": r} for n, s, r in self.channels],
+                "linearized": [q.to_json() for q in self.linearized],
+                "held": {p: self.operating_point.get(p) for p in self.held},
+                "variables": dict(sorted(self.variables.items()))}
+
 
 @dataclass
 class JSBSimConfiguration(Configuration):
