@@ -75,3 +75,24 @@ def test_the_multirate_timing_is_resolved_residue_by_residue():
                                                   settle=p.settle, modulus=4, residue=r)])
         relative = np.max(np.abs(p.values - got) / np.abs(got))
         assert (relative < RTOL) == (r == 2), (r, relative)
+
+
+def test_the_c172x_elevator_hysteresis_swallows_the_altitude_hold():
+    """The finding of issue 24's trial, with the airframe frozen: the altitude hold's command
+    to the elevator actuator moves less than its 0.05 rad hysteresis width, and the elevator
+    does not move at all, where the linearization (listed, with that range) predicts it would."""
+    from derivations.program.config import configuration_from_data
+
+    cfg = configuration_from_data({"jsbsim": {
+        "aircraft": "c172x", "input": "ap/altitude_setpoint", "output": "fcs/elevator-pos-rad",
+        "trim": {"altitude_ft": 4000, "speed_kts": 100},
+        "properties": {"ap/altitude_hold": 1, "ap/altitude_setpoint": 4000}}}, "c172x.toml", HERE)
+    (hysteresis,) = [q for q in cfg.jsbsim.linearized if q.part == "hysteresis_width"]
+    assert "0.025" in hysteresis.holds
+    tests = [SineTest(1, 240)]
+    p = predict(cfg, tests)
+    assert 10 * abs(p.values[0]) < 0.025          # 10 ft of setpoint: a command far inside the band
+    fe = cfg.jsbsim
+    (run,) = measure(fe.source, fe.dt, fe.input, fe.output, tests, amplitude=10.0, settle=p.settle,
+                     initial=fe.initial, trim=fe.trim, properties=fe.properties)
+    assert run.ratio == 0
