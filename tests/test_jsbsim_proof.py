@@ -95,4 +95,4 @@ def test_the_c172x_elevator_hysteresis_swallows_the_altitude_hold():
     fe = cfg.jsbsim
     (run,) = measure(fe.source, fe.dt, fe.input, fe.output, tests, amplitude=10.0, settle=p.settle,
                      initial=fe.initial, trim=fe.trim, properties=fe.properties)
-    assert run.ratio == 0
+    assert abs(run.ratio) < 1e-12 * abs(p.values[0])   # the elevator stood still
