@@ -4,9 +4,10 @@ JSBSim computes every linear flight-control component as a difference equation w
 coefficients it fixes, from the channel's frame time ``dt``, when the model loads
 (``FGFCSComponent::FGFCSComponent`` reads ``dt = fcs->GetChannelDeltaT()``, the frame time
 times the channel's ``execrate``; src/models/flight_control/FGFCSComponent.cpp).  The
-formulas, as written in the JSBSim source (git mirror of JSBSim-Team/jsbsim, master
-0b688c80, the version the installed 1.3.3 was built from, apart from the models'
-``enabled`` properties of pull request 1481):
+formulas, as written in the JSBSim source (the git mirror of JSBSim-Team/jsbsim, master
+0b688c80 of 2026-07-13, version 1.3.2.dev1; the installed jsbsim 1.3.3 is later, and has
+pull request 1481's ``simulation/models/NAME/enabled`` properties, which that master lacks;
+``tests/test_jsbsim_proof.py`` confirms every formula against 1.3.3 itself):
 
 ==================  ==========================================================================
 component           difference equation (x the input, y the output, n the frame)
@@ -58,7 +59,7 @@ __all__ = ["lag_coefficients", "lead_lag_coefficients", "washout_coefficients", 
            "filter_transfer", "pid_transfer", "tustin", "eq9", "rule_ledgers", "SOURCE"]
 
 #: Where the formulas are read (the JSBSim git mirror's master; see the module docstring).
-SOURCE = "JSBSim master 0b688c80"
+SOURCE = "JSBSim master 0b688c80 (1.3.2.dev1)"
 
 C1, C2, C3, C4, C5, C6 = sp.symbols("C_1:7", real=True)
 K_p, K_i, K_d = sp.symbols("K_p K_i K_d", real=True)
