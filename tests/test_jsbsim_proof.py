@@ -96,3 +96,20 @@ def test_the_c172x_elevator_hysteresis_swallows_the_altitude_hold():
     (run,) = measure(fe.source, fe.dt, fe.input, fe.output, tests, amplitude=10.0, settle=p.settle,
                      initial=fe.initial, trim=fe.trim, properties=fe.properties)
     assert abs(run.ratio) < 1e-12 * abs(p.values[0])   # the elevator stood still
+
+
+def test_the_shipped_global5000_altitude_hold_to_the_elevator_agrees():
+    """A shipped autopilot and flight control channel linear over their range (no actuator):
+    the altitude hold to the elevator position.  Read one frame after the autopilot is
+    engaged, its PID is saturated by the derivative's kick, and the list says so."""
+    from derivations.program.config import configuration_from_data
+
+    table = {"aircraft": "global5000", "input": "ap/altitude_setpoint", "output": "fcs/elevator-pos-rad",
+             "trim": {"altitude_ft": 20000, "speed_kts": 400},
+             "properties": {"ap/altitude_hold": 1, "ap/altitude_setpoint": 20000}}
+    kicked = configuration_from_data({"jsbsim": {**table, "settle": 0}}, "g.toml", HERE)
+    (clip,) = [q for q in kicked.jsbsim.linearized if q.component == "fcs/altitude-hold-pid" and q.part == "clipto"]
+    assert clip.slope.startswith("0: saturated")
+    cfg = configuration_from_data({"jsbsim": table}, "g.toml", HERE)
+    assert cfg.jsbsim.channels == (("Pitch altitude hold", "autopilot", 1), ("Pitch", "flight_control", 1))
+    _agrees(prove(cfg, "global5000_altitude_hold"))

@@ -21,7 +21,7 @@ TRIM_MODES = {"full": 0, "longitudinal": 1, "ground": 2}
 
 
 def operating_point(source: AircraftSource, dt: Fraction, names: set[str], *, initial: dict[str, float],
-                    trim: int | None, properties: dict[str, float], where: str) -> dict[str, float]:
+                    trim: int | None, properties: dict[str, float], frames: int, where: str) -> dict[str, float]:
     """The values of the properties ``names`` (those JSBSim has) at the operating point."""
     jsbsim = require_jsbsim(where)
     fdm = open_fdm(source, dt, initial)
@@ -38,5 +38,6 @@ def operating_point(source: AircraftSource, dt: Fraction, names: set[str], *, in
             raise InputError(f"{where}.properties.{name}", "JSBSim has no such property")
         fdm[name] = value
     fdm[FREEZE_AIRFRAME] = 0
-    fdm.run()
+    for _ in range(max(1, frames)):
+        fdm.run()
     return {name: float(fdm[name]) for name in sorted(names) if manager.hasNode(name)}

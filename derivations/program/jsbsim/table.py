@@ -15,6 +15,7 @@ which measured, at which frame time and operating point.
     trim = { altitude_ft = 4000, speed_kts = 100, mode = "longitudinal" }   # optional
     initial = { "ic/gamma-deg" = 0 }         # optional: more initial conditions (before run_ic)
     properties = { "ap/altitude_hold" = 1 }  # optional: set after the trim (an autopilot engaged)
+    settle = 1.0                             # optional: seconds run before the operating point is read
 
 ``trim``'s ``altitude_ft`` and ``speed_kts`` are the initial conditions ``ic/h-sl-ft`` and
 ``ic/vt-kts`` (true airspeed); ``mode`` is FGTrim's (``full``, ``longitudinal`` (the
@@ -37,11 +38,13 @@ from .operating import TRIM_MODES, operating_point
 from .session import AircraftSource, require_jsbsim
 from .values import split_sign
 
-__all__ = ["jsbsim_configuration", "TOP_LEVEL", "KEYS", "DEFAULT_DT"]
+__all__ = ["jsbsim_configuration", "TOP_LEVEL", "KEYS", "DEFAULT_DT", "DEFAULT_SETTLE"]
 
 #: The top-level keys beside [jsbsim] (the rest of a configuration is made from the aircraft).
 TOP_LEVEL = {"title", "description", "cite", "jsbsim"}
-KEYS = {"aircraft", "input", "output", "dt", "channels", "trim", "initial", "properties"}
+KEYS = {"aircraft", "input", "output", "dt", "channels", "trim", "initial", "properties", "settle"}
+#: Seconds run, airframe frozen, after ``properties`` are set and before the operating point is read.
+DEFAULT_SETTLE = 1.0
 #: FGFDMExec's default frame time (src/FGFDMExec.cpp: dT = 1.0/120.0).
 DEFAULT_DT = Fraction(1, 120)
 _TRIM = {"altitude_ft": "ic/h-sl-ft", "speed_kts": "ic/vt-kts"}
@@ -141,6 +144,9 @@ def jsbsim_configuration(data: dict, name: str, path: Path | None, base: Path) -
         trim = TRIM_MODES[spec_trim.get("mode", "longitudinal")]
         initial.setdefault("propulsion/set-running", -1.0)
     properties = _values(name, table, "properties")
+    settle = _number(name, "jsbsim.settle", table.get("settle", DEFAULT_SETTLE))
+    if settle < 0:
+        _fail(name, "jsbsim.settle", "expected seconds, 0 or more")
     source = _source(name, spec, base, jsbsim)
     aircraft = load_aircraft(source.file, source.systems, source.aircraft_dir)
     wanted = {input_prop, output_prop}
@@ -153,7 +159,7 @@ def jsbsim_configuration(data: dict, name: str, path: Path | None, base: Path) -
             wanted |= {f"{writes[0]}/malfunction/{flag}" for flag in
                        ("fail_zero", "fail_hardover", "fail_stuck", "fail_low", "fail_high")}
     operating = operating_point(source, dt, wanted, initial=initial, trim=trim, properties=properties,
-                                where=f"{name}: jsbsim")
+                                frames=round(Fraction(repr(settle)) / dt), where=f"{name}: jsbsim")
     if input_prop not in operating:
         _fail(name, "jsbsim.input", f"JSBSim has no property {input_prop} (declare it, e.g. <property> in a system)")
     title = data.get("title") or f"JSBSim {aircraft.name}: {output_prop} driven by {input_prop}"
