@@ -184,3 +184,25 @@ def test_the_configuration_loads_from_a_file():
     cfg = load_configuration(ALTITUDE)
     assert cfg.jsbsim.channels == (("Pitch altitude hold", "autopilot", 1),)
     assert cfg.title == "c172x altitude hold, read from JSBSim's XML"
+
+
+def test_an_aircraft_outside_the_configurations_directory_needs_allow_outside(tmp_path):
+    here = tmp_path / "configs"
+    here.mkdir()
+    (here / "x.toml").write_text('[jsbsim]\naircraft = "../ac/fcs_proof/fcs_proof.xml"\n'
+                                 'input = "test/lag-in"\noutput = "test/lag-out"\n')
+    target = tmp_path / "ac" / "fcs_proof"
+    target.mkdir(parents=True)
+    (target / "fcs_proof.xml").write_text((HERE / "aircraft" / "fcs_proof" / "fcs_proof.xml").read_text())
+    with pytest.raises(InputError, match=r"^x.toml: jsbsim.aircraft: \.\./ac/fcs_proof/fcs_proof.xml is outside the "
+                                         r"configuration's directory \(configs/\)"):
+        load_configuration(here / "x.toml")
+    assert load_configuration(here / "x.toml", allow_outside=True).jsbsim.channels == (("Lag", "system", 1),)
+
+
+def test_a_section_file_outside_the_aircraft_is_refused(tmp_path):
+    (tmp_path / "elsewhere.xml").write_text("<system name='x'/>")
+    write_aircraft(tmp_path, "sneaky", '  <system file="../elsewhere"/>')
+    with pytest.raises(InputError, match=r"sneaky/sneaky.xml:\d+: <system file='../elsewhere'>: .* is outside the "
+                                         r"aircraft's directory"):
+        configuration("a", "b", aircraft="sneaky/sneaky.xml", base=tmp_path)

@@ -731,7 +731,7 @@ def _parse(data: dict, name: str, path: Path | None, base: Path, allow_outside: 
     if "jsbsim" in data:   # a JSBSim aircraft: its front end makes the computers (derivations.program.jsbsim)
         from .jsbsim import jsbsim_configuration
 
-        return jsbsim_configuration(data, name, path, base)
+        return jsbsim_configuration(data, name, path, base, allow_outside)
     r = _Reader(name)
     r.keys(data, "", {"title", "cite", "description", "tables", "parameters", "names", "computer", "plant", "max_phases",
                       "transfer", "note"}, {"title", "computer", "transfer"})

@@ -96,11 +96,13 @@ def _execrate(node: Node) -> int:
     return max(1, int(value))
 
 
-def load_aircraft(path: Path, systems: Path | None, root: Path) -> Aircraft:
+def load_aircraft(path: Path, systems: Path | None, root: Path, within: tuple[Path, ...] | None = None) -> Aircraft:
     """Read the aircraft file at ``path`` and every file its sections name.
 
     ``systems`` is JSBSim's root systems directory (the last place a ``<system file>`` is
-    looked for); ``root`` makes the labels in errors short (paths relative to it).
+    looked for); ``root`` makes the labels in errors short (paths relative to it); a file a
+    section names must lie under one of ``within`` (``None``: anywhere), since the report
+    shows the files read.
     """
     path = Path(path)
     files: dict[str, str] = {}
@@ -131,6 +133,9 @@ def load_aircraft(path: Path, systems: Path | None, root: Path) -> Aircraft:
                 if found is None:
                     raise InputError(element.where, f"<{section} file={source!r}>: no such file in "
                                                     f"{', '.join(str(q) for q in places)}")
+                if within is not None and not any(found.resolve().is_relative_to(q.resolve()) for q in within):
+                    raise InputError(element.where, f"<{section} file={source!r}>: {found} is outside the aircraft's "
+                                                    "directory and jsbsim's own (pass --allow-outside)")
                 body = read(found)
                 if body.tag != section:
                     raise InputError(body.where, f"read <{body.tag}> while expecting <{section}>")

@@ -90,7 +90,7 @@ def _dt(name, value) -> Fraction:
     return dt
 
 
-def _source(name, spec: str, base: Path, jsbsim) -> AircraftSource:
+def _source(name, spec: str, base: Path, jsbsim, allow_outside: bool) -> AircraftSource:
     root = Path(jsbsim.get_default_root_dir())
     if "/" not in spec and not spec.endswith(".xml"):
         source = AircraftSource(spec, root / "aircraft", root)
@@ -99,6 +99,9 @@ def _source(name, spec: str, base: Path, jsbsim) -> AircraftSource:
             _fail(name, "jsbsim.aircraft", f"no aircraft {spec!r} in the jsbsim package (it has {', '.join(known)})")
         return source
     file = (base / spec).resolve()
+    if not allow_outside and not file.is_relative_to(base.resolve()):
+        _fail(name, "jsbsim.aircraft", f"{spec} is outside the configuration's directory ({base.name}/); move it "
+                                       "there, or pass --allow-outside")
     if not file.is_file():
         _fail(name, "jsbsim.aircraft", f"no such file: {spec}")
     if file.stem != file.parent.name:
@@ -106,8 +109,14 @@ def _source(name, spec: str, base: Path, jsbsim) -> AircraftSource:
     return AircraftSource(file.stem, file.parent.parent, root)
 
 
-def jsbsim_configuration(data: dict, name: str, path: Path | None, base: Path) -> JSBSimConfiguration:
-    """The configuration a ``[jsbsim]`` table describes (module docstring); errors name the key."""
+def jsbsim_configuration(data: dict, name: str, path: Path | None, base: Path,
+                         allow_outside: bool = False) -> JSBSimConfiguration:
+    """The configuration a ``[jsbsim]`` table describes (module docstring); errors name the key.
+
+    An aircraft given by path must lie under the configuration's directory unless
+    ``allow_outside`` (``--allow-outside``), as program files must; the files its sections
+    name must lie in its own directory tree or in jsbsim's root (:func:`~.aircraft.load_aircraft`).
+    """
     for k in data:
         if k not in TOP_LEVEL:
             _fail(name, k, f"not read beside [jsbsim] (allowed: {', '.join(sorted(TOP_LEVEL))}): the computers, "
@@ -147,8 +156,9 @@ def jsbsim_configuration(data: dict, name: str, path: Path | None, base: Path) -
     settle = _number(name, "jsbsim.settle", table.get("settle", DEFAULT_SETTLE))
     if settle < 0:
         _fail(name, "jsbsim.settle", "expected seconds, 0 or more")
-    source = _source(name, spec, base, jsbsim)
-    aircraft = load_aircraft(source.file, source.systems, source.aircraft_dir)
+    source = _source(name, spec, base, jsbsim, allow_outside)
+    aircraft = load_aircraft(source.file, source.systems, source.aircraft_dir,
+                             within=None if allow_outside else (source.file.parent, source.root))
     wanted = {input_prop, output_prop}
     for c in aircraft.channels:
         if c.execute:
