@@ -14,11 +14,13 @@ Ctrl-C/SIGTERM.  A failed or interrupted build leaves an existing report untouch
 from __future__ import annotations
 
 import argparse
+import errno
 import json
 import os
 import re
 import signal
 import sys
+import tempfile
 import threading
 import time
 import traceback
@@ -31,6 +33,7 @@ __all__ = ["main", "ROOT", "Terminated"]
 ROOT = Path(__file__).resolve().parents[1]
 _COMMANDS = ("build", "audit", "check", "response", "compare")
 _LINE_LIMIT = 2000
+_NO_SPACE = (errno.ENOSPC, errno.EDQUOT)
 
 
 class Terminated(KeyboardInterrupt):
@@ -78,20 +81,25 @@ def _sigterm_raises():
 
 
 def _log_traceback(name: str) -> str:
-    from .report.scratch import log_path
+    """Save the current traceback to a new log (one per run) and say where, or why not."""
+    from .report.scratch import write_log
 
     try:
-        path = log_path(f"{name}-failure")
-        path.write_text(traceback.format_exc(), encoding="utf-8")
-        return f"traceback: {path}"
+        return f"traceback: {write_log(f'{name}-failure', traceback.format_exc())}"
     except OSError as exc:
         return f"traceback not saved: {exc.strerror or exc}"
+
+
+def _latex_failed(exc: Exception) -> bool:
+    """A :class:`~derivations.report.render.ReportBuildError`; the renderer (Jinja2, sympy's
+    printing) is not imported to ask: a run that never imported it raised none."""
+    render = sys.modules.get(f"{__package__}.report.render")
+    return render is not None and isinstance(exc, render.ReportBuildError)
 
 
 def _guard(action: Callable[[], int], name: str, state: Callable[[], str] = lambda: "") -> int:
     """Run ``action``; turn every failure into one line and an exit status."""
     from .core.errors import DerivationError, InputError
-    from .report.render import ReportBuildError
 
     try:
         with _sigterm_raises():
@@ -103,7 +111,7 @@ def _guard(action: Callable[[], int], name: str, state: Callable[[], str] = lamb
         terminated = isinstance(exc, Terminated)
         _error(f"interrupted ({'SIGTERM' if terminated else 'SIGINT'}): {name} stopped{state()}")
         return 143 if terminated else 130
-    except (DerivationError, ReportBuildError) as exc:
+    except DerivationError as exc:
         _error(f"{name} failed{state()}: {exc}")
         return 1
     except BrokenPipeError:
@@ -111,6 +119,13 @@ def _guard(action: Callable[[], int], name: str, state: Callable[[], str] = lamb
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 128 + signal.SIGPIPE
     except Exception as exc:  # noqa: BLE001 - anything else is a bug: one line and a log, no traceback
+        if _latex_failed(exc):
+            _error(f"{name} failed{state()}: {exc}")
+            return 1
+        if isinstance(exc, OSError) and exc.errno in _NO_SPACE:
+            # a full disk ($TMPDIR, the output's, the cache's) is the user's to fix, not a bug
+            _error(f"{exc.filename or tempfile.gettempdir()}: {os.strerror(exc.errno)}: {name} stopped{state()}")
+            return 2
         where = _log_traceback(name)
         _error(f"{name} failed{state()}: {type(exc).__name__}: {exc} ({where})")
         return 1
@@ -134,26 +149,32 @@ def _build(args) -> int:
 
     def run() -> int:
         from .core.errors import InputError
-        from .report.render import TEX_INSTALL_HINT, build_report, latexmk_available
+        from .core.files import check_input
 
         say = _progress(not args.quiet and (args.progress or sys.stderr.isatty()))
+        # what can be refused without the derivations is refused first, before their imports
         inputs = [ROOT]
         if args.config:
+            check_input(args.config, str(args.config), "configuration")
             inputs += [args.config, args.config.parent]
+        else:
+            from .seed.outline import SECTION_KEYS
+            _known_section(args.only, SECTION_KEYS)
         check_output(args.out, inputs)
+        cache = _cache(args)
+        from .report.render import TEX_INSTALL_HINT, build_report, latexmk_available
+
         before[0] = current_version(out) or "absent"
         formats = ("pdf", "html") if args.format == "all" else (args.format,)
         if "html" not in formats and not latexmk_available():
             raise InputError("--format pdf", f"latexmk not found (install: {TEX_INSTALL_HINT})")
-        cache = _cache(args)
         if args.config:
             from .report.user import user_sections
             name, inputs, extra_key = _user_unit(args)
             sections, extra, meta = cache.memo(name, lambda: user_sections(
                 args.config, say, allow_outside=args.allow_outside), inputs, extra_key)
         else:
-            from .seed.contents import META, SECTION_KEYS, seed_sections
-            _known_section(args.only, SECTION_KEYS)
+            from .seed.contents import META, seed_sections
             sections, extra = seed_sections(say, cache)
             meta = META
         meta = dict(meta, full=args.full)
@@ -176,14 +197,19 @@ def _cache(args):
     holds the configuration's path and contents, so one directory serves them all, and the
     toolkit writes nothing beside a user's files or into the swapped output directory."""
     from .report.cache import OFF, Cache
-    from .seed.contents import SEED_SOURCES
+    from .seed.sources import SEED_SOURCES
 
     installed = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "delay-report"
-    where = (args.cache_dir or os.environ.get("DERIVATIONS_CACHE")
-             or (ROOT / ".cache" if (ROOT / "build.py").is_file() else installed))
+    if args.cache_dir:
+        where, named = args.cache_dir, "--cache-dir"
+    elif os.environ.get("DERIVATIONS_CACHE"):
+        where, named = os.environ["DERIVATIONS_CACHE"], "$DERIVATIONS_CACHE"
+    else:
+        where = ROOT / ".cache" if (ROOT / "build.py").is_file() else installed
+        named = f"{where} (the default cache directory; --cache-dir names another)"
     if args.no_cache or str(where) == "off":
         return OFF
-    return Cache(Path(where), per_unit=SEED_SOURCES)
+    return Cache(Path(where), per_unit=SEED_SOURCES, where=named)
 
 
 def _user_unit(args) -> tuple[str, list[Path], bytes]:
@@ -284,7 +310,7 @@ def _audit(args) -> int:
     def run() -> int:
         configuration, ledgers = _audit_ledgers(args.target, args.allow_outside, args.candidate)
         if args.json:
-            print(json.dumps(_audit_json(configuration, ledgers), indent=1, ensure_ascii=False))
+            print(json.dumps(_audit_json(configuration, ledgers), indent=1, ensure_ascii=False, allow_nan=False))
             return 0
         print(f"{configuration.title} ({configuration.path or args.target})")
         for number, ledger in enumerate(ledgers, 1):
@@ -305,43 +331,45 @@ def _audit(args) -> int:
 
 def _check(args) -> int:
     def run() -> int:
+        import json
+        from types import SimpleNamespace
+
+        from .checks.margins import lost_margins, margin_lines
         from .checks.status import count_statuses
-        from .seed import case1, case2, case3
-        from .seed.contents import seed_checks
-        from .seed.formulation import control_ledger
-        from .seed.integration_ledgers import all_ledgers
-        from .seed.pinned import load_pinned, status_changes
-        from .seed.sources import BUILTIN
-        from .seed.translation import seed_comparison, seed_translations
+        from .seed.contents import seed_sections
+        from .seed.pinned import PINNED_FILE, load_pinned, status_changes
 
         say = _progress(not args.quiet and (args.progress or sys.stderr.isatty()))
+        args.pinned = args.pinned or PINNED_FILE
         pinned = load_pinned(args.pinned)
-        # every ledger step verifies when it is recorded (exact, numeric at seeded points, or a
-        # numeric route against the symbolic one); a step that does not raises DerivationError
-        say("deriving Cases 1-3 (Sec. III)")
-        results = [module.derive() for module in (case1, case2, case3)]
-        say("deriving Sec. II.A.3 and II.D")
-        ledgers = [L for r in results for L in r.ledgers] + all_ledgers() + [control_ledger()]
-        say("translating the seed's FORTRAN (Sec. II.D) and executing it frame by frame")
-        for key, translation in zip(BUILTIN, seed_translations()):
-            ledgers += translation.ledgers + [seed_comparison(key, translation)]
-        say("checking every published value")
-        checks = seed_checks(results)
+        # the seed's sections, as the build derives them (and from the same cache): every ledger
+        # step verifies when it is recorded (exact, numeric at seeded points, or a numeric route
+        # against the symbolic one); a step that does not raises DerivationError
+        _, artifacts = seed_sections(say, _cache(args))
+        document = json.loads(next(a for a in artifacts if a.name == "checks.json").data)
+        checks = [SimpleNamespace(**row) for row in document["published"]]
+        verifications = document["verifications"]
+        for line in margin_lines(verifications):
+            print(line)
         changes = status_changes(checks, pinned)
         for line in changes:
             print(line)
         counts = count_statuses(c.status for c in checks)
-        steps = _counts(ledgers)
+        kinds = {}
+        for row in verifications:
+            kinds[row["kind"]] = kinds.get(row["kind"], 0) + 1
         unchanged = sum(pinned.get(c.id) == c.status for c in checks)
         print(f"{len(checks)} published-value checks ({', '.join(f'{n} {s}' for s, n in counts.items())}), "
-              f"{unchanged} as pinned; "
-              f"{sum(steps.values())} ledger steps verified ("
-              + ", ".join(f"{n} {kind}" for kind, n in steps.items()) + ")")
+              f"{unchanged} as pinned; {len(verifications)} ledger steps verified ("
+              + ", ".join(f"{n} {kind}" for kind, n in kinds.items()) + ")")
+        lost = lost_margins(verifications)
+        if lost:
+            _error(f"{len(lost)} cross-check(s) within a hundredfold of their tolerance (the last lines above): "
+                   + ", ".join(r["id"] for r in lost[-3:]))
         if changes:
             _error(f"{args.pinned}: {len(changes)} status(es) changed against the pinned statuses "
                    "(listed on stdout); pin them there if the change is intended")
-            return 1
-        return 0
+        return 1 if changes or lost else 0
     return _guard(run, "check")
 
 
@@ -370,11 +398,39 @@ def _aliases(text: str) -> int:
 _aliases.__name__ = "alias count >= 0"
 
 
+#: At most this many rows (frequencies x (2K + 1) aliases): each costs about 500 bytes while it is
+#: computed and printed (340 B at the peak of the computation, 150 B of JSON: Case 2, 2 x 20001 rows).
+MAX_RESPONSE_ROWS = 1_000_000
+_ROW_BYTES = 500
+#: Beyond this b T (rad) double precision no longer resolves the phase of e^{j b T} to 1e-6 rad.
+MAX_OMEGA_T = 1e9
+
+
+def _response_size(omega, aliases: int | None) -> None:
+    """Refuse, before computing, a response larger than :data:`MAX_RESPONSE_ROWS` rows."""
+    from .core.errors import InputError
+
+    rows = len(omega) * (2 * (aliases or 0) + 1)
+    if rows > MAX_RESPONSE_ROWS:
+        most = (MAX_RESPONSE_ROWS // len(omega) - 1) // 2
+        raise InputError("--aliases", f"{aliases} aliases at {len(omega)} frequenc{'y' if len(omega) == 1 else 'ies'} "
+                                      f"are {rows} rows, about {rows * _ROW_BYTES / 2**30:.3g} GiB of memory; at most "
+                                      f"{MAX_RESPONSE_ROWS} rows (K <= {most} here)")
+
+
 def _response_rows(model, omega, aliases: int | None) -> list[dict]:
-    """Rows of the fundamental (and with ``aliases`` each alias i = -K..K) of Eqs. 16-17."""
+    """Rows of the fundamental (and with ``aliases`` each alias i = -K..K) of Eqs. 16-17; an
+    :class:`InputError` for a frequency whose response double precision cannot represent."""
     import numpy as np
 
-    r = model.response(omega, aliases or 0)
+    from .core.errors import InputError
+
+    for b in omega:
+        if b * model.T > MAX_OMEGA_T:
+            raise InputError("--omega", f"{b:g} rad/s: b T = {b * model.T:.3g} rad, beyond {MAX_OMEGA_T:g}, where "
+                                        "double precision no longer resolves the phase")
+    with np.errstate(all="ignore"):   # a value that over- or underflows is refused below, by name
+        r = model.response(omega, aliases or 0)
     rows = []
     for k, b in enumerate(r.omega):
         for i in (r.aliases if aliases is not None else [0]):
@@ -386,12 +442,20 @@ def _response_rows(model, omega, aliases: int | None) -> list[dict]:
             if aliases is not None:
                 row = {"alias": int(i), "omega": float(b), "omega_alias": float(b + 2 * np.pi * i / r.T),
                        "magnitude_db": row["magnitude_db"], "phase_deg": phase}
+            if not all(np.isfinite(v) for v in row.values()):
+                raise InputError("--omega", f"{b:g} rad/s: the response is not representable in double precision "
+                                            f"(|d/d_c| = {abs(value):.3g}, alias {int(i)})")
             rows.append(row)
     return rows
 
 
 def _response(args) -> int:
     def run() -> int:
+        from .core.files import check_input
+
+        _response_size(args.omega, args.aliases)   # before the imports and the loop's derivation
+        if args.config:
+            check_input(args.config, str(args.config), "configuration")
         from .program.config import load_configuration
         from .responses.hybrid import UnstableLoopError, hybrid_model
         from .seed.sources import builtin_configuration
@@ -414,7 +478,7 @@ def _response(args) -> int:
             _error(exc)
             return 3
         if args.format == "json":
-            print(json.dumps(rows, indent=1))
+            print(json.dumps(rows, indent=1, allow_nan=False))
         else:
             header = list(rows[0])
             print(",".join(header))
@@ -426,11 +490,18 @@ def _response(args) -> int:
 
 # --- compare -----------------------------------------------------------------------------
 
+#: More worker processes than this is a typo, not a machine (each is a Python with the toolkit loaded).
+MAX_WORKERS = 256
+
+
 def _workers(text: str) -> int:
     value = int(text)
-    if value < 1:
+    if not 1 <= value <= MAX_WORKERS:
         raise ValueError(text)
     return value
+
+
+_workers.__name__ = f"number of processes (1 to {MAX_WORKERS})"  # argparse names the type in its message
 
 
 def _compare(args) -> int:
@@ -438,6 +509,9 @@ def _compare(args) -> int:
         return f", {args.out} left untouched" if args.out else ""
 
     def run() -> int:
+        from .core.files import check_input
+
+        check_input(args.study, str(args.study), "study")   # a FIFO or /dev/zero: before any import
         from .report.study import study_csv, study_json, study_results, study_section
         from .study.file import load_study
 
@@ -451,13 +525,18 @@ def _compare(args) -> int:
         study = load_study(args.study, allow_outside=args.allow_outside or own)
         say(f"{study.title}: {len(study.candidates)} candidates, {len(study.corrections)} corrections")
         results = study_results(study, workers=args.workers, scheduler=args.scheduler, progress=say,
-                                corrections=not args.no_correction)
+                                corrections=not args.no_correction, yes=args.yes)
         if args.format == "json":
             sys.stdout.write(study_json(results))
         elif args.format == "csv":
             sys.stdout.write(study_csv(results))
         else:
             sys.stdout.write(_compare_text(results))
+        if not any(r["status"] == "ok" for r in results.rows):   # an empty ranking is no result
+            errors = [r["error"] for r in results.rows if r["error"]]
+            _error(f"compare failed{state()}: no candidate could be measured ("
+                   + (f"{len(errors)} failed, the first: {errors[0]}" if errors else "every one is unstable") + ")")
+            return 1
         if args.out:
             from .report.publish import normalize
             from .report.render import build_report
@@ -498,8 +577,7 @@ class _Parser(argparse.ArgumentParser):
 
 
 def _parser() -> argparse.ArgumentParser:
-    from .seed.contents import SECTION_KEYS
-    from .seed.pinned import PINNED_FILE
+    from .seed.outline import SECTION_KEYS
 
     top = _Parser(prog="build.py", formatter_class=argparse.RawDescriptionHelpFormatter,
                   description="Regenerate NASA CR-152340 (1980): derive, check and publish the report.",
@@ -567,12 +645,17 @@ def _parser() -> argparse.ArgumentParser:
         formatter_class=argparse.RawDescriptionHelpFormatter,
         description="Recompute every published-value check of the seed report (checks.json) and every\n"
                     "verified step (symbolic results against exact, seeded-numeric and numeric routes,\n"
-                    "the translations against frame-by-frame execution); exit 1 if any status moved\n"
-                    "against the pinned statuses, listing each change on stdout.")
-    check.add_argument("--pinned", type=Path, default=PINNED_FILE, metavar="FILE",
+                    "the translations against frame-by-frame execution). Print every cross-check's\n"
+                    "measured difference, tolerance and ratio, the worst last; exit 1 if any status moved\n"
+                    "against the pinned statuses (each change listed on stdout) or a cross-check's ratio\n"
+                    "exceeds 0.01 (a hundredfold margin).")
+    check.add_argument("--pinned", type=Path, metavar="FILE",
                        help="the pinned statuses (default: derivations/seed/data/pinned_statuses.toml)")
     check.add_argument("--quiet", "-q", action="store_true", help="no progress lines")
     check.add_argument("--progress", action="store_true", help="progress lines even when stderr is not a terminal")
+    check.add_argument("--no-cache", action="store_true", help="derive everything cold (to test a numeric kernel)")
+    check.add_argument("--cache-dir", type=Path, metavar="DIR",
+                       help="cache directory (default .cache/, or $DERIVATIONS_CACHE), shared with build")
     check.set_defaults(run=_check)
 
     response = sub.add_parser(
@@ -614,13 +697,17 @@ def _parser() -> argparse.ArgumentParser:
     compare.add_argument("study", type=Path, metavar="STUDY", help="the study file (TOML)")
     compare.add_argument("--format", choices=("text", "json", "csv"), default="text",
                          help="text (default): a table and the conclusion; json or csv for scripts")
-    compare.add_argument("--workers", type=_workers, metavar="N",
-                         help="worker processes for the candidates (default: the number of cores)")
-    compare.add_argument("--scheduler", metavar="ADDRESS",
-                         help="run the candidates on a Dask cluster (dask.distributed) at ADDRESS instead")
+    where = compare.add_mutually_exclusive_group()
+    where.add_argument("--workers", type=_workers, metavar="N",
+                       help="worker processes for the candidates (default: the number of cores)")
+    where.add_argument("--scheduler", metavar="ADDRESS",
+                       help="run the candidates on a Dask cluster (dask.distributed) at ADDRESS instead")
     compare.add_argument("--out", type=Path, metavar="DIR",
                          help="also write the study's report (report.html, report.pdf with LaTeX, the CSVs) to DIR")
     compare.add_argument("--no-correction", action="store_true", help="skip the study's [[correction]] tables")
+    compare.add_argument("--yes", action="store_true",
+                         help="run a sweep whatever its estimated time (without it, a sweep estimated beyond an "
+                              "hour is refused; the estimate times its first candidates)")
     compare.add_argument("--allow-outside", action="store_true",
                          help="let the study name configurations (and their programs) outside their directories")
     compare.add_argument("--quiet", "-q", action="store_true", help="no progress lines")

@@ -27,6 +27,7 @@ FORBIDDEN = {("report", "seed")}
 #: cover it.  Extend it when a module is tested elsewhere (the test says which entries are missing).
 COVERED_BY = {
     "derivations.checks.registry": ("test_checks.py",),
+    "derivations.checks.routes": ("test_multirate.py", "test_beyond.py"),
     "derivations.study.file": ("test_study.py",),
     "derivations.report.study": ("test_study.py",),
     "derivations.core.algebra": ("test_z_domain.py",),
@@ -73,6 +74,10 @@ COVERED_BY = {
     "derivations.program.jsbsim.session": ("test_jsbsim_facts.py",),
     "derivations.simulation.jsbsim_run": ("test_jsbsim_proof.py",),
     "derivations.responses.jsbsim_proof": ("test_jsbsim_proof.py",),
+    "derivations.core.files": ("test_bad_inputs.py", "test_configuration.py"),
+    "derivations.core.srepr": ("test_cache_entry.py",),
+    "derivations.report.cache_codec": ("test_cache_entry.py",),
+    "derivations.seed.outline": ("test_cli.py",),
 }
 
 

@@ -75,7 +75,6 @@ from __future__ import annotations
 
 import copy
 import re
-import tomllib
 from dataclasses import replace
 from decimal import Decimal
 from pathlib import Path
@@ -84,6 +83,7 @@ from typing import Mapping
 import sympy as sp
 
 from ..core.errors import InputError
+from ..core.files import read_toml
 from ..core.numeric import coefficients_at
 from ..core.text import check_text
 from .fortran import FREE_FORM_SUFFIXES, FortranName, ProgramFile, load_program, parse_expression, parse_program
@@ -136,7 +136,7 @@ class _Reader:
         for k in data:
             if k not in allowed:
                 self.fail(f"{key}.{k}" if key else k, f"unknown key (allowed: {', '.join(sorted(allowed))})")
-        for k in required:
+        for k in sorted(required):   # sorted: the same key named whatever the hash seed
             if k not in data:
                 self.fail(f"{key}.{k}" if key else k, "missing")
 
@@ -150,13 +150,18 @@ class _Reader:
         if not isinstance(value, str) or not value.strip():
             self.fail(where, "expected a non-empty string")
         text = check_text(value.strip(), f"{self.name}: {where}", lines=lines)
-        if sub in ("title", "description"):  # their $...$ are set as formulas (core.printing.configured)
-            spans = text.split("$")
-            if len(spans) % 2 == 0:
-                self.fail(where, "unpaired '$': a formula is written between two, $x_c$")
-            for span in spans[1::2]:
-                check_latex(span, f"{self.name}: {where}")
+        if sub in ("title", "description"):
+            self.formulas(text, where)
         return text
+
+    def formulas(self, text: str, where: str) -> None:
+        """A title's or the description's ``$...$`` are set as formulas (core.printing.configured):
+        paired, and each held to :func:`check_latex`."""
+        spans = text.split("$")
+        if len(spans) % 2 == 0:
+            self.fail(where, "unpaired '$': a formula is written between two, $x_c$")
+        for span in spans[1::2]:
+            check_latex(span, f"{self.name}: {where}")
 
     def strings(self, data: dict, key: str, sub: str, default=None) -> list[str]:
         if sub not in data:
@@ -723,7 +728,10 @@ def _optional_string(r: _Reader, data: dict, key: str, lines: str = "one") -> st
     value = data.get(key, "")
     if not isinstance(value, str):
         r.fail(key, "expected a string")
-    return check_text(value, f"{r.name}: {key}", lines=lines)
+    text = check_text(value, f"{r.name}: {key}", lines=lines)
+    if key == "description":
+        r.formulas(text, key)
+    return text
 
 
 def _parse(data: dict, name: str, path: Path | None, base: Path, allow_outside: bool = False,
@@ -811,19 +819,6 @@ def load_configuration(path, allow_outside: bool = False, multirate: bool = Fals
         for a program it names.
     """
     path = Path(path)
-    try:
-        raw = path.read_bytes()
-    except OSError as exc:
-        raise InputError(path.name, f"cannot read configuration: {exc.strerror}") from None
-    try:
-        text = raw.decode("utf-8")
-    except UnicodeDecodeError as exc:
-        line = raw[:exc.start].count(b"\n") + 1
-        raise InputError(path.name, f"not UTF-8 text (byte 0x{raw[exc.start]:02x} on line {line}); "
-                                    "TOML files are UTF-8") from None
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise InputError(path.name, f"not valid TOML: {exc}") from None
+    data, _ = read_toml(path, path.name, "configuration")
     return _parse(data, path.name, path, path.resolve().parent, allow_outside, multirate)
 

@@ -42,6 +42,7 @@ from pathlib import Path
 import sympy as sp
 
 from ..core.errors import InputError
+from ..core.files import read_input
 from ..core.text import check_text
 
 __all__ = ["FortranName", "Assignment", "Subroutine", "ProgramFile", "parse_program",
@@ -293,6 +294,22 @@ class _Walker:
         return FortranName(upper)
 
 
+#: A configuration's value nests at most this many parentheses (the seed's deepest: 2); fparser's
+#: recursive matcher would exhaust Python's stack on a few hundred.
+MAX_NESTING = 100
+#: A configuration's value is at most this long (the seed's longest: 30 characters); fparser's
+#: matcher recurses once per operator: 250 terms (1000 characters) exhaust the stack.
+MAX_EXPRESSION_CHARS = 500
+
+
+def _nesting(text: str) -> int:
+    depth = deepest = 0
+    for c in text:
+        depth += (c == "(") - (c == ")")
+        deepest = max(deepest, depth)
+    return deepest
+
+
 def parse_expression(text: str, where: str, integer_division: str = "truncate") -> sp.Expr:
     """One FORTRAN expression (a configuration's coefficient or value) parsed to sympy.
 
@@ -306,10 +323,17 @@ def parse_expression(text: str, where: str, integer_division: str = "truncate") 
     from fparser.two.utils import FparserException
 
     _parser()  # the class tables must be set up before Expr can match
+    depth = _nesting(str(text))
+    if depth > MAX_NESTING:
+        raise InputError(where, f"the expression nests {depth} parentheses deep, more than {MAX_NESTING}")
+    if len(str(text)) > MAX_EXPRESSION_CHARS:
+        raise InputError(where, f"the expression has {len(str(text))} characters, more than {MAX_EXPRESSION_CHARS}")
     try:
         node = F.Expr(str(text).strip())
     except (FparserException, ValueError, TypeError):
         node = None
+    except RecursionError:
+        raise InputError(where, "the expression nests too deeply") from None
     if node is None:
         raise InputError(where, f"not a FORTRAN expression: {text!r}")
     walker = _Walker(where)
@@ -429,10 +453,7 @@ def load_program(path: Path, name: str | None = None) -> ProgramFile:
     """Read and parse a program file; errors name it by ``name`` (default: its file name)."""
     path = Path(path)
     label = name or path.name
-    try:
-        data = path.read_bytes()
-    except OSError as exc:
-        raise InputError(label, f"cannot read program file: {exc.strerror}") from None
+    data = read_input(path, label, "program")
     try:
         text = data.decode("utf-8")
     except UnicodeDecodeError as exc:

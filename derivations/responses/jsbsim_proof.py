@@ -29,6 +29,7 @@ from dataclasses import dataclass
 import numpy as np
 import sympy as sp
 
+from ..core.agreement import TOLERANCES
 from ..core.errors import InputError
 from ..core.ledger import Ledger
 from ..core.numeric import evaluate
@@ -38,7 +39,7 @@ from ..simulation.jsbsim_run import Measurement, SineTest, measure
 __all__ = ["Prediction", "Proof", "predict", "prove", "default_tests", "DEFAULT_TESTS", "RTOL", "SETTLED"]
 
 #: The agreement asked of a linear loop (issue 24: 1e-9 relative).
-RTOL = 1e-9
+RTOL = TOLERANCES["jsbsim"].value
 #: The transient left when the window starts, relative to its start (|p|^frames).
 SETTLED = 1e-15
 #: Six frequencies, theta/pi = 1/120 ... 10/11 of the Nyquist frequency (of the common period,
@@ -147,7 +148,7 @@ def prove(cfg, name: str, tests=None, amplitude: float = 1.0, periods: int = 2) 
     residue = "" if prediction.modulus == 1 else (f", frames k = {prediction.residue} (mod {prediction.modulus})")
     ledger.cross_check(f"${fe.output}$ over ${fe.input}$ at {len(tests)} frequencies up to {top:.3f} of the Nyquist "
                        "frequency: the toolkit's prediction of the sampled loop against JSBSim's own execution",
-                       "issue 24 item 3", prediction.result, prediction.values, measured, RTOL,
+                       "issue 24 item 3", prediction.result, prediction.values, measured, "jsbsim",
                        f"JSBSim {_version()} run with the airframe frozen, a sine of amplitude {amplitude:g} "
                        f"driven into {fe.input}, the fundamental of {fe.output} over {periods} whole periods "
                        f"after {prediction.settle} frames{residue}; predicted by {prediction.route}")

@@ -47,8 +47,9 @@ from . import studies
 from . import translation as seed_translation
 from .case_result import CaseResult
 from .display import displayed
+from .outline import SECTION_KEYS
 from .table2 import transcribed
-from .sources import BUILTIN, CONFIGS_DIR, PROGRAMS_DIR, REGISTRY_DIR
+from .sources import BUILTIN, REGISTRY_DIR, SEED_SOURCES
 from ..checks.registry import CheckResult, check_all, load_registry
 from ..checks.status import Status, count_statuses
 from .formulation import control_ledger
@@ -56,13 +57,14 @@ from ..report.cache import OFF, Cache
 from ..report.output import Artifact
 from .parameters import infer_T_L, seed_parameters
 from ..report.pole_zero import pole_zero_artifacts
+from ..report.checks_file import checks_artifact, section_verifications
 from ..report.results import results_artifact
 from ..report.targets import link_checks
 from .causes import grouped, likely_cause
 from .check_places import PLACES
 from ..core import symbols
 from ..core.printing import Math
-from ..report.render import Section, json_bytes
+from ..report.render import Section
 
 __all__ = ["seed_sections", "seed_checks", "META", "SECTION_KEYS", "SEED_SOURCES"]
 
@@ -82,9 +84,6 @@ META = {
     "keywords": ["simulator", "digital computing", "time delay", "z-transform", "zero-order hold",
                  "numerical integration", "NASA CR-152340", "errata"],
 }
-#: The sections' keys, in the report's order (``build.py --only KEY``): the errata lead.
-SECTION_KEYS = ("errata", "algorithmic_delay", "formulation", "translation", "parameters", "case1", "case2", "case3",
-                "responses", "case4", "beyond", "studies", "checks")
 
 
 def _case_section(result: CaseResult, title: str, cite: str, checks: list[CheckResult], intro: str,
@@ -188,12 +187,6 @@ def _algorithmic_delay():
     return algorithmic_delay.section(), algorithmic_delay.computed_values(), algorithmic_delay.extra_checks()
 
 
-#: The seed's FORTRAN and configurations: inputs of the units that read them (the translation,
-#: the parameters and the cases, which load the configurations for their parameter values),
-#: kept out of the other units' cache keys (:mod:`derivations.report.cache`).
-SEED_SOURCES = (PROGRAMS_DIR, CONFIGS_DIR, studies.STUDIES_DIR)
-
-
 def _sources() -> list:
     return sorted(p for d in SEED_SOURCES for p in d.iterdir() if p.is_file())
 
@@ -263,5 +256,5 @@ def seed_sections(progress: Callable[[str], None] = lambda m: None,
         section.data, section.ledgers = displayed(section.data), displayed(section.ledgers)
     # every check row links to the ledger step (or the figure, table) that computed its value
     link_checks(sections, PLACES)
-    return sections, [Artifact("checks.json", json_bytes([c.to_json() for c in checks])),
+    return sections, [checks_artifact([c.to_json() for c in checks], section_verifications(sections)),
                       results_artifact(seed_translation.seed_translations(), BUILTIN)]

@@ -231,10 +231,10 @@ def _filter_ledger(kind: str) -> Ledger:
     numeric = equation.subs({q: v.subs(values) for q, v in zip(names, coefficients)})
     L.cross_check("JSBSim's equation iterated against the transfer function's impulse response",
                   "FGFilter::Run", at_coefficients,
-                  impulse_coefficients(at_coefficients.subs(values), _FRAMES) + 2.0,
-                  _iterate(numeric, _FRAMES, {}) + 2.0, 1e-12,
-                  f"{_FRAMES} frames at T = 1/20 s, C = (3/2, 7/2, 2, 1, 9/5, 4) (offset by 2: impulse "
-                  "responses cross zero)")
+                  impulse_coefficients(at_coefficients.subs(values), _FRAMES),
+                  _iterate(numeric, _FRAMES, {}), "series",
+                  f"{_FRAMES} frames at T = 1/20 s, C = (3/2, 7/2, 2, 1, 9/5, 4) (relative to the largest "
+                  "response, at least 1)", floor=1.0)
     return L
 
 
@@ -307,8 +307,9 @@ def _pid_ledger() -> Ledger:
     iterated = _iterate_pid(values)
     L.cross_check("the default (ab2) PID iterated frame by frame against its transfer function's impulse response",
                   "FGPID::Run", pid_transfer("ab2"),
-                  impulse_coefficients(pid_transfer("ab2").subs(values), _FRAMES) + 2.0, iterated + 2.0, 1e-12,
-                  f"{_FRAMES} frames at T = 1/20 s, Kp = 1/2, Ki = 3/10, Kd = 1/20 (offset by 2)")
+                  impulse_coefficients(pid_transfer("ab2").subs(values), _FRAMES), iterated, "series",
+                  f"{_FRAMES} frames at T = 1/20 s, Kp = 1/2, Ki = 3/10, Kd = 1/20 (relative to the largest "
+                  "response, at least 1)", floor=1.0)
     return L
 
 
