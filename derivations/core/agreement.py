@@ -85,6 +85,20 @@ TOLERANCES = _tolerances(
               "both are the same difference equations in double precision, JSBSim's over a few thousand frames, "
               "and the fundamental is a least-squares fit over whole periods (about 1e-13 in a trial); the bound "
               "is issue 24's 1e-9"),
+    Tolerance("jsbsim closed loop", 1e-2,
+              "JSBSim's closed loop with its airframe against the toolkit's prediction, frequency by frequency "
+              "(measured over predicted, against 1): the prediction is the loop linearized at the trim, so JSBSim "
+              "differs by the loop's nonlinearity over the sine's amplitude and by what the airframe model leaves "
+              "out (the NED axes' rotation over the round Earth, a trim that is an equilibrium only to its residual "
+              "accelerations): issue 24's bound, 1 % in magnitude and 1 degree in phase, which a complex relative "
+              "difference of 1e-2 implies (1e-2 rad is 0.57 degree)"),
+    Tolerance("jsbsim airframe", 1e-3,
+              "the airframe program (JSBSim's integrators on its derivatives measured at the trim) against JSBSim's "
+              "own response to a step of a surface of 1e-4 rad, over 2 s, relative to each output's largest value: "
+              "the step's second-order terms are about its size relative to the tables' scales (1e-4), and what the "
+              "longitudinal model leaves out grows over the window to about 1e-4 of the response on the global5000 "
+              "(the lateral motion the Earth's rotation couples in: yaw rate 4e-5 of the pitch rate after 0.8 s; the "
+              "NED axes' rotation, V/R = 3e-5 rad/s); the bound is ten times the larger"),
     Tolerance("frame slip", 1e-10,
               "the age of data by the lifted buffer register (exact rationals, rounded once) against the "
               "event-driven simulator, whose event times run to 3.1 s over two slip cycles, each within a "

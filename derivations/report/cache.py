@@ -52,7 +52,7 @@ T = TypeVar("T")
 PACKAGE = Path(__file__).resolve().parents[1]
 #: Libraries whose version can change an output byte.
 LIBRARIES = ("sympy", "mpmath", "numpy", "scipy", "matplotlib", "jinja2", "markupsafe", "latex2mathml",
-             "fparser")
+             "fparser", "jsbsim")   # jsbsim: a [jsbsim] report's operating point and proofs are its
 _STALE_TEMPORARY = 3600.0
 #: An entry's file name: ``<unit>--<key>.entry``.
 SUFFIX = ".entry"

@@ -60,8 +60,23 @@ def route_checks(cfg: Configuration, model: TransitionModel) -> Ledger:
     return vector_switch_ledger(cfg, model, _test_frequencies(model))
 
 
-def multirate_sections(cfg: Configuration, progress) -> tuple[list[Section], list[Artifact]]:
-    """The response section and ``checks.json``/``results.json`` of a multirate configuration."""
+def _same_frame_across_rates(cfg: Configuration) -> list[str]:
+    """The reads ``frame = "same"`` from a computer at another frame time: vector switch
+    decomposition's buffer registers carry the value a writer wrote at its own frame start, and
+    do not model them (issue 24: the JSBSim front end makes such reads)."""
+    out = []
+    for name, c in cfg.computers.items():
+        for var, rd in c.reads.items():
+            if rd.same_frame and rd.source in cfg.computers and \
+                    cfg.computers[rd.source].frame_time != c.frame_time:
+                out.append(f"{name} reads {var} from {rd.source}")
+    return out
+
+
+def multirate_sections(cfg: Configuration, progress, reference=None,
+                       reference_label: str = "") -> tuple[list[Section], list[Artifact]]:
+    """The response section and ``checks.json``/``results.json`` of a multirate configuration;
+    ``reference`` (a function of omega, or (num, den) in s) for the Sec. IV.A mismatch."""
     progress(f"building the transition matrix over the common period {cfg.timing.period} s")
     model = transition_model(cfg)
     timing = "; ".join(f"{name} every {float(q.value) * 1000:g} ms ({cfg.timing.phases[name]} frames)"
@@ -74,7 +89,8 @@ def multirate_sections(cfg: Configuration, progress) -> tuple[list[Section], lis
     data = {"intro": "The continuous response of the closed loop with its aliases (Eqs. 16-17), its steady-state "
                      "response to a sinusoid, and the fidelity metrics of Sec. IV.A.",
             "systems": [], "overlay": None, "claims": [], "notes": notes}
-    system, artifacts = system_data(None, model, None, cfg.title, "responses", sinusoid_n=48)
+    system, artifacts = system_data(None, model, None, cfg.title, "responses", sinusoid_n=48, reference=reference,
+                                    reference_label=reference_label)
     data["systems"].append(system)
     ledgers = []
     if model.stable:
@@ -83,7 +99,13 @@ def multirate_sections(cfg: Configuration, progress) -> tuple[list[Section], lis
         step = ledgers[-1].steps[-1]
         notes.append(f"Checked against the event-driven simulator: {step.action}: {step.measured:.1e} "
                      "(normwise relative).")
-        if not cfg.plant and not cfg.skewed:
+        across = _same_frame_across_rates(cfg)
+        if across:
+            notes.append("Not checked against vector switch decomposition: its buffer registers carry the value a "
+                         "computer wrote at its own frame start, and this configuration reads values computed in the "
+                         "same frame by a computer at another frame time (" + "; ".join(across) + "), which that "
+                         "route does not model; the event-driven simulator above executes them.")
+        elif not cfg.plant and not cfg.skewed:
             progress("checking the transition matrix against vector switch decomposition")
             ledgers.append(route_checks(cfg, model))
             poles, fundamental = ledgers[-1].steps

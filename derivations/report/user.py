@@ -3,7 +3,8 @@
 The same pipeline as the seed's report: the configuration is read and validated
 (:mod:`derivations.program.config`), its programs translated (:mod:`derivations.loops.translate`)
 and the translation rendered.  Computers at different frame times are solved by the transition
-matrix instead (:mod:`derivations.report.multirate`).  A user's configuration has no published values, so its
+matrix instead (:mod:`derivations.report.multirate`); a JSBSim aircraft's report is
+:mod:`derivations.report.jsbsim`'s.  A user's configuration has no published values, so its
 ``checks.json`` (:mod:`derivations.report.checks_file`) lists the verifications its ledgers ran,
 with their measured differences, tolerances and ratios; ``results.json`` holds its transfer functions
 (:mod:`derivations.report.results`).
@@ -44,6 +45,10 @@ def user_sections(path: Path, progress: Callable[[str], None],
                        "of NASA CR-152340 (Sec. II.D), verified against a frame-by-frame run, and their "
                        "hybrid frequency responses",
             "keywords": ["simulator", "time delay", "z-transform", "zero-order hold", Path(path).stem]}
+    if getattr(configuration, "jsbsim", None) is not None:   # a JSBSim aircraft, proven by JSBSim (issue 24)
+        from .jsbsim import jsbsim_sections
+
+        return jsbsim_sections(configuration, progress, meta)
     if not configuration.timing.synchronous or configuration.skewed:  # the transition matrix (Sec. IV.B)
         from .multirate import multirate_sections
 

@@ -25,6 +25,15 @@ with channels at ``execrate`` N runs with period L = lcm of the rates; on each r
 steady output is a pure sinusoid at theta (all its aliases theta + 2 pi i / L coincide
 there), so R is that residue's complex gain, provided theta L is not a multiple of pi.
 
+**The closed loop with the airframe** (``airframe=True``): the operating point is reached as the
+front end's is (the airframe frozen for ``frozen`` frames after the properties are set,
+:mod:`derivations.program.jsbsim.operating`), then FGPropagate runs again and the sine starts.
+Such a loop settles slowly (an altitude hold without an autothrottle keeps a speed mode of
+a hundred seconds), so the fit also takes the loop's slowest modes as regressors,
+Re and Im of p^k for each pole p given in ``modes``: the transient is a sum of the loop's
+modes, and those left after ``settle`` frames are the slow ones.  A wrong pole leaves its
+transient in the residual, which the fit reports (:attr:`Measurement.residual`).
+
 This module shares nothing with the toolkit's translation: it reads no XML and imports no
 translator, only the loader that opens JSBSim (:func:`~derivations.program.jsbsim.session.open_fdm`).
 """
@@ -39,7 +48,7 @@ import numpy as np
 from ..core.errors import InputError
 from ..program.jsbsim.session import FREEZE_AIRFRAME, AircraftSource, open_fdm
 
-__all__ = ["SineTest", "Measurement", "measure"]
+__all__ = ["SineTest", "Measurement", "measure", "airframe_step"]
 
 
 @dataclass(frozen=True)
@@ -67,30 +76,40 @@ class Measurement:
     frames: int
     window: int
     seconds: float
+    residual: float = 0.0      # the fit's largest residual over the fundamental's amplitude
 
 
 def _phases(test: SineTest, frames: np.ndarray) -> np.ndarray:
     return 2 * np.pi * ((test.cycles * frames) % test.period) / test.period
 
 
-def _fundamental(test: SineTest, frames: np.ndarray, values: np.ndarray) -> complex:
-    """Y of values_k = a + b s + c s^2 + Re(Y e^{j theta k}), by least squares (module docstring)."""
+def _fundamental(test: SineTest, frames: np.ndarray, values: np.ndarray, modes=()) -> tuple[complex, float]:
+    """(Y, the largest residual over |Y|) of values_k = a + b s + c s^2 + Re(Y e^{j theta k}) +
+    sum over ``modes`` p of Re(c_p p^(k - k0)), by least squares (module docstring)."""
     phase = _phases(test, frames)
     scaled = (frames - frames.mean()) / max(1.0, (frames.max() - frames.min()) / 2)
-    design = np.column_stack([np.ones(len(frames)), scaled, scaled**2, np.cos(phase), np.sin(phase)])
+    columns = [np.ones(len(frames)), scaled, scaled**2, np.cos(phase), np.sin(phase)]
+    for p in modes:
+        decay = np.asarray(p, dtype=complex) ** (frames - frames[0])
+        columns += [decay.real] + ([decay.imag] if abs(complex(p).imag) > 0 else [])
+    design = np.column_stack(columns)
     beta = np.linalg.lstsq(design, values, rcond=None)[0]
-    return complex(beta[3], -beta[4])
+    Y = complex(beta[3], -beta[4])
+    return Y, float(np.max(np.abs(values - design @ beta)) / abs(Y)) if Y else float("inf")
 
 
 def measure(source: AircraftSource, dt: Fraction, input: str, output: str, tests, *, amplitude: float,
             settle: int, periods: int = 2, modulus: int = 1, residue: int = 0,
             initial: dict[str, float] | None = None, trim: int | None = None,
-            properties: dict[str, float] | None = None) -> list[Measurement]:
+            properties: dict[str, float] | None = None, airframe: bool = False, frozen: int = 0,
+            modes=()) -> list[Measurement]:
     """Run JSBSim once per test and measure each fundamental (module docstring).
 
     ``settle`` frames are run before the window; the window is ``periods`` times the least
     common multiple of the sine's period and ``modulus`` frames.  ``trim`` and
-    ``properties`` set the operating point as the front end's does.
+    ``properties`` set the operating point as the front end's does; ``airframe`` runs the
+    airframe (after ``frozen`` frames with it frozen), ``modes`` are the poles (per frame,
+    of the loop's slowest modes) fitted with the fundamental.
     """
     import time
 
@@ -100,12 +119,16 @@ def measure(source: AircraftSource, dt: Fraction, input: str, output: str, tests
             raise ValueError(f"theta L = {2 * test.cycles * modulus}pi/{test.period}: a multiple of pi, "
                              "the residue's sinusoid cannot be resolved")
         start = time.perf_counter()
-        fdm = open_fdm(source, dt, initial)
-        if trim is not None:
-            fdm["simulation/do_simple_trim"] = trim
-        for name, value in (properties or {}).items():
-            fdm[name] = value
-        fdm[FREEZE_AIRFRAME] = 0
+        if airframe:
+            fdm = _operating(source, dt, initial, trim, properties, frozen)
+            fdm[FREEZE_AIRFRAME] = 1
+        else:
+            fdm = open_fdm(source, dt, initial)
+            if trim is not None:
+                fdm["simulation/do_simple_trim"] = trim
+            for name, value in (properties or {}).items():
+                fdm[name] = value
+            fdm[FREEZE_AIRFRAME] = 0
         manager = fdm.get_property_manager()
         for name in (input, output):
             if not manager.hasNode(name):
@@ -123,6 +146,46 @@ def measure(source: AircraftSource, dt: Fraction, input: str, output: str, tests
         w = k[settle:]
         picked = w[(w % modulus) == residue % modulus]
         us = (u0 + drive[picked]) - u0      # the input's deviation as JSBSim received it
-        ratio = _fundamental(test, picked, y[picked] - np.mean(y[picked])) / _fundamental(test, picked, us)
-        out.append(Measurement(test, ratio, frames, window, time.perf_counter() - start))
+        Y, residual = _fundamental(test, picked, y[picked] - np.mean(y[picked]), modes)
+        ratio = Y / _fundamental(test, picked, us)[0]
+        out.append(Measurement(test, ratio, frames, window, time.perf_counter() - start, residual))
     return out
+
+
+def _operating(source: AircraftSource, dt: Fraction, initial, trim, properties, frozen: int):
+    """JSBSim at the operating point as the front end reaches it: the airframe frozen for
+    ``frozen`` frames after the properties are set."""
+    fdm = open_fdm(source, dt, initial)
+    if trim is not None:
+        fdm["simulation/do_simple_trim"] = trim
+    for name, value in (properties or {}).items():
+        fdm[name] = value
+    fdm[FREEZE_AIRFRAME] = 0
+    for _ in range(max(1, frozen)):
+        fdm.run()
+    return fdm
+
+
+def airframe_step(source: AircraftSource, dt: Fraction, surface: str, outputs: list[str], step: float, frames: int,
+                  *, initial=None, trim=None, properties=None, frozen: int = 0) -> np.ndarray:
+    """JSBSim's airframe alone answering a step of ``surface``: (the ``outputs`` after each of
+    ``frames`` frames with the surface moved by ``step`` from the operating point, less the same
+    run without it) / ``step``, one row per frame.
+
+    The flight control system is off (``simulation/models/FGFCS/enabled = 0``, so that nothing
+    writes the surface) and the fuel frozen; the airframe runs from the operating point.
+    """
+    runs = []
+    for amount in (0.0, step):
+        fdm = _operating(source, dt, initial, trim, properties, frozen)
+        fdm["simulation/models/FGFCS/enabled"] = 0
+        fdm["propulsion/fuel_freeze"] = 1
+        fdm[FREEZE_AIRFRAME] = 1
+        start = float(fdm[surface])
+        rows = []
+        for _ in range(frames):
+            fdm[surface] = start + amount
+            fdm.run()
+            rows.append([float(fdm[q]) for q in outputs])
+        runs.append(np.array(rows))
+    return (runs[1] - runs[0]) / step

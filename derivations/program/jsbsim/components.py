@@ -35,6 +35,14 @@ The nonlinear parts are linearized about the operating point, each recorded as a
   point, else the integral is held (or reset, trigger < 0) and drops out;
 * sensor noise and drift (random, and independent of the input) are left out; quantization
   is slope 1, within one step (span/2^bits) of the input.
+
+Each component also gives its **analog prototype** (:attr:`Translated.analog`), the continuous
+transfer its difference equation approximates, in the Laplace variable s: the filters'
+C1/(s + C1), (C1 s + C2)/(C3 s + C4), s/(s + C1) and the quadratic ratio (of which JSBSim's
+coefficients are the Tustin transforms, :mod:`~derivations.program.jsbsim.rules`), a PID's
+Kp + Ki/s + Kd s, a lag's lag/(s + lag); a static component is its own prototype, and a
+``<delay>``'s prototype is no delay (listed in :attr:`Translated.analog_notes`).  They make the
+reference loop, the flight control system as an analog system.
 """
 from __future__ import annotations
 
@@ -44,6 +52,7 @@ from typing import Callable
 import sympy as sp
 
 from ...core.errors import InputError
+from ...core.symbols import s
 from . import rules
 from .values import Affine, Environment, condition, exact, function_value, is_number, split_sign, table_value
 from .xmlfile import Node
@@ -65,6 +74,8 @@ class Linearized:
     part: str            # what was linearized (clipto, hysteresis_width ...)
     slope: str           # the branch and slope taken
     holds: str           # the range of its input over which that holds
+    signal: str = ""     # the property whose amplitude the range is about, when it is one property
+    width: float = 0.0   # a hysteresis's width, for the amplitude range it affects
 
     def to_json(self) -> dict:
         return {k: getattr(self, k) for k in ("component", "type", "where", "part", "slope", "holds")}
@@ -81,10 +92,13 @@ class Statement:
 
 @dataclass
 class Translated:
-    """A component's statements and the linearizations made for it."""
+    """A component's statements, the linearizations made for it, and its analog prototype:
+    (output property, its continuous value in s and the program's names)."""
 
     statements: list[Statement] = field(default_factory=list)
     linearized: list[Linearized] = field(default_factory=list)
+    analog: list[tuple[str, sp.Expr]] = field(default_factory=list)
+    analog_notes: list[str] = field(default_factory=list)
 
 
 @dataclass
@@ -186,8 +200,9 @@ class _Component:
         q = self.node.find(tag)
         return default if q is None else exact(q.value(), q.where)
 
-    def note(self, part: str, slope: str, holds: str, where: str | None = None):
-        self.out.linearized.append(Linearized(self.name, self.node.tag, where or self.node.where, part, slope, holds))
+    def note(self, part: str, slope: str, holds: str, where: str | None = None, signal: str = "", width=0.0):
+        self.out.linearized.append(Linearized(self.name, self.node.tag, where or self.node.where, part, slope, holds,
+                                              signal, float(width)))
 
     def kinks(self, a: Affine):
         for text in a.kinks:
@@ -201,13 +216,17 @@ class _Component:
     def state(self, what: str) -> str:
         return self.ctx.state(self.name, what)
 
-    def finish(self, value: sp.Expr, is_output_state: bool = False):
-        """Clip (FGFCSComponent::Clip), then every output property takes the value."""
-        value = value * self.clip_slope()
+    def finish(self, value: sp.Expr, is_output_state: bool = False, analog: sp.Expr | None = None):
+        """Clip (FGFCSComponent::Clip), then every output property takes the value; ``analog``
+        is the output's analog prototype (default: ``value``, a static component's)."""
+        slope = self.clip_slope()
+        value = value * slope
+        self.out.analog.append((self.outputs[0], (value if analog is None else analog * slope)))
         if not is_output_state:
             self.assign(self.outputs[0], value)
         for extra in self.outputs[1:]:
             self.assign(extra, self.ctx.symbol(self.outputs[0]))
+            self.out.analog.append((extra, self.ctx.symbol(self.outputs[0])))
 
     def clip_slope(self):
         clip = self.node.find("clipto")
@@ -246,6 +265,8 @@ class _Component:
         d = int(float(amount.value) / self.ctx.dt_float) if kind == "time" else int(float(amount.value))
         if d <= 1:
             return value
+        self.out.analog_notes.append(f"{self.name} ({self.node.where}): its <delay> of {d} frames has no delay in "
+                                     "the analog prototype")
         # a shift register of D - 1 stages, read before it shifts: the oldest value leaves first
         stages = [self.state(f"delay_{k}") for k in range(1, d)]
         out = self.assign(self.state("delayed"), self.ctx.symbol(stages[-1]))
@@ -289,7 +310,8 @@ def _filter(c: _Component):
         c.assign(y1, Y)
         c.assign(x2, X1)
     c.assign(x1, x)
-    c.finish(Y, is_output_state=not clipped)
+    prototype = rules.CONTINUOUS[kind].subs(dict(zip(rules.FILTER_COEFFICIENTS, cs)))
+    c.finish(Y, is_output_state=not clipped, analog=prototype * x)
 
 
 def _pid(c: _Component, integrator_default: str):
@@ -328,7 +350,10 @@ def _pid(c: _Component, integrator_default: str):
         value = kp * (x + total + kd * derivative)
     else:
         value = kp * x + total + kd * derivative
-    c.finish(value)
+    integral = ki * x / s if integrating else sp.Integer(0)
+    rate = c.expr(c.ctx.env.property(pvdot.value(), pvdot.where)) if pvdot is not None else s * x
+    analog = kp * (x + integral + kd * rate) if c.node.get("type") == "standard" else kp * x + integral + kd * rate
+    c.finish(value, analog=analog)
     if integrating and kind == "ab3":
         c.assign(x2, X1)
     if (integrating and kind != "rect") or (kd != 0 and pvdot is None):
@@ -350,6 +375,11 @@ def _gain(c: _Component):
         if not schedule.slopes:
             c.note("table", f"frozen at the operating point: {float(schedule.value):.6g}",
                    "while its independent variables stay where they are (none carries a signal)", table.where)
+        else:
+            c.note("table", f"first order in {', '.join(sorted(schedule.slopes))} (the gain {float(schedule.value):.6g} "
+                   f"and its slope times the input's operating value {float(u.value):.6g})",
+                   "for small deviations of the input and of the table's variables (their product is left out)",
+                   table.where)
         out = gain * schedule * u
         c.kinks(schedule)
     else:
@@ -434,7 +464,7 @@ def _switch(c: _Component):
         value, text = c.expr(picked), f"the {'default' if chosen is default else 'test'} at line {chosen.line}: {spec}"
     conditions = "; ".join(lines + [f"not: {q}" for q in failed]) or "always (no test is tried)"
     c.note("switch", text, f"while the tests keep their outcomes: {conditions}")
-    c.finish(c.delay(value))
+    c.finish(c.delay(value), analog=value)
 
 
 def _function(c: _Component):
@@ -480,9 +510,10 @@ def _actuator(c: _Component):
                f"while {c.name}/malfunction/{failed} is set")
         c.finish(sp.Integer(0))
         return
-    value = c.expr(u)
+    value = analog = c.expr(u)
     if c.node.find("lag") is not None:
-        value = _lag_stage(c, value, c.constant("lag"))
+        lag = c.constant("lag")
+        value, analog = _lag_stage(c, value, lag), analog * lag / (s + lag)
     limits = c.node.findall("rate_limit")
     if limits:
         rates = ", ".join(f"{q.get('sense') or 'both'} {q.value()}" for q in limits)
@@ -494,16 +525,18 @@ def _actuator(c: _Component):
         if abs(x) <= width / 2:
             c.note("deadband_width", f"0: inside the band (input {float(x):.6g}, the lag settled)",
                    f"while the input stays within +-{float(width / 2):.6g}")
-            value = sp.Integer(0)
+            value = analog = sp.Integer(0)
         else:
             c.note("deadband_width", f"1: outside the band (input {float(x):.6g}, the lag settled)",
                    f"while the input stays {'above' if x > 0 else 'below'} {float(width / 2 * (1 if x > 0 else -1)):.6g}")
     width = c.number("hysteresis_width")
     if width != 0:
+        single = [k for k, v in u.slopes.items() if v != 0]
         c.note("hysteresis_width", "1: tracking (the output follows the input, within half the width)",
                f"for input amplitudes large against {float(width / 2):.6g}; an input that moves less than "
-               f"{float(width):.6g} does not move the output at all (slope 0)")
-    c.finish(c.delay(value))
+               f"{float(width):.6g} does not move the output at all (slope 0)",
+               signal=single[0] if len(single) == 1 else "", width=width)
+    c.finish(c.delay(value), analog=analog)
 
 
 def _sensor(c: _Component):
@@ -515,10 +548,10 @@ def _sensor(c: _Component):
                f"while {c.name}/malfunction/{failed} is set")
         c.finish(sp.Integer(0))
         return
-    value = c.expr(u)
+    value = analog = c.expr(u)
     lag = c.number("lag")
     if lag != 0:
-        value = _lag_stage(c, value, lag)
+        value, analog = _lag_stage(c, value, lag), analog * lag / (s + lag)
     if c.node.find("noise") is not None:
         c.note("noise", "left out: a random sequence, zero mean, independent of the input",
                "for the response's mean (JSBSim adds the noise to every sample)", c.node.find("noise").where)
@@ -526,7 +559,7 @@ def _sensor(c: _Component):
         c.note("drift_rate", "left out: a ramp independent of the input", "for the response to the input")
     gain = c.number("gain")
     if gain != 0:   # FGSensor applies its gain only when it is not 0
-        value = gain * value
+        value, analog = gain * value, gain * analog
     value = c.delay(value)
     quant = c.node.find("quantization")
     if quant is not None:
@@ -539,7 +572,7 @@ def _sensor(c: _Component):
         c.note("quantization", f"1: within one step ({float(step):.6g}) of the input",
                f"for amplitudes large against the step {float(step):.6g}, inside [{float(low):.6g}, {float(high):.6g}]",
                quant.where)
-    c.finish(value)
+    c.finish(value, analog=analog)
 
 
 #: The component types translated, and how.

@@ -23,6 +23,12 @@ The configuration model (:mod:`derivations.program.model`) is built directly:
   when it reaches N, then incremented, and the channel runs when it is N again); every
   computer here starts at t = 0, so JSBSim's frame k is the toolkit's frame starting at
   (k + 1) dt, for every rate at once.
+* **The airframe** (``airframe``, :mod:`derivations.program.jsbsim.airframe`): absent, every
+  airframe property is held (JSBSim's airframe frozen).  Given, it is one more part of the
+  signal graph, reading the surfaces it depends on and writing the airframe properties the
+  channels read, and its two subroutines ``DERIVS`` and ``PROPAGATE`` run first on the
+  computer of the frame time dt, before the channels, as JSBSim's frame does (shifted to start
+  at its later models).
 """
 from __future__ import annotations
 
@@ -39,11 +45,12 @@ from ..fortran import Assignment, FortranName, ProgramFile, Subroutine
 from ..model import Computer, Configuration, Parameter, Read, Wanted
 from ..timing import Schedule, Timing
 from .aircraft import Aircraft, Channel
+from .airframe import Airframe, airframe_statements
 from .components import Context, Linearized, Statement, component_property, references, translate_component
 from .session import AircraftSource
 from .values import Environment, split_sign
 
-__all__ = ["FrontEnd", "JSBSimConfiguration", "build_configuration", "aliases", "RADTODEG"]
+__all__ = ["FrontEnd", "JSBSimConfiguration", "build_configuration", "aliases", "airframe_listing", "RADTODEG", "AIRFRAME_FILE"]
 
 #: FGJSBBase::radtodeg = 180/M_PI, in doubles (src/FGJSBBase.h).
 RADTODEG = 180.0 / math.pi
@@ -83,6 +90,13 @@ class FrontEnd:
     initial: dict[str, float] = field(default_factory=dict)
     trim: int | None = None
     properties: dict[str, float] = field(default_factory=dict)
+    airframe: Airframe | None = None
+    settle: int = 0
+    analog: dict[str, sp.Expr] = field(default_factory=dict)
+    analog_notes: tuple[str, ...] = ()
+    #: what the report's proofs are asked: ``amplitudes``, ``transcription`` ({file, output}), and
+    #: the configuration's ``data``, ``name`` and ``base`` (for a sub-path's configuration)
+    proof: dict = field(default_factory=dict, compare=False)
 
     @property
     def input_name(self) -> str:
@@ -102,7 +116,9 @@ class FrontEnd:
                 "channels": [{"name": n, "section": s, "execrate": r} for n, s, r in self.channels],
                 "linearized": [q.to_json() for q in self.linearized],
                 "held": {p: self.operating_point.get(p) for p in self.held},
-                "variables": dict(sorted(self.variables.items()))}
+                "variables": dict(sorted(self.variables.items())),
+                "airframe": None if self.airframe is None else {"inputs": list(self.airframe.inputs),
+                                                                 "outputs": list(self.airframe.outputs)}}
 
 
 @dataclass
@@ -138,10 +154,15 @@ class _Names:
 
 @dataclass
 class _Part:
-    channel: int
-    node: object
+    channel: int           # the channel's index among those running; AIRFRAME for the airframe
+    node: object           # the component's XML node (None for the airframe)
     reads: set
     writes: list
+
+
+AIRFRAME = -1
+#: The airframe's place in errors and listings.
+AIRFRAME_FILE = "airframe (linearized by JSBSim at the operating point)"
 
 
 def _path(parts: list[_Part], input_prop: str, output_prop: str, where: str) -> list[_Part]:
@@ -184,7 +205,8 @@ def _path(parts: list[_Part], input_prop: str, output_prop: str, where: str) -> 
 def build_configuration(aircraft: Aircraft, source: AircraftSource, dt: Fraction, input_prop: str,
                         output_prop: str, operating: dict[str, float], *, name: str, path, title: str,
                         description: str, cite: str, channels: list[str] | None, key: str,
-                        initial=None, trim=None, properties=None) -> JSBSimConfiguration:
+                        initial=None, trim=None, properties=None, airframe: Airframe | None = None,
+                        settle: int = 0, proof: dict | None = None) -> JSBSimConfiguration:
     """The configuration of ``aircraft``'s channels between ``input_prop`` and ``output_prop``.
 
     ``operating`` holds the operating point's property values (from JSBSim,
@@ -215,7 +237,12 @@ def build_configuration(aircraft: Aircraft, source: AircraftSource, dt: Fraction
         for node in c.components:
             reads, writes = references(node)
             parts.append(_Part(index, node, reads, writes))
+    if airframe is not None:
+        parts.insert(0, _Part(AIRFRAME, None, set(airframe.inputs), list(airframe.outputs)))
     for part in parts:
+        if input_prop in part.writes and part.channel == AIRFRAME:
+            raise InputError(f"{where}.input", f"{input_prop} is an airframe property: the driven property must be "
+                                               "one no model computes")
         if input_prop in part.writes:
             raise InputError(part.node.where, f"{component_property(part.node)} writes the input {input_prop}: "
                                               "a driven property must be written by no component")
@@ -224,8 +251,10 @@ def build_configuration(aircraft: Aircraft, source: AircraftSource, dt: Fraction
     for part in kept:
         for w in part.writes:
             if w in owner:
-                raise InputError(part.node.where, f"{w} is written here and at {owner[w].node.where}: a property "
-                                                  "with two writers on the path has no single equation")
+                here = AIRFRAME_FILE if part.node is None else part.node.where
+                there = AIRFRAME_FILE if owner[w].node is None else owner[w].node.where
+                raise InputError(here, f"{w} is written here and at {there}: a property with two writers on the "
+                                       "path has no single equation")
             owner[w] = part
     signals = {input_prop} | set(owner)
     signals |= {q for w in owner for q, _ in aliases(w)}
@@ -240,12 +269,25 @@ def build_configuration(aircraft: Aircraft, source: AircraftSource, dt: Fraction
     read_anywhere = {r for part in kept for r in part.reads} | {output_prop}
     sub_names = _unique([c.name for c in running])
     bodies: dict[int, list[Assignment]] = {}
+    airframe_subs: list[Subroutine] = []
+    analog: dict[str, sp.Expr] = {}
+    analog_notes: list[str] = []
     for part in kept:
+        if part.channel == AIRFRAME:
+            airframe_subs = _airframe_subroutines(airframe, sp.Rational(dt), symbol, names, sub_names)
+            continue
         channel = running[part.channel]
         ctx = Context(sp.Rational(dt) * channel.execrate, float(dt) * channel.execrate, env, symbol,
                       lambda component, what: f"{component}#{what}")
         out = translate_component(part.node, ctx)
         linearized += out.linearized
+        analog_notes += out.analog_notes
+        for target, value in out.analog:
+            analog[names(target)] = value
+        for w in part.writes:
+            for alias, factor in aliases(w):
+                if alias in read_anywhere and alias not in owner:
+                    analog[names(alias)] = factor * symbol(w)
         statements = list(out.statements)
         for w in part.writes:
             statements += [Statement(alias, factor * symbol(w), part.node) for alias, factor in aliases(w)
@@ -258,7 +300,10 @@ def build_configuration(aircraft: Aircraft, source: AircraftSource, dt: Fraction
                 sub_names[part.channel], reads))
     subroutines = {i: Subroutine(sub_names[i], running[i].node.file, running[i].node.line, tuple(body))
                    for i, body in bodies.items()}
-    computers, parameters = _computers(aircraft, running, subroutines, dt, names(input_prop), names(output_prop), key)
+    if airframe is not None and not airframe_subs:
+        raise InputError(f"{where}.output", f"{output_prop} does not depend on the airframe: no loop closes through it")
+    computers, parameters = _computers(aircraft, running, subroutines, dt, names(input_prop), names(output_prop), key,
+                                       airframe_subs)
     schedules = [Schedule(c.name, c.frame_time, parameters[c.frame_time].symbol, parameters[c.frame_time].value, c.key)
                  for c in computers.values()]
     wanted = Wanted("H", f"{output_prop} / {input_prop}", "H(z)", names(output_prop), names(input_prop), None,
@@ -267,10 +312,41 @@ def build_configuration(aircraft: Aircraft, source: AircraftSource, dt: Fraction
     front = FrontEnd(aircraft.name, source, dt, input_prop, output_prop, variables, tuple(linearized),
                      tuple(held), dict(operating),
                      tuple((running[i].name, running[i].section, running[i].execrate) for i in sorted(subroutines)),
-                     dict(initial or {}), trim, dict(properties or {}))
+                     dict(initial or {}), trim, dict(properties or {}), airframe, settle, analog,
+                     tuple(analog_notes), dict(proof or {}))
     return JSBSimConfiguration(name=name, path=path, title=title, cite=cite, description=description, tables={},
                                parameters=parameters, names={}, computers=computers, plant=(),
                                transfer={"H": wanted}, timing=Timing.of(schedules), jsbsim=front)
+
+
+def _airframe_subroutines(airframe: Airframe, dt: sp.Rational, symbol, names: "_Names",
+                           taken: list[str]) -> list[Subroutine]:
+    """The airframe's ``DERIVS`` and ``PROPAGATE`` (:func:`~.airframe.airframe_statements`), their
+    statements numbered as the lines of :data:`AIRFRAME_FILE`'s listing."""
+    derivs, propagate = airframe_statements(airframe, dt, symbol, lambda q: f"airframe#{q}")
+    out, line = [], 0
+    for name, statements in (("DERIVS", derivs), ("PROPAGATE", propagate)):
+        if name in taken:
+            raise InputError(AIRFRAME_FILE, f"a channel's subroutine is already named {name}")
+        body = []
+        for target, value, what in statements:
+            line += 1
+            program = names(target)
+            reads = tuple(sorted(s.name for s in value.free_symbols if isinstance(s, FortranName)))
+            body.append(Assignment(program, value, AIRFRAME_FILE, line, line, f"{program} = {sp.sstr(value)}", name,
+                                   reads))
+        out.append(Subroutine(name, AIRFRAME_FILE, body[0].line, tuple(body)))
+    return out
+
+
+def airframe_listing(cfg) -> str:
+    """The airframe program's text, one statement a line (the lines :data:`AIRFRAME_FILE` cites)."""
+    lines = []
+    for computer in cfg.computers.values():
+        for sub in computer.calls:
+            if sub.file == AIRFRAME_FILE:
+                lines += [a.text for a in sub.assignments]
+    return "\n".join(lines) + "\n"
 
 
 def _identifier(text: str) -> str:
@@ -290,21 +366,31 @@ def _unique(texts: list[str]) -> list[str]:
 
 
 def _computers(aircraft: Aircraft, running: list[Channel], subroutines: dict[int, Subroutine], dt: Fraction,
-               input_name: str, output_name: str, key: str):
-    """Consecutive channels of one execrate as one computer; reads between them by JSBSim's order."""
+               input_name: str, output_name: str, key: str, airframe: list[Subroutine] = ()):
+    """Consecutive channels of one execrate as one computer; reads between them by JSBSim's order;
+    the airframe's subroutines first on the first computer, which must run every frame."""
     by_file: dict[str, dict[str, Subroutine]] = {}
     for sub in subroutines.values():
         by_file.setdefault(sub.file, {})[sub.name] = sub
     programs = {label: ProgramFile(label, aircraft.files[label], by_file[label]) for label in by_file}
+    if airframe:
+        subroutines = {AIRFRAME - k: sub for k, sub in enumerate(airframe[::-1])} | dict(subroutines)
+        programs[AIRFRAME_FILE] = ProgramFile(AIRFRAME_FILE, "\n".join(a.text for s in airframe for a in s.assignments),
+                                              {s.name: s for s in airframe})
+    rate_of = lambda i: 1 if i < 0 else running[i].execrate
     groups: list[list[int]] = []
     for index in sorted(subroutines):
-        if groups and running[groups[-1][-1]].execrate == running[index].execrate:
+        if groups and rate_of(groups[-1][-1]) == rate_of(index):
             groups[-1].append(index)
         else:
             groups.append([index])
+    if airframe and len(groups) > 1:
+        raise InputError(f"{key}.channels", "the airframe runs every frame and the channels on the path at other "
+                                            "execrates read it and drive it: the toolkit does not model JSBSim's "
+                                            "reads between such rates (select channels of execrate 1)")
     parameters: dict[str, Parameter] = {}
     names = ["FCS"] if len(groups) == 1 else [f"FCS{g + 1}" for g in range(len(groups))]
-    rates = {name: running[group[0]].execrate for name, group in zip(names, groups)}
+    rates = {name: rate_of(group[0]) for name, group in zip(names, groups)}
     computed = {a.target: name for name, group in zip(names, groups) for i in group
                 for a in subroutines[i].assignments}
     computers = {}
@@ -333,7 +419,8 @@ def _computers(aircraft: Aircraft, running: list[Channel], subroutines: dict[int
                                               "latest run's, which no frame-start read gives")
                 reads[var] = Read(var, writer, earlier, f"{key}.channels")
         files = list(dict.fromkeys(sub.file for sub in calls))
-        title = ", ".join(running[i].name for i in group) + (f" (execrate {rate})" if rate != 1 else "")
+        title = ", ".join("the airframe's " + subroutines[i].name if i < 0 else running[i].name for i in group)
+        title += f" (execrate {rate})" if rate != 1 else ""
         computers[name] = (title, param, tuple(programs[f] for f in files), calls, reads)
     out = {}
     for name, (title, param, progs, calls, reads) in computers.items():

@@ -14,7 +14,7 @@ from fractions import Fraction
 from ...core.errors import InputError
 from .session import FREEZE_AIRFRAME, AircraftSource, messages, open_fdm, require_jsbsim
 
-__all__ = ["operating_point", "TRIM_MODES"]
+__all__ = ["operating_point", "operating_fdm", "read_values", "TRIM_MODES"]
 
 #: ``trim.mode`` -> FGTrim's mode number (``simulation/do_simple_trim``).
 TRIM_MODES = {"full": 0, "longitudinal": 1, "ground": 2}
@@ -23,6 +23,20 @@ TRIM_MODES = {"full": 0, "longitudinal": 1, "ground": 2}
 def operating_point(source: AircraftSource, dt: Fraction, names: set[str], *, initial: dict[str, float],
                     trim: int | None, properties: dict[str, float], frames: int, where: str) -> dict[str, float]:
     """The values of the properties ``names`` (those JSBSim has) at the operating point."""
+    fdm = operating_fdm(source, dt, initial=initial, trim=trim, properties=properties, frames=frames, where=where)
+    return read_values(fdm, names)
+
+
+def read_values(fdm, names: set[str]) -> dict[str, float]:
+    """The values of the properties ``names`` that JSBSim has."""
+    manager = fdm.get_property_manager()
+    return {name: float(fdm[name]) for name in sorted(names) if manager.hasNode(name)}
+
+
+def operating_fdm(source: AircraftSource, dt: Fraction, *, initial: dict[str, float], trim: int | None,
+                  properties: dict[str, float], frames: int, where: str):
+    """JSBSim at the operating point: loaded, trimmed, ``properties`` set, the airframe frozen and
+    ``frames`` frames run (module docstring)."""
     jsbsim = require_jsbsim(where)
     fdm = open_fdm(source, dt, initial)
     manager = fdm.get_property_manager()
@@ -40,4 +54,4 @@ def operating_point(source: AircraftSource, dt: Fraction, names: set[str], *, in
     fdm[FREEZE_AIRFRAME] = 0
     for _ in range(max(1, frames)):
         fdm.run()
-    return {name: float(fdm[name]) for name in sorted(names) if manager.hasNode(name)}
+    return fdm

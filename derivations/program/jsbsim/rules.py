@@ -56,7 +56,8 @@ from ...core.symbols import T, s, z
 
 __all__ = ["lag_coefficients", "lead_lag_coefficients", "washout_coefficients", "second_order_coefficients",
            "INTEGRATOR_WEIGHTS", "DEFAULT_PID_INTEGRATOR", "INTEGRATOR_DEFAULT", "integrator_type",
-           "filter_transfer", "pid_transfer", "tustin", "eq9", "rule_ledgers", "SOURCE"]
+           "filter_transfer", "pid_transfer", "tustin", "eq9", "rule_ledgers", "SOURCE", "CONTINUOUS",
+           "FILTER_COEFFICIENTS"]
 
 #: Where the formulas are read (the JSBSim git mirror's master; see the module docstring).
 SOURCE = "JSBSim master 0b688c80 (1.3.2.dev1)"
@@ -172,12 +173,14 @@ _JSB_EQUATIONS = {
     "second_order": lambda ca: sp.Eq(_y[_n], ca[0] * _x[_n] + ca[1] * _x[_n - 1] + ca[2] * _x[_n - 2]
                                      - ca[3] * _y[_n - 1] - ca[4] * _y[_n - 2]),
 }
-_CONTINUOUS = {
+CONTINUOUS = {
     "lag": C1 / (s + C1),
     "lead_lag": (C1 * s + C2) / (C3 * s + C4),
     "washout": s / (s + C1),
     "second_order": (C1 * s**2 + C2 * s + C3) / (C4 * s**2 + C5 * s + C6),
 }
+#: The symbols of the filters' coefficients in :data:`CONTINUOUS`, C1 ... C6.
+FILTER_COEFFICIENTS = (C1, C2, C3, C4, C5, C6)
 #: The coefficient function of each filter (looked up when used) and its number of C's.
 _COEFFICIENTS = {"lag": ("lag_coefficients", 1), "lead_lag": ("lead_lag_coefficients", 4),
                  "washout": ("washout_coefficients", 1), "second_order": ("second_order_coefficients", 6)}
@@ -225,8 +228,8 @@ def _filter_ledger(kind: str) -> Ledger:
            "shift theorem", sp.Eq(sp.Symbol("H(z)"), closed), sp.Eq(sp.Symbol("H(z)"), H))
     at_coefficients = sp.cancel(closed.subs(dict(zip(names, coefficients))))
     L.step(f"with JSBSim's coefficients it is the Tustin transform $s = (2/T)(z-1)/(z+1)$ of "
-           f"${sp.latex(_CONTINUOUS[kind])}$, exactly", "bilinear transform",
-           sp.Eq(sp.Symbol("H(z)"), at_coefficients), sp.Eq(sp.Symbol("H(z)"), tustin(_CONTINUOUS[kind])))
+           f"${sp.latex(CONTINUOUS[kind])}$, exactly", "bilinear transform",
+           sp.Eq(sp.Symbol("H(z)"), at_coefficients), sp.Eq(sp.Symbol("H(z)"), tustin(CONTINUOUS[kind])))
     values = dict(_SAMPLE)
     numeric = equation.subs({q: v.subs(values) for q, v in zip(names, coefficients)})
     L.cross_check("JSBSim's equation iterated against the transfer function's impulse response",

@@ -17,17 +17,30 @@ master 0b688c80; pull request 1481 for the models' ``enabled`` properties) and m
   when ``fcs->GetDt() != 0``).  ``fdm.hold()`` sets ``holding``, and ``FGFCS::Run(Holding)``
   returns before any channel runs; ``suspend_integration()`` sets dt to 0, which freezes the
   airframe and stops the counters.
+* An aircraft's own ``<output>`` elements (a CSV file, a socket to ``localhost``) are opened
+  by every ``run_ic()``, whatever ``disable_output()`` says: ``FGFDMExec::RunIC`` calls
+  ``Models[eOutput]->InitModel()``, and ``FGOutputFile::InitModel`` opens its file (named
+  relative to the output path, by default JSBSim's root: the installed package's directory)
+  and ``FGOutputSocket::InitModel`` connects (src/FGFDMExec.cpp, src/input_output/).  So
+  JSBSim loads a copy of the aircraft file without them, in a private temporary directory
+  that is also the output path, beside links to the aircraft's other files
+  (:func:`without_outputs`).
 """
 from __future__ import annotations
 
+import atexit
 import os
+import re
+import shutil
+import tempfile
 from dataclasses import dataclass
 from fractions import Fraction
 from pathlib import Path
 
 from ...core.errors import InputError
 
-__all__ = ["AircraftSource", "require_jsbsim", "open_fdm", "messages", "FREEZE_AIRFRAME", "INSTALL_HINT"]
+__all__ = ["AircraftSource", "require_jsbsim", "open_fdm", "messages", "without_outputs", "FREEZE_AIRFRAME",
+           "INSTALL_HINT"]
 
 #: The property that stops FGPropagate (and nothing else) from running.
 FREEZE_AIRFRAME = "simulation/models/FGPropagate/enabled"
@@ -100,15 +113,50 @@ class AircraftSource:
         return self.root / "systems"
 
 
+#: A top-level ``<output ...>`` element (it has attributes; a component's ``<output>`` has none).
+_OUTPUT = re.compile(r"<output\b(?=[^>]*=)[^>]*?/>|<output\b(?=[^>]*=)[^>]*>.*?</output\s*>", re.S)
+_COPIES: dict[AircraftSource, AircraftSource] = {}
+_SCRATCH: list[Path] = []
+
+
+def _scratch() -> Path:
+    if not _SCRATCH:
+        _SCRATCH.append(Path(tempfile.mkdtemp(prefix="delay-analysis-jsbsim-")))
+        atexit.register(shutil.rmtree, _SCRATCH[0], True)
+    return _SCRATCH[0]
+
+
+def without_outputs(source: AircraftSource) -> AircraftSource:
+    """The aircraft as JSBSim should load it for the toolkit: its file without ``<output>``
+    elements, in a private temporary directory (removed when the process exits), every other
+    entry of its directory a symbolic link to the original (the autopilot, systems and
+    initialisation files JSBSim looks for there)."""
+    if source not in _COPIES:
+        text = source.file.read_text(encoding="utf-8", errors="replace")
+        home = _scratch() / f"aircraft-{len(_COPIES)}"
+        directory = home / source.model
+        directory.mkdir(parents=True)
+        for entry in sorted(source.file.parent.iterdir()):
+            if entry.name != source.file.name:
+                (directory / entry.name).symlink_to(entry.resolve())
+        (directory / source.file.name).write_text(_OUTPUT.sub("", text), encoding="utf-8")
+        _COPIES[source] = AircraftSource(source.model, home, source.root)
+    return _COPIES[source]
+
+
 def open_fdm(source: AircraftSource, dt: Fraction, initial: dict[str, float] | None = None):
     """A JSBSim executive with the aircraft loaded at frame time ``dt`` (set before loading),
-    the ``initial`` properties (``ic/...``) set and ``run_ic()`` done."""
+    without its ``<output>`` elements (:func:`without_outputs`), the ``initial`` properties
+    (``ic/...``) set and ``run_ic()`` done."""
     jsbsim = require_jsbsim("jsbsim")
+    copy = without_outputs(source)
     fdm = jsbsim.FGFDMExec(str(source.root))
+    fdm.set_output_path(str(copy.aircraft_dir))
     fdm.set_dt(float(dt))
-    fdm.set_aircraft_path(str(source.aircraft_dir))
+    fdm.set_aircraft_path(str(copy.aircraft_dir))
     if not fdm.load_model(source.model):
         raise InputError(str(source.file), "JSBSim could not load this aircraft")
+    fdm.disable_output()
     for name, value in (initial or {}).items():
         fdm[name] = float(value)
     fdm.run_ic()

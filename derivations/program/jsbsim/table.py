@@ -16,11 +16,23 @@ which measured, at which frame time and operating point.
     initial = { "ic/gamma-deg" = 0 }         # optional: more initial conditions (before run_ic)
     properties = { "ap/altitude_hold" = 1 }  # optional: set after the trim (an autopilot engaged)
     settle = 1.0                             # optional: seconds run before the operating point is read
+    airframe = "simulated"                   # optional: "frozen" (the default) or "simulated"
+    amplitudes = [10, 1]                     # optional: the proofs' sine amplitudes, in the input's units
+    transcription = { file = "althold.toml", output = "ap/elevator_cmd" }   # optional (below)
 
 ``trim``'s ``altitude_ft`` and ``speed_kts`` are the initial conditions ``ic/h-sl-ft`` and
 ``ic/vt-kts`` (true airspeed); ``mode`` is FGTrim's (``full``, ``longitudinal`` (the
 default), ``ground``); the engines are started (``propulsion/set-running = -1``) unless
 ``initial`` says otherwise.  Without ``trim`` the operating point is the initial condition.
+``amplitudes`` are the sine amplitudes JSBSim is driven with for the proofs (default 1 with the
+airframe frozen; with it simulated, two at least, default 10 and 1).  ``transcription`` names
+a FORTRAN configuration transcribing the channels from ``input`` to ``output`` by hand: the
+report shows its transfer function equal, exactly, to the XML route's.
+
+``airframe = "simulated"`` closes the loop through the airframe as JSBSim integrates it
+(:mod:`derivations.program.jsbsim.airframe`), linearized by JSBSim at the operating point
+(:mod:`derivations.program.jsbsim.jacobians`); ``"frozen"`` holds every airframe property at
+the operating point, as JSBSim does with ``FGPropagate`` disabled.
 Every error names the key: ``system.toml: jsbsim.output: no component ... writes ...``.
 """
 from __future__ import annotations
@@ -33,8 +45,10 @@ from ...core.errors import InputError
 from ...core.text import check_text
 from .aircraft import load_aircraft
 from .components import references
+from .airframe import Airframe
 from .front import JSBSimConfiguration, aliases, build_configuration
-from .operating import TRIM_MODES, operating_point
+from .jacobians import airframe_inputs, measure_derivatives
+from .operating import TRIM_MODES, operating_fdm, read_values
 from .session import AircraftSource, require_jsbsim
 from .values import split_sign
 
@@ -42,7 +56,10 @@ __all__ = ["jsbsim_configuration", "TOP_LEVEL", "KEYS", "DEFAULT_DT", "DEFAULT_S
 
 #: The top-level keys beside [jsbsim] (the rest of a configuration is made from the aircraft).
 TOP_LEVEL = {"title", "description", "cite", "jsbsim"}
-KEYS = {"aircraft", "input", "output", "dt", "channels", "trim", "initial", "properties", "settle"}
+KEYS = {"aircraft", "input", "output", "dt", "channels", "trim", "initial", "properties", "settle", "airframe",
+        "amplitudes", "transcription"}
+#: ``airframe`` values: JSBSim's airframe frozen (every airframe property held), or simulated.
+AIRFRAME_MODES = ("frozen", "simulated")
 #: Seconds run, airframe frozen, after ``properties`` are set and before the operating point is read.
 DEFAULT_SETTLE = 1.0
 #: FGFDMExec's default frame time (src/FGFDMExec.cpp: dT = 1.0/120.0).
@@ -159,7 +176,24 @@ def jsbsim_configuration(data: dict, name: str, path: Path | None, base: Path,
     source = _source(name, spec, base, jsbsim, allow_outside)
     aircraft = load_aircraft(source.file, source.systems, source.aircraft_dir,
                              within=None if allow_outside else (source.file.parent, source.root))
+    mode = table.get("airframe", "frozen")
+    if mode not in AIRFRAME_MODES:
+        _fail(name, "jsbsim.airframe", f"expected one of {', '.join(AIRFRAME_MODES)}")
+    amplitudes = table.get("amplitudes", [10.0, 1.0] if mode == "simulated" else [1.0])
+    if not isinstance(amplitudes, list) or not amplitudes:
+        _fail(name, "jsbsim.amplitudes", "expected a list of positive numbers")
+    amplitudes = [_number(name, f"jsbsim.amplitudes[{k}]", a) for k, a in enumerate(amplitudes)]
+    if any(a <= 0 for a in amplitudes):
+        _fail(name, "jsbsim.amplitudes", "the amplitudes must be positive")
+    if mode == "simulated" and len(amplitudes) < 2:
+        _fail(name, "jsbsim.amplitudes", "the closed loop through the airframe is proven at two amplitudes at least")
+    transcription = table.get("transcription")
+    if transcription is not None:
+        if not isinstance(transcription, dict) or set(transcription) != {"file", "output"} or not all(
+                isinstance(v, str) and v.strip() for v in transcription.values()):
+            _fail(name, "jsbsim.transcription", 'expected { file = "transcription.toml", output = "property" }')
     wanted = {input_prop, output_prop}
+    written, read = set(), set()
     for c in aircraft.channels:
         if c.execute:
             wanted.add(split_sign(c.execute)[1])
@@ -168,10 +202,18 @@ def jsbsim_configuration(data: dict, name: str, path: Path | None, base: Path,
             wanted |= reads | set(writes) | {q for w in writes for q, _ in aliases(w)}
             wanted |= {f"{writes[0]}/malfunction/{flag}" for flag in
                        ("fail_zero", "fail_hardover", "fail_stuck", "fail_low", "fail_high")}
-    operating = operating_point(source, dt, wanted, initial=initial, trim=trim, properties=properties,
-                                frames=round(Fraction(repr(settle)) / dt), where=f"{name}: jsbsim")
+            if channels is None or c.name in channels:
+                written |= set(writes)
+                read |= reads
+    frames = round(Fraction(repr(settle)) / dt)
+    fdm = operating_fdm(source, dt, initial=initial, trim=trim, properties=properties, frames=frames,
+                        where=f"{name}: jsbsim")
+    operating = read_values(fdm, wanted)
     if input_prop not in operating:
         _fail(name, "jsbsim.input", f"JSBSim has no property {input_prop} (declare it, e.g. <property> in a system)")
+    airframe = None
+    if mode == "simulated":
+        airframe = _airframe(fdm, written, (read | {output_prop}) - written, operating, f"{name}: jsbsim.airframe")
     title = data.get("title") or f"JSBSim {aircraft.name}: {output_prop} driven by {input_prop}"
     if not isinstance(title, str):
         _fail(name, "title", "expected a string")
@@ -184,4 +226,22 @@ def jsbsim_configuration(data: dict, name: str, path: Path | None, base: Path,
                                title=check_text(title, f"{name}: title"),
                                description=check_text(description, f"{name}: description", lines="paragraph"),
                                cite=cite or "JSBSim (jsbsim.sourceforge.net), its flight control components",
-                               channels=channels, key="jsbsim", initial=initial, trim=trim, properties=properties)
+                               channels=channels, key="jsbsim", initial=initial, trim=trim, properties=properties,
+                               airframe=airframe, settle=frames,
+                               proof={"amplitudes": tuple(amplitudes), "transcription": transcription, "data": data,
+                                      "name": name, "base": base, "allow_outside": allow_outside})
+
+
+def _airframe(fdm, written: set[str], read: set[str], operating: dict[str, float], where: str) -> Airframe:
+    """The airframe linearized by JSBSim at the operating point in ``fdm``: its inputs are the
+    properties the channels write that move its accelerations, its outputs the properties the
+    channels read that move with its state or its inputs."""
+    manager = fdm.get_property_manager()
+    canonical = sorted(w for w in written if manager.hasNode(w)
+                       and not any(q in written for q, _ in aliases(w) if q.endswith("-rad")))
+    inputs = airframe_inputs(fdm, canonical, where)
+    # a surface's other units are the channels' (FGFCS::SetDePos and the like), not the airframe's
+    written = written | {q for w in written for q, _ in aliases(w)}
+    candidates = sorted(q for q in read if manager.hasNode(q) and q not in written)
+    d = measure_derivatives(fdm, inputs, candidates, where)
+    return Airframe(d.restricted([q for q in candidates if d.moves(q)]))
