@@ -52,6 +52,7 @@ coupling is measured (:attr:`Derivatives.lateral`).
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -208,7 +209,9 @@ class _Probe:
         u, v, w = (f[f"velocities/{q}-fps"] for q in "uvw")
         p, q, r = (f[f"velocities/{c}-rad_sec"] for c in "pqr")
         body = np.array([f[f"accelerations/{c}dot-ft_sec2"] for c in "uvw"])
-        tl2b = np.array(self.prop.get_Tl2b(), dtype=float)
+        with warnings.catch_warnings():   # the bindings return an np.matrix, which numpy deprecates
+            warnings.simplefilter("ignore", PendingDeprecationWarning)
+            tl2b = np.asarray(self.prop.get_Tl2b(), dtype=float)
         ned = tl2b.T @ (body + np.cross([p, q, r], [u, v, w]))
         local = _heading_axes(self.psi).T @ ned
         return np.array([local[0], local[1], f["accelerations/qidot-rad_sec2"], body[0], body[2]]
