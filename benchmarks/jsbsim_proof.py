@@ -10,6 +10,12 @@ toolkit's prediction (the translator's transfer function, or the transition matr
 unit circle), and JSBSim's runs (six frequencies, each from a freshly loaded aircraft).
 Printed: seconds per case, the ratio JSBSim run / prediction (min, median, max), and the
 totals.
+
+Then the proofs against amplitude (:func:`~derivations.responses.jsbsim_proof.prove_closed_loop`)
+of the shipped examples: the global5000's closed loop through its airframe (reading, which
+linearizes the airframe by JSBSim; prediction by the transition matrix; JSBSim's closed-loop runs
+at five frequencies from 0.1 to 10 rad/s, 62.8 s to 0.6 s periods, at each amplitude), the
+airframe program against JSBSim's airframe, and the X-15's amplitude study.
 """
 from __future__ import annotations
 
@@ -23,7 +29,8 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path[:0] = [str(ROOT), str(ROOT / "tests")]
 
 from derivations.program.config import load_configuration  # noqa: E402
-from derivations.responses.jsbsim_proof import default_tests, predict  # noqa: E402
+from derivations.responses.jsbsim_proof import (closed_loop_tests, default_tests, predict,  # noqa: E402
+                                                prove_airframe, prove_closed_loop)
 from derivations.simulation.jsbsim_run import measure  # noqa: E402
 from jsbsim_aircraft import CASES, HERE, ORDER, configuration  # noqa: E402
 
@@ -66,6 +73,27 @@ def main(argv=None) -> int:
           f"{statistics.median(ratios):.3f}, max {max(ratios):.3f}")
     print(f"totals: reading {totals['read']:.2f} s, predictions {totals['predict']:.2f} s, JSBSim runs "
           f"{totals['jsbsim']:.2f} s")
+    print()
+    print(f"{'against amplitude':32s} {'read s':>8s} {'predict s':>10s} {'JSBSim s':>9s} {'frames':>8s} "
+          f"{'max |ratio - 1| per amplitude'}")
+    examples = ROOT / "examples"
+    for name, amplitudes in (("jsbsim_global5000_altitude_hold", (80.0, 10.0, 1.0)),
+                             ("jsbsim_x15_pitch_sas", (0.01, 0.001, 0.0001))):
+        t = time.perf_counter()
+        cfg = load_configuration(examples / name / "system.toml", multirate=True)
+        read = time.perf_counter() - t
+        t = time.perf_counter()
+        proof = prove_closed_loop(cfg, amplitudes)
+        whole = time.perf_counter() - t
+        frames = sum(q.frames for run in proof.measurements for q in run)
+        differences = ", ".join(f"{a:g}: {d:.1e}" for a, d in zip(proof.amplitudes, proof.differences()))
+        print(f"{name:32s} {read:8.3f} {whole - proof.jsbsim_seconds:10.3f} {proof.jsbsim_seconds:9.3f} "
+              f"{frames:8d} {differences}")
+        if cfg.jsbsim.airframe is not None:
+            t = time.perf_counter()
+            step = prove_airframe(cfg)
+            print(f"{'  the airframe against JSBSim':32s} {'':8s} {time.perf_counter() - t - step.seconds:10.3f} "
+                  f"{step.seconds:9.3f} {2 * len(step.jsbsim):8d} {step.ledger.steps[-1].measured:.1e}")
     return 0
 
 
