@@ -84,7 +84,8 @@ def multirate_results(cfg: Configuration, model: TransitionModel, transfers=None
     if transfers is None:
         why = ("a continuous plant between two rates needs its own lift: the vector switch route splits computers "
                "only" if cfg.plant else "data skew reads inputs between frame starts, which the translator does "
-               "not model" if cfg.skewed else "not derived in this build")
+               "not model" if cfg.skewed else "same-frame reads between computers at different frame times, which "
+               "the vector switch route does not model" if _same_frame_across_rates(cfg) else "not derived in this build")
         missing.append({"what": "each computer's own transfer functions (the vector switch route's elements)",
                         "why": why})
     out = {"transfer_functions": [] if transfers is None else
@@ -108,8 +109,23 @@ def multirate_results(cfg: Configuration, model: TransitionModel, transfers=None
     return out
 
 
-def multirate_sections(cfg: Configuration, progress) -> tuple[list[Section], list[Artifact]]:
-    """The response section and ``checks.json``/``results.json`` of a multirate configuration."""
+def _same_frame_across_rates(cfg: Configuration) -> list[str]:
+    """The reads ``frame = "same"`` from a computer at another frame time: vector switch
+    decomposition's buffer registers carry the value a writer wrote at its own frame start, and
+    do not model them (issue 24: the JSBSim front end makes such reads)."""
+    out = []
+    for name, c in cfg.computers.items():
+        for var, rd in c.reads.items():
+            if rd.same_frame and rd.source in cfg.computers and \
+                    cfg.computers[rd.source].frame_time != c.frame_time:
+                out.append(f"{name} reads {var} from {rd.source}")
+    return out
+
+
+def multirate_sections(cfg: Configuration, progress, reference=None,
+                       reference_label: str = "") -> tuple[list[Section], list[Artifact]]:
+    """The response section and ``checks.json``/``results.json`` of a multirate configuration;
+    ``reference`` (a function of omega, or (num, den) in s) for the Sec. IV.A mismatch."""
     progress(f"building the transition matrix over the common period {cfg.timing.period} s")
     model = transition_model(cfg)
     timing = "; ".join(f"{name} every {float(q.value) * 1000:g} ms ({cfg.timing.phases[name]} frames)"
@@ -122,7 +138,8 @@ def multirate_sections(cfg: Configuration, progress) -> tuple[list[Section], lis
     data = {"intro": "The continuous response of the closed loop with its aliases (Eqs. 16-17), its steady-state "
                      "response to a sinusoid, and the fidelity metrics of Sec. IV.A.",
             "systems": [], "overlay": None, "claims": [], "notes": notes}
-    system, artifacts = system_data(None, model, None, cfg.title, "responses", sinusoid_n=48, names=cfg.names)
+    system, artifacts = system_data(None, model, None, cfg.title, "responses", sinusoid_n=48, names=cfg.names,
+                                    reference=reference, reference_label=reference_label)
     data["systems"].append(system)
     ledgers = []
     if model.stable:
@@ -132,7 +149,13 @@ def multirate_sections(cfg: Configuration, progress) -> tuple[list[Section], lis
         notes.append(f"Checked against the event-driven simulator: {step.action}: {step.measured:.1e} "
                      "(normwise relative).")
     transfers = None
-    if not cfg.plant and not cfg.skewed:
+    across = _same_frame_across_rates(cfg)
+    if across:
+        notes.append("Not checked against vector switch decomposition: its buffer registers carry the value a "
+                     "computer wrote at its own frame start, and this configuration reads values computed in the "
+                     "same frame by a computer at another frame time (" + "; ".join(across) + "), which that "
+                     "route does not model; the event-driven simulator above executes them.")
+    elif not cfg.plant and not cfg.skewed:
         from ..loops.elements import computer_transfers
 
         progress("translating each computer alone at its frame time (vector switch decomposition)")
