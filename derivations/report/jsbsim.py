@@ -197,7 +197,7 @@ def _airframe_data(cfg) -> tuple[dict, Ledger]:
     data = {"states": states, "integrators": integrators, "poles": poles, "outputs": outputs,
             "inputs": list(a.inputs),
             "residual": [{"name": k, "value": f"{v:.3g}"} for k, v in d.residual.items()],
-            "lateral": f"{d.lateral:.2g}", "frames": d.frames, "seconds": f"{d.seconds:.2f}",
+            "lateral": f"{d.lateral:.2g}", "frames": d.frames,
             "carried": [{"row": r, "adot": _g(k[0], 4), "clsq": _g(k[1], 4)}
                         for r, k in zip(d.rows, d.carried) if np.any(k != 0) and r not in ("aero/alphadot-rad_sec",
                                                                                       "aero/cl-squared")],
@@ -325,7 +325,7 @@ def jsbsim_section(cfg, progress, reference=None) -> Section:
         step = prove_airframe(cfg)
         ledgers.append(step.ledger)
         rel = np.max(np.abs(step.predicted - step.jsbsim), axis=0) / np.max(np.abs(step.jsbsim), axis=0)
-        data["airframe"]["step"] = {"surface": step.surface, "size": _g(step.step), "seconds": f"{step.seconds:.2f}",
+        data["airframe"]["step"] = {"surface": step.surface, "size": _g(step.step),
                                     "rows": [{"property": q, "difference": f"{r:.1e}"} for q, r in zip(step.outputs, rel)]}
         progress("the closed loop in JSBSim")
         closed = prove_closed_loop(cfg, amplitudes)
@@ -334,7 +334,7 @@ def jsbsim_section(cfg, progress, reference=None) -> Section:
                                    for r in closed.rows(fe.dt)],
                           "summary": [{"amplitude": _g(a), "difference": f"{d:.2e}"}
                                       for a, d in zip(closed.amplitudes, closed.differences())],
-                          "modes": closed.modes, "seconds": f"{closed.jsbsim_seconds:.2f}"}
+                          "modes": closed.modes}
         data["notes"].append("The loop through the airframe is solved by the transition matrix, not translated: its "
                              "coefficients are JSBSim's measured derivatives (doubles, exact as rationals of 17 digits), "
                              "and the exact z-domain transfer function of a loop of this order is a ratio of "
@@ -359,7 +359,7 @@ def jsbsim_section(cfg, progress, reference=None) -> Section:
                                        for r in study.rows(fe.dt)],
                               "summary": [{"amplitude": _g(a), "difference": f"{d:.2e}"}
                                           for a, d in zip(study.amplitudes, study.differences())],
-                              "modes": study.modes, "seconds": f"{study.jsbsim_seconds:.2f}"}
+                              "modes": study.modes}
         else:
             progress("the control system alone in JSBSim")
             proof = prove(target, "fcs", amplitude=amplitudes[0])
@@ -367,8 +367,7 @@ def jsbsim_section(cfg, progress, reference=None) -> Section:
             data["proofs"].append({"title": f"{target.jsbsim.output} over {target.jsbsim.input}, the airframe frozen, "
                                             f"amplitude {_g(amplitudes[0])}",
                                    "evidence": proof.ledger.steps[-1].evidence,
-                                   "rows": _proof_rows(proof, fe.dt),
-                                   "seconds": f"{proof.jsbsim_seconds:.2f}"})
+                                   "rows": _proof_rows(proof, fe.dt)})
         data["findings"], found = _hysteresis_findings(cfg, progress)
         ledgers += found
         data["transcription"], tledger = _transcription(cfg, progress)

@@ -346,10 +346,14 @@ def prove_airframe(cfg, step: float = AIRFRAME_STEP, seconds: float = AIRFRAME_S
     seconds_run = time.perf_counter() - start
     ledger = Ledger(f"The airframe program against JSBSim's airframe: {cfg.title}", "issue 24 item 2")
     scale = np.max(np.abs(measured), axis=0)
+    # JSBSim's runs differ between processes in their last bits (about 1e-17 ft/s of h-dot, which the
+    # quotient by the step makes 1e-13 of the response): compared at 10 decimals, so that the same
+    # inputs give the same report
     ledger.cross_check(f"the airframe's {', '.join(f'${q}$' for q in columns)} answering a step of ${surface}$, over "
                        f"{seconds:g} s ({frames} frames), each relative to its largest value: the program of DERIVS and "
                        "PROPAGATE executed frame by frame against JSBSim's airframe",
-                       "issue 24 item 2; FGPropagate.cpp", sp.Symbol("airframe"), predicted / scale, measured / scale,
+                       "issue 24 item 2; FGPropagate.cpp", sp.Symbol("airframe"), np.round(predicted / scale, 10),
+                       np.round(measured / scale, 10),
                        "jsbsim airframe", f"JSBSim {_version()}, the flight control system off, {surface} stepped by "
                        f"{step:g} from the operating point, less the same run without the step, per unit step")
     ledger.mark("jsbsim.airframe")
