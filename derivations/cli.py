@@ -460,15 +460,24 @@ def _response(args) -> int:
         from .responses.hybrid import UnstableLoopError, hybrid_model
         from .seed.sources import builtin_configuration
 
+        cache = _cache(args)
+        # a single-rate loop's compiled response is data (zeros, poles, gains): cached as the build's
+        # units are, so that a second question costs the evaluation alone
+        code = ("derivations.responses.hybrid",)
         if args.case == 4:  # two rates: the lifted loop, not a single-rate translation
             from .seed.case4_response import model as case4_model
             model = case4_model()
         elif args.case is not None:
-            model = hybrid_model(builtin_configuration(f"case{args.case}"))
+            from .seed.sources import SEED_SOURCES
+            sources = sorted(p for d in SEED_SOURCES for p in d.iterdir() if p.is_file())
+            model = cache.memo(f"response.case{args.case}", lambda: hybrid_model(builtin_configuration(
+                f"case{args.case}")), sources, code=code)
         else:
             cfg = load_configuration(args.config, allow_outside=args.allow_outside, multirate=True)
             if cfg.timing.synchronous and not cfg.skewed:
-                model = hybrid_model(cfg)
+                programs = "\0".join(f"{p.name}\0{p.text}" for p in cfg.programs)
+                model = cache.memo("response.configuration", lambda: hybrid_model(cfg), [Path(args.config)],
+                                   f"{Path(args.config).resolve()}\0{programs}".encode(), code=code)
             else:  # several frame times or data skew: the transition matrix over the common period
                 from .responses.transition import transition_model
                 model = transition_model(cfg)
@@ -681,6 +690,9 @@ def _parser() -> argparse.ArgumentParser:
                           help="json (default): a list of row objects; csv: a header line and one line per row")
     response.add_argument("--allow-outside", action="store_true",
                           help="let the configuration name program files outside its own directory")
+    response.add_argument("--no-cache", action="store_true", help="compute cold and store nothing")
+    response.add_argument("--cache-dir", type=Path, metavar="DIR",
+                          help="cache directory (default .cache/, or $DERIVATIONS_CACHE), shared with build")
     response.set_defaults(run=_response)
 
     compare = sub.add_parser(

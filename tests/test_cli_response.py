@@ -91,3 +91,19 @@ def test_an_unstable_loop_exits_3_listing_the_poles_outside(tmp_path, capsys):
     assert "unstable" in line and "|z| = " in line
     moduli = [float(m) for m in __import__("re").findall(r"\|z\| = ([0-9.]+)", line)]
     assert moduli and all(q >= 1 for q in moduli)
+
+
+def test_the_compiled_response_is_cached_as_the_build_is(capsys, tmp_path, monkeypatch):
+    """Issue 22 item 2: response shares the build's cache; a second question costs the evaluation."""
+    from derivations.responses import hybrid
+
+    calls = []
+    real = hybrid.hybrid_model
+    monkeypatch.setattr(hybrid, "hybrid_model", lambda *a, **k: calls.append(1) or real(*a, **k))
+    args = ("--case", "3", "--omega", "0.3", "2", "--aliases", "1", "--cache-dir", str(tmp_path / "cache"))
+    first = _run(capsys, *args)
+    again = _run(capsys, *args)
+    cold = _run(capsys, *args[:-2], "--no-cache")
+    assert first[0] == 0 and first == again == cold
+    assert len(calls) == 2        # the first run and the --no-cache run; the second read the cache
+    assert [p.name.split("--")[0] for p in (tmp_path / "cache").glob("*.entry")] == ["response.case3"]

@@ -41,8 +41,10 @@ from ..checks.registry import CheckResult
 from ..checks.status import Status
 from ..core.ledger import Ledger, Step
 from ..core.notation import SeedForm
+from ..core.numeric import FactoredRational
 from ..core.printing import Math, Prose, Transcribed
 from ..core.srepr import read_srepr
+from ..responses.hybrid import HybridModel
 from .output import Artifact
 from .render import Section, TeX
 
@@ -84,7 +86,8 @@ def register(*classes: type) -> None:
         RECORDS[_name(cls)] = cls
 
 
-register(Math, Prose, Transcribed, TeX, Status, Step, Ledger, SeedForm, CheckResult, Artifact, Section)
+register(Math, Prose, Transcribed, TeX, Status, Step, Ledger, SeedForm, CheckResult, Artifact, Section,
+         FactoredRational, HybridModel)
 
 _JSON_SCALARS = (str, int, bool, type(None))
 #: A numpy number's dtype as ``dtype.str`` writes it (``<f8``, ``|b1``): nothing else is parsed.
