@@ -24,7 +24,12 @@ def test_normwise_can_fail_and_handles_zero_and_shape():
 
 
 def test_every_tolerance_says_why_and_the_table_is_one():
-    assert all(isinstance(q, Tolerance) and q.why and 0 < q.value < 1e-5 + 1e-6 for q in TOLERANCES.values())
+    # two routes to one result agree to rounding; a linearization against the nonlinear simulator
+    # it linearizes (JSBSim's closed loop and airframe, issue 24) differs by the neglected terms
+    approximations = {"jsbsim closed loop", "jsbsim airframe"}
+    assert all(isinstance(q, Tolerance) and q.why and 0 < q.value < 1e-5 + 1e-6
+               for name, q in TOLERANCES.items() if name not in approximations)
+    assert all(0 < TOLERANCES[name].value <= 1e-2 and "trim" in TOLERANCES[name].why for name in approximations)
     assert {q.name for q in TOLERANCES.values()} == set(TOLERANCES)
     assert MARGIN == 0.01
 

@@ -106,7 +106,9 @@ def test_latex_holds_the_text_escaped(built):
             piece = tex[at:at + 600].replace(r"\allowbreak{}", "")
             assert r"\input{" not in piece and r"\write18{" not in piece, piece
             assert r"\textbackslash{}input\{/etc/passwd\}" in piece, piece
-            assert not re.search(r"(?<!\\)[$%#&~_]", piece.split("\n")[0]), piece
+            # outside formulas (the title's own $x$, a caption's names after it)
+            prose = re.sub(r"\\\(.*?\\\)", "", piece.split("\n")[0])
+            assert not re.search(r"(?<!\\)[$%#&~_]", prose), piece
             assert "((* if 1 *))Y((* endif *))" in piece and "((( 9*4127 )))" in piece, piece
             assert r"\{\{ 7*1931 \}\}" in piece and r"\{\% if 1 \%\}X" in piece, piece
 
