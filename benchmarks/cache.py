@@ -29,7 +29,6 @@ import argparse
 import cProfile
 import io
 import pstats
-import resource
 import shutil
 import subprocess
 import sys
@@ -38,6 +37,8 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
+
+from timing import children_cpu  # noqa: E402
 
 
 def _copy_repository(where: Path) -> Path:
@@ -51,17 +52,12 @@ def _copy_repository(where: Path) -> Path:
     return where
 
 
-def _children_cpu() -> float:
-    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
-    return usage.ru_utime + usage.ru_stime
-
-
 def _build(repo: Path, out: Path, cache: Path, *extra: str) -> float:
     """CPU seconds of one build (the build process and its children, latexmk's too)."""
-    start = _children_cpu()
+    start = children_cpu()
     subprocess.run([sys.executable, "build.py", "--out", str(out), "--quiet", "--cache-dir", str(cache), *extra],
                    cwd=repo, check=True)
-    return _children_cpu() - start
+    return children_cpu() - start
 
 
 def _files(directory: Path) -> dict[str, bytes]:
@@ -87,10 +83,10 @@ def _same(a: Path, b: Path) -> str:
 def _bare_latexmk(out: Path, where: Path) -> float:
     shutil.copy(out / "report.tex", where / "report.tex")
     shutil.copytree(out / "figures", where / "figures")
-    start = _children_cpu()
+    start = children_cpu()
     subprocess.run(["latexmk", "-pdf", "-no-shell-escape", "-interaction=nonstopmode", "-halt-on-error",
                     "report.tex"], cwd=where, check=True, capture_output=True)
-    return _children_cpu() - start
+    return children_cpu() - start
 
 
 def _entry_speed(repo: Path, cache: Path) -> str:

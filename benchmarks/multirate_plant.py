@@ -1,71 +1,53 @@
-"""The transition matrix's response with a continuous plant: each segment length's kernel once (issue 21).
+"""A newcomer's PI loop on two computers against the same loop on one (issue 21), measured in one run.
 
     python benchmarks/multirate_plant.py [--repeat 3]
 
-A multirate configuration with a plant (``data/pi_two_rates``: examples/pi_euler's PI controller
-every 100 ms behind a 30 ms I/O front end, common period 300 ms, 13 segments of 3 lengths) is
-answered at the frequencies a report asks (the figure's 400 b with aliases -2..2, and the
-effective delay's 4000-point grid): by :meth:`TransitionModel.response`, whose Van Loan block
-exponential is computed once per distinct segment length, and by the same sum with the kernel
-computed for every segment (as before).  Printed: seconds of each, their ratio, and the largest
-difference of the two results (0 when the lengths repeat exactly).
+``examples/pi_euler`` (the PI controller and the plant at one frame time: the translator) and
+``data/pi_two_rates`` (the same controller every 100 ms behind a 30 ms I/O front end, common
+period 300 ms: the transition matrix, its plant readout integrated segment by segment) each build
+their whole report (``build.py --config FILE --no-cache``: figures, checks, LaTeX and latexmk) in a
+fresh process, the two interleaved.  Printed: CPU seconds of each build and its children
+(min / median / max) and the two-computer build's ratio to the one-computer build, repetition by
+repetition (the issue's bound: a few times).
 """
 from __future__ import annotations
 
 import argparse
+import subprocess
 import sys
-import time
+import tempfile
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+from timing import children_cpu, ratio_line, spread
 
-import numpy as np  # noqa: E402
-
-from derivations.program.config import load_configuration  # noqa: E402
-from derivations.report.response_figures import frequency_grid  # noqa: E402
-from derivations.responses.hybrid import HybridResponse  # noqa: E402
-from derivations.responses.transition import transition_model  # noqa: E402
-
-CONFIG = Path(__file__).resolve().parent / "data" / "pi_two_rates" / "system.toml"
+ROOT = Path(__file__).resolve().parents[1]
+BUILDS = {"one computer (examples/pi_euler)": ROOT / "examples" / "pi_euler" / "system.toml",
+          "two computers (data/pi_two_rates)": Path(__file__).resolve().parent / "data" / "pi_two_rates" / "system.toml"}
 
 
-def per_segment(model, omega, aliases: int):
-    """The response with each segment's kernel computed anew (the sum before issue 21)."""
-    omega = np.atleast_1d(np.asarray(omega, dtype=float))
-    idx = np.arange(-aliases, aliases + 1)
-    walks = [model._walk(b) for b in omega]
-    ws = omega[:, None] + 2 * np.pi * idx[None, :] / model.T
-    out = np.zeros((len(omega), len(idx)), dtype=complex)
-    for k, (start, h, _) in enumerate(walks[0]):
-        out += model._integrals(start, model._kernel(h, ws), np.array([walk[k][2] for walk in walks]), ws)
-    return HybridResponse(omega, idx, out / model.T, model.T, model.output, model.input, model.hold)
+def build(config: Path, out: Path) -> float:
+    """CPU seconds of one cold report build of ``config``."""
+    start = children_cpu()
+    subprocess.run([sys.executable, "build.py", "--config", str(config), "--out", str(out), "--no-cache", "--quiet"],
+                   cwd=ROOT, check=True)
+    return children_cpu() - start
 
 
-def timed(f, repeat: int):
-    best, value = float("inf"), None
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        value = f()
-        best = min(best, time.perf_counter() - t0)
-    return best, value
-
-
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=3)
-    args = parser.parse_args()
-    model = transition_model(load_configuration(CONFIG, multirate=True))
-    segments = [q[1] for q in model._walk(1.0)]
-    lengths = {round(h / model.T, 12) for h in segments}
-    print(f"{CONFIG.parent.name}: period {model.T:g} s, {len(segments)} segments of {len(lengths)} lengths")
-    for label, omega, aliases in (("figure: 400 b, aliases -2..2", frequency_grid(model.T), 2),
-                                  ("effective delay: 4000 b", np.geomspace(1e-4 * np.pi / model.T, np.pi / model.T, 4000), 0)):
-        once, a = timed(lambda: model.response(omega, aliases), args.repeat)
-        every, b = timed(lambda: per_segment(model, omega, aliases), args.repeat)
-        diff = float(np.max(np.abs(a.coefficients - b.coefficients)) / np.max(np.abs(b.coefficients)))
-        print(f"{label}: once per length {once:.3f} s, per segment {every:.3f} s, ratio {once / every:.3f}; "
-              f"largest relative difference {diff:.1e}")
+    args = parser.parse_args(argv)
+    cpu = {name: [] for name in BUILDS}
+    with tempfile.TemporaryDirectory() as scratch:
+        for rep in range(args.repeat):
+            for k, (name, config) in enumerate(BUILDS.items()):
+                cpu[name].append(build(config, Path(scratch) / f"out-{rep}-{k}"))
+            print(f"repetition {rep + 1}/{args.repeat} done", file=sys.stderr, flush=True)
+    one, two = cpu.values()
+    print(f"{list(BUILDS)[0]}: {spread(one)} s CPU")
+    print(ratio_line(list(BUILDS)[1], two, one, "s CPU"))
+    return 0
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

@@ -47,6 +47,7 @@ sys.path.insert(0, str(ROOT))
 from derivations.study import axes, sweep  # noqa: E402
 from derivations.study.measure import CRITERIA, Candidate, Comparison, Reference  # noqa: E402
 from derivations.study.variation import load_variant  # noqa: E402
+from timing import children_cpu  # noqa: E402
 
 CONFIGS = ROOT / "derivations" / "seed" / "configs"
 DDOT = ["euler", "trapezoidal", "rectangular", "adams", "eq13", 0.7]
@@ -63,11 +64,6 @@ def candidates() -> list[Candidate]:
 def _own_cpu() -> float:
     t = os.times()
     return t.user + t.system
-
-
-def _children_cpu() -> float:
-    t = os.times()
-    return t.children_user + t.children_system
 
 
 def main(argv=None) -> int:
@@ -95,7 +91,7 @@ def main(argv=None) -> int:
 
     for n in args.workers:
         # in this process: its own CPU; a pool's processes are reaped when it closes, inside run()
-        timed("in this process" if n == 1 else f"process pool, {n} workers", _own_cpu if n == 1 else _children_cpu,
+        timed("in this process" if n == 1 else f"process pool, {n} workers", _own_cpu if n == 1 else children_cpu,
               workers=n)
     for n in args.cluster:
         sys.path.insert(0, str(ROOT / "tests"))

@@ -7,11 +7,12 @@ warm-up.  Here each repetition times every route once, in turn, after one untime
 """
 from __future__ import annotations
 
+import os
 import statistics
 import time
 from typing import Callable, Mapping
 
-__all__ = ["interleaved", "spread", "ratio_line"]
+__all__ = ["interleaved", "spread", "ratio_line", "children_cpu"]
 
 
 def interleaved(routes: Mapping[str, Callable[[], object]], repeat: int, warmup: int = 1) -> dict[str, list[float]]:
@@ -39,3 +40,11 @@ def ratio_line(name: str, samples: list[float], base: list[float], unit: str = "
     repetitions timed side by side, so that the load both saw cancels)."""
     ratios = [a / b for a, b in zip(samples, base)]
     return f"{name}: {spread(samples)} {unit}; ratio {spread(ratios)}"
+
+
+def children_cpu() -> float:
+    """CPU seconds (user + system) of this process's finished children: a build timed as the
+    difference around its ``subprocess.run``, latexmk's included; the machine's other load
+    changes it far less than wall time."""
+    t = os.times()
+    return t.children_user + t.children_system

@@ -20,18 +20,19 @@ items 0 and 3), measured in one run.
 
 Every run is a fresh process and the repetitions are interleaved (all items once, then again),
 so that a change in the machine's load falls on every item alike; CPU seconds
-(``resource.getrusage`` of the children) rather than wall time, the machine being shared.
+(``os.times`` of the children, benchmarks/timing.py) rather than wall time, the machine being shared.
 """
 from __future__ import annotations
 
 import argparse
 import math
-import resource
 import statistics
 import subprocess
 import sys
 import tempfile
 from pathlib import Path
+
+from timing import children_cpu
 
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLES = ROOT / "examples"
@@ -166,19 +167,14 @@ denominator = [[1, "2*Z1*W1", "W1*W1"], [1, "2*Z2*W2", "W2*W2"]]
     return path
 
 
-def _children_cpu() -> float:
-    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
-    return usage.ru_utime + usage.ru_stime
-
-
 def _run(args: list[str]) -> tuple[float, str]:
     """(CPU seconds of the process and its children, its stdout) for one fresh process."""
-    before = _children_cpu()
+    before = children_cpu()
     done = subprocess.run([sys.executable, *args], cwd=ROOT, capture_output=True, text=True,
                           env={**__import__("os").environ, "PYTHONPATH": str(ROOT)})
     if done.returncode:
         raise SystemExit(f"{' '.join(args)} failed ({done.returncode}): {done.stderr.strip()[-500:]}")
-    return _children_cpu() - before, done.stdout
+    return children_cpu() - before, done.stdout
 
 
 def _spread(values: list[float]) -> str:
