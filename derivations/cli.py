@@ -265,6 +265,7 @@ def _candidate_ledgers(path: Path, name: str, allow_outside: bool):
     single-rate variant; a multirate one is the transition matrix's, which has no ledger)."""
     from .core.errors import InputError
     from .loops.translate import translate
+    from .responses.route import uses_translator
     from .seed.sources import SEED_DIR
     from .study.file import load_study
 
@@ -278,7 +279,7 @@ def _candidate_ledgers(path: Path, name: str, allow_outside: bool):
     variant = found[0].variant()
     configuration = variant.configuration()
     ledgers = [variant.ledger()]
-    if configuration.timing.synchronous and not configuration.skewed:
+    if uses_translator(configuration):
         ledgers += translate(configuration).ledgers
     return configuration, ledgers
 
@@ -435,29 +436,25 @@ def _response_rows(model, omega, aliases: int | None) -> list[dict]:
     :class:`InputError` for a frequency whose response double precision cannot represent."""
     import numpy as np
 
+    from .api import response_table
     from .core.errors import InputError
 
     for b in omega:
         if b * model.T > MAX_OMEGA_T:
             raise InputError("--omega", f"{b:g} rad/s: b T = {b * model.T:.3g} rad, beyond {MAX_OMEGA_T:g}, where "
                                         "double precision no longer resolves the phase")
-    with np.errstate(all="ignore"):   # a value that over- or underflows is refused below, by name
-        r = model.response(omega, aliases or 0)
+    table = response_table(model, omega, aliases or 0)   # the library's call (derivations.api)
     rows = []
-    for k, b in enumerate(r.omega):
-        for i in (r.aliases if aliases is not None else [0]):
-            value = r.alias(int(i))[k]
-            phase = float(np.angle(value, deg=True))
-            phase = phase + 360.0 if phase <= -180.0 else phase   # (-180, 180]
-            row = {"omega": float(b), "magnitude_db": float(20 * np.log10(abs(value))) if value else float("-inf"),
-                   "phase_deg": phase}
-            if aliases is not None:
-                row = {"alias": int(i), "omega": float(b), "omega_alias": float(b + 2 * np.pi * i / r.T),
-                       "magnitude_db": row["magnitude_db"], "phase_deg": phase}
-            if not all(np.isfinite(v) for v in row.values()):
-                raise InputError("--omega", f"{b:g} rad/s: the response is not representable in double precision "
-                                            f"(|d/d_c| = {abs(value):.3g}, alias {int(i)})")
-            rows.append(row)
+    for b, i, wi, value, db, phase in zip(table.omega, table.alias, table.omega_alias, table.value,
+                                           table.magnitude_db, table.phase_deg):
+        row = {"omega": float(b), "magnitude_db": float(db), "phase_deg": float(phase)}
+        if aliases is not None:
+            row = {"alias": int(i), "omega": float(b), "omega_alias": float(wi), "magnitude_db": float(db),
+                   "phase_deg": float(phase)}
+        if not all(np.isfinite(v) for v in row.values()):
+            raise InputError("--omega", f"{b:g} rad/s: the response is not representable in double precision "
+                                        f"(|d/d_c| = {abs(value):.3g}, alias {int(i)})")
+        rows.append(row)
     return rows
 
 
@@ -468,31 +465,31 @@ def _response(args) -> int:
         _response_size(args.omega, args.aliases)   # before the imports and the loop's derivation
         if args.config:
             check_input(args.config, str(args.config), "configuration")
-        from .program.config import load_configuration
-        from .responses.hybrid import UnstableLoopError, hybrid_model
+        from .api import analyse, load
+        from .core.errors import UnstableLoopError
+        from .responses.route import uses_translator
         from .seed.sources import builtin_configuration
 
         cache = _cache(args)
         # a single-rate loop's compiled response is data (zeros, poles, gains): cached as the build's
         # units are, so that a second question costs the evaluation alone
-        code = ("derivations.responses.hybrid",)
+        code = ("derivations.api",)
         if args.case == 4:  # two rates: the lifted loop, not a single-rate translation
             from .seed.case4_response import model as case4_model
             model = case4_model()
         elif args.case is not None:
             from .seed.sources import SEED_SOURCES
             sources = sorted(p for d in SEED_SOURCES for p in d.iterdir() if p.is_file())
-            model = cache.memo(f"response.case{args.case}", lambda: hybrid_model(builtin_configuration(
-                f"case{args.case}")), sources, code=code)
+            model = cache.memo(f"response.case{args.case}", lambda: analyse(builtin_configuration(
+                f"case{args.case}")).model, sources, code=code)
         else:
-            cfg = load_configuration(args.config, allow_outside=args.allow_outside, multirate=True)
-            if cfg.timing.synchronous and not cfg.skewed:
+            cfg = load(args.config, allow_outside=args.allow_outside)
+            if uses_translator(cfg):
                 programs = "\0".join(f"{p.name}\0{p.text}" for p in cfg.programs)
-                model = cache.memo("response.configuration", lambda: hybrid_model(cfg), [Path(args.config)],
+                model = cache.memo("response.configuration", lambda: analyse(cfg).model, [Path(args.config)],
                                    f"{Path(args.config).resolve()}\0{programs}".encode(), code=code)
-            else:  # several frame times or data skew: the transition matrix over the common period
-                from .responses.transition import transition_model
-                model = transition_model(cfg)
+            else:  # the transition matrix over the common period: not cached (no FactoredRational data)
+                model = analyse(cfg).model
         try:
             rows = _response_rows(model, args.omega, args.aliases)
         except UnstableLoopError as exc:

@@ -17,8 +17,9 @@ PACKAGE = ROOT / "derivations"
 TESTS = ROOT / "tests"
 
 #: The stack, bottom first: a module imports only from its own layer or below.
-#: ``cli`` is the top-level command line (derivations/cli.py), above everything.
-LAYERS = ("core", "program", "difference", "simulation", "transforms", "loops", "responses", "checks", "study", "report", "seed", "cli")
+#: ``cli`` is the top-level command line (derivations/cli.py), above everything; ``api`` the Python
+#: interface (derivations/api.py), which the user's report and the command line call.
+LAYERS = ("core", "program", "difference", "simulation", "transforms", "loops", "responses", "checks", "study", "api", "report", "seed", "cli")
 #: Imports forbidden although they point down: the report renders what it is given and
 #: never reaches into the 1980 report's own material.
 FORBIDDEN = {("report", "seed")}
@@ -81,6 +82,8 @@ COVERED_BY = {
     "derivations.core.srepr": ("test_cache_entry.py",),
     "derivations.report.cache_codec": ("test_cache_entry.py",),
     "derivations.seed.outline": ("test_cli.py",),
+    "derivations.responses.base": ("test_response_interface.py",),
+    "derivations.responses.route": ("test_response_interface.py",),
 }
 
 
@@ -101,24 +104,52 @@ def _tree(path: Path) -> ast.Module:
     return ast.parse(path.read_text(), str(path))
 
 
-def _imports(path: Path) -> set[str]:
-    """Every module ``path`` imports (anywhere, function bodies included), as dotted names;
-    ``from package import name`` contributes both ``package`` and ``package.name``."""
-    package = _name(path).rsplit(".", 1)[0] if path.is_relative_to(PACKAGE) else ""
+def _package_of(path: Path) -> str:
     if path.name == "__init__.py":
-        package = _name(path.parent)
+        return _name(path.parent)
+    return _name(path).rsplit(".", 1)[0] if path.is_relative_to(PACKAGE) else ""
+
+
+def _resolved(package: str, module: str | None, level: int) -> str:
+    if not level:
+        return module
+    base = package.split(".")[:len(package.split(".")) - level + 1]
+    return ".".join(base + ([module] if module else []))
+
+
+def _lazy_hooks(tree: ast.Module) -> list[ast.AST]:
+    """A module's PEP 562 ``__getattr__``: it runs when a name is asked of the module, not on import."""
+    return [node for node in tree.body if isinstance(node, ast.FunctionDef) and node.name == "__getattr__"]
+
+
+def _imports(path: Path, lazy: bool | None = None) -> set[str]:
+    """Every module ``path`` imports (anywhere, function bodies included), as dotted names;
+    ``from package import name`` contributes both ``package`` and ``package.name``, and
+    ``importlib.import_module("name")`` (or ``(".name", __name__)``) with a literal name counts.
+    ``lazy``: ``None`` every import; ``False`` those outside the module's ``__getattr__``; ``True``
+    only those inside it."""
+    package = _package_of(path)
+    tree = _tree(path)
+    hooks = _lazy_hooks(tree)
+    inside = {id(n) for hook in hooks for n in ast.walk(hook)}
     out = set()
-    for node in ast.walk(_tree(path)):
+    for node in ast.walk(tree):
+        if lazy is not None and (id(node) in inside) != lazy:
+            continue
         if isinstance(node, ast.Import):
             out |= {a.name for a in node.names}
         elif isinstance(node, ast.ImportFrom):
-            if node.level:
-                base = package.split(".")[:len(package.split(".")) - node.level + 1]
-                module = ".".join(base + ([node.module] if node.module else []))
-            else:
-                module = node.module
+            module = _resolved(package, node.module, node.level)
             out.add(module)
             out |= {f"{module}.{a.name}" for a in node.names}
+        elif (isinstance(node, ast.Call) and node.args and isinstance(node.args[0], ast.Constant)
+              and isinstance(node.args[0].value, str) and (
+                  (isinstance(node.func, ast.Attribute) and node.func.attr == "import_module")
+                  or (isinstance(node.func, ast.Name) and node.func.id == "import_module"))):
+            name = node.args[0].value
+            level = len(name) - len(name.lstrip("."))
+            # a relative name is relative to the package given (the module's own, __name__ / __package__)
+            out.add(_resolved(package, name.lstrip(".") or None, level) if level else name)
     return out
 
 
@@ -143,6 +174,91 @@ def _reaches(path: Path) -> set[str]:
                 seen.add(module)
                 todo.append(source)
     return seen
+
+
+#: The verifying routes: each must stay independent of the others, reaching none of their modules
+#: by any import (in function bodies, through ``importlib``, through a package's ``__init__.py``),
+#: so that their agreement is evidence.  Each owns its own plant and statement compiler on purpose
+#: (issue 23); what they share is below them all: the parser and the configuration model
+#: (``program/``, the timing rules in ``program/timing.py``), ``core/``.  Route -> its modules
+#: (a package stands for every module in it).
+INDEPENDENT_ROUTES = {
+    "the event-driven simulator": ("derivations.simulation.events",),
+    "the transition matrix": ("derivations.responses.transition",),
+    "the translator (difference equations, z-domain, residues)": ("derivations.loops",),
+    "the JSBSim run": ("derivations.simulation.jsbsim_run",),
+}
+
+
+def _owns(prefixes, module: str) -> bool:
+    return any(module == q or module.startswith(q + ".") for q in prefixes)
+
+
+def _route_reach(modules) -> set[str]:
+    """The package's modules that importing ``modules`` runs: their imports, transitively, and every
+    package on the way (its ``__init__.py``); a package's ``__getattr__`` (PEP 562) counts only
+    where a name that is not a module is imported from it."""
+    seen, todo = set(), list(modules)
+    while todo:
+        module = todo.pop()
+        if module in seen or _source(module) is None:
+            continue
+        seen.add(module)
+        parts = module.split(".")
+        todo += [".".join(parts[:k]) for k in range(1, len(parts))]
+        for imported in _imports(_source(module), lazy=False):
+            if _source(imported) is not None:
+                todo.append(imported)
+            elif "." in imported and _source(imported.rsplit(".", 1)[0]) is not None:
+                # ``from package import name``: the package's lazy hook runs for that name
+                todo += sorted(_imports(_source(imported.rsplit(".", 1)[0]), lazy=True))
+    return seen
+
+
+def _route_modules(prefixes) -> list[str]:
+    every = [_name(p) for p in PACKAGE.rglob("*.py") if p.name != "__init__.py"]
+    every += [_name(p.parent) for p in PACKAGE.rglob("__init__.py")]
+    return sorted(m for m in every if _owns(prefixes, m))
+
+
+@pytest.mark.parametrize("route", INDEPENDENT_ROUTES)
+def test_the_verifying_routes_are_independent(route):
+    own = _route_modules(INDEPENDENT_ROUTES[route])
+    assert own, f"{route}: no module matches {INDEPENDENT_ROUTES[route]}"
+    reached = _route_reach(own)
+    for other, prefixes in INDEPENDENT_ROUTES.items():
+        if other == route:
+            continue
+        crossing = sorted(m for m in reached if _owns(prefixes, m))
+        assert not crossing, f"{route} reaches {other}: {', '.join(crossing)}"
+
+
+@pytest.mark.parametrize("planted, where, message", [
+    ("\ndef _later():\n    import importlib\n    return importlib.import_module('derivations.responses.transition')\n",
+     "simulation/events.py", "the event-driven simulator reaches the transition matrix: derivations.responses.transition"),
+    ("\nfrom ..loops import translate\n", "simulation/__init__.py",
+     "the event-driven simulator reaches the translator"),
+    ("\nfrom .. import analyse\n", "program/timing.py", "the event-driven simulator reaches the transition matrix"),
+])
+def test_the_independence_check_can_fail(monkeypatch, planted, where, message):
+    """An import planted in a function body (by importlib), in a package's __init__.py, or of the
+    lazy package interface from a shared module, is caught."""
+    fake = PACKAGE / where
+    source = fake.read_text() + planted
+    monkeypatch.setattr(Path, "read_text", lambda self, *a, **k: source if self == fake else _read(self, *a, **k))
+    _tree.cache_clear()
+    try:
+        with pytest.raises(AssertionError, match=message):
+            test_the_verifying_routes_are_independent("the event-driven simulator")
+    finally:
+        _tree.cache_clear()
+
+
+def test_a_lazy_interface_is_not_run_by_importing_its_package():
+    """derivations/__init__.py's ``__getattr__`` reaches the whole toolkit; importing a submodule
+    does not run it, so it is in no route's reach (the check above would otherwise be vacuous)."""
+    assert "derivations.api" in _imports(PACKAGE / "__init__.py", lazy=True)
+    assert "derivations.api" not in _route_reach(["derivations.simulation.events"])
 
 
 def test_the_mapping_names_real_modules():

@@ -6,8 +6,10 @@
 * :class:`DerivationError` -- a derivation that cannot be carried out or does not verify
   (a ledger step, a numeric route that disagrees).  The build stops, names it and leaves
   an existing report untouched.  Its subclasses say which kind:
-  :class:`NoUniqueSolution` (a singular linear solve, Sec. II.D step 2) and
-  :class:`UnshowableResult` (a result the report cannot state).
+  :class:`NoUniqueSolution` (a singular linear solve, Sec. II.D step 2),
+  :class:`UnshowableResult` (a result the report cannot state) and
+  :class:`UnstableLoopError` (a closed loop with no steady state to respond with, Eqs. 16-17;
+  ``response`` exits with status 3 for it).
 
 Neither is a ``ValueError``: a caller catches exactly the kind it handles, and a
 programming contract broken inside a numeric helper (a ``ValueError`` there) is never
@@ -20,8 +22,12 @@ mistaken for the user's mistake.
 (True, False)
 >>> import pickle; str(pickle.loads(pickle.dumps(InputError("a.toml: key", "bad"))))
 'a.toml: key: bad'
+>>> e = UnstableLoopError("system.toml: transfer (D/DC)", [0.5, 1.5])
+>>> isinstance(e, DerivationError), e.outside.tolist(), str(pickle.loads(pickle.dumps(e))) == str(e)
+(True, [(1.5+0j)], True)
 """
-__all__ = ["ToolkitError", "InputError", "DerivationError", "NoUniqueSolution", "UnshowableResult"]
+__all__ = ["ToolkitError", "InputError", "DerivationError", "NoUniqueSolution", "UnshowableResult",
+           "UnstableLoopError"]
 
 
 class ToolkitError(Exception):
@@ -68,3 +74,22 @@ class NoUniqueSolution(DerivationError):
 
 class UnshowableResult(DerivationError):
     """A derived result the report cannot state in its notation."""
+
+
+class UnstableLoopError(DerivationError):
+    """The closed loop has poles on or outside the unit circle: no steady state exists (Eqs. 16-17).
+
+    ``poles`` are all the closed-loop poles (complex), ``outside`` those with |z| >= 1.
+    """
+
+    def __init__(self, where: str, poles):
+        import numpy as np   # the error family stays importable without numpy until one is raised
+
+        self.poles = np.asarray(poles, dtype=complex)
+        self.outside = self.poles[np.abs(self.poles) >= 1.0]
+        listed = ", ".join(f"{p.real:.6g}{p.imag:+.6g}j (|z| = {abs(p):.6g})" for p in self.outside)
+        super().__init__(where, f"the closed loop is unstable, poles on or outside the unit circle: "
+                                f"{listed}; no steady-state response")
+
+    def __reduce__(self):
+        return type(self), (self.where, self.poles)

@@ -27,7 +27,7 @@ import tomllib
 
 from .errors import InputError
 
-__all__ = ["MAX_INPUT_BYTES", "read_input", "read_text", "read_toml", "toml_error_where", "check_input"]
+__all__ = ["MAX_INPUT_BYTES", "read_input", "read_text", "read_toml", "toml_error_where", "check_input", "parse_toml"]
 
 #: The largest configuration, study or program accepted: the seed's largest is 5 kB, and a
 #: 100 000-character expression is 0.1 MB; past this a file is surely not one of them.
@@ -109,8 +109,13 @@ def read_toml(path, name: str, what: str, where: str | None = None,
     (``name`` its file name), as compilers give it; a file that cannot be read is at ``where``
     (default ``name``: a study names its key)."""
     text = read_text(path, where or name, what, limit)
+    return parse_toml(text, name), text
+
+
+def parse_toml(text: str, name: str) -> dict:
+    """The TOML tree of ``text``; a syntax error is at ``name:line:col``."""
     try:
-        return tomllib.loads(text), text
+        return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         line, column, why = toml_error_where(text, str(exc))
         raise InputError(f"{name}:{line}:{column}", f"not valid TOML: {why}") from None

@@ -18,11 +18,18 @@ so the multirate work reads it from one place instead of adding special cases.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from fractions import Fraction
 from math import gcd
+from typing import TYPE_CHECKING
 
 import sympy as sp
 
-__all__ = ["Schedule", "Timing"]
+from ..core.errors import InputError
+
+if TYPE_CHECKING:   # the model imports this module: named for the annotations only
+    from .model import Configuration
+
+__all__ = ["Schedule", "Timing", "frame_times", "frame_order", "resolve_variable"]
 
 
 @dataclass(frozen=True)
@@ -94,3 +101,58 @@ class Timing:
         """The value of :attr:`frame_time` (exact)."""
         self.frame_time   # noqa: B018 - the same refusal when multirate
         return next(iter(self.schedules.values())).value
+
+
+# --- the event rules of the idealized timing (Sec. II.D, Fig. 11) ------------------------------
+# One statement of them for the two time-domain routes that must agree without sharing code:
+# the event-driven simulator (derivations.simulation.events) and the transition matrix
+# (derivations.responses.transition).
+
+def _time(value) -> Fraction | float:
+    """A frame time as an exact fraction when it is rational, else a float."""
+    value = sp.nsimplify(value) if not isinstance(value, sp.Basic) else value
+    if isinstance(value, sp.Rational):
+        return Fraction(int(value.p), int(value.q))
+    return float(sp.N(value, 30))
+
+
+def frame_times(cfg: Configuration) -> dict[str, Fraction | float]:
+    """Each computer's frame time (exact where rational)."""
+    return {name: _time(q.value) for name, q in cfg.timing.schedules.items()}
+
+
+def frame_order(cfg: Configuration, names) -> list[str]:
+    """Computers starting a frame together, same-frame writers before their readers."""
+    names, done = list(names), []
+
+    def visit(name):
+        if name in done:
+            return
+        for rd in cfg.computers[name].reads.values():
+            if rd.same_frame and rd.source in names:
+                visit(rd.source)
+        done.append(name)
+
+    for name in names:
+        visit(name)
+    return done
+
+
+def resolve_variable(cfg: Configuration, variable: str) -> tuple[str, str]:
+    """``("plant", NAME)`` or ``(computer, NAME)`` for a recorded variable (``COMPUTER.NAME`` allowed)."""
+    if "." in variable:
+        comp, name = variable.split(".", 1)
+        if comp not in cfg.computers or name.upper() not in cfg.computers[comp].computed:
+            raise InputError(cfg.where("computer"), f"no computer {comp} computing {name}")
+        return comp, name.upper()
+    name = variable.upper()
+    if any(p.output == name for p in cfg.plant):
+        return "plant", name
+    writer = cfg.writer(name)
+    if writer is not None:
+        return writer.name, name
+    owners = [c.name for c in cfg.computers.values() if name in c.computed]
+    if len(owners) != 1:
+        raise InputError(cfg.where("computer"), f"{name} is computed by {len(owners) or 'no'} computers"
+                                                f"{' (' + ', '.join(owners) + '): name one as COMPUTER.' + name if owners else ''}")
+    return owners[0], name

@@ -28,6 +28,7 @@ import numpy as np
 import sympy as sp
 
 from ..core.agreement import Tolerance
+from ..responses.route import uses_translator
 from ..core.ledger import Ledger
 from ..core.printing import Prose, configured
 from .checks_file import checks_artifact, section_verifications
@@ -61,7 +62,7 @@ def jsbsim_sections(cfg, progress, meta: dict) -> tuple[list[Section], list[Arti
     reference = analog_loop(cfg)
     label = _reference_label(cfg)
     artifacts: list[Artifact] = []
-    if cfg.timing.synchronous and fe.airframe is None and not cfg.skewed:
+    if uses_translator(cfg) and fe.airframe is None:
         from ..loops.translate import translate
         from .results import results_artifact
         from .translation import translation_section
@@ -88,7 +89,7 @@ def _responses(cfg, translation, reference, label) -> Section:
     """The hybrid-response section (:func:`~derivations.report.response_figures.response_section`'s),
     measured against the analog reference."""
     from ..core.errors import InputError
-    from ..responses.hybrid import hybrid_model
+    from ..responses.route import response_model
     from .response_figures import system_data
 
     data = {"intro": "The continuous response of the configuration's loop with its aliases (Eqs. 16-17), its "
@@ -97,7 +98,7 @@ def _responses(cfg, translation, reference, label) -> Section:
             "systems": [], "overlay": None, "claims": [], "notes": []}
     artifacts: list[Artifact] = []
     try:
-        model = hybrid_model(cfg, translation=translation)
+        model = response_model(cfg, translation)
     except InputError as exc:
         data["notes"].append(f"No hybrid response: {exc}.")
     else:

@@ -27,7 +27,7 @@ import numpy as np
 from ..core.errors import InputError
 from ..core.printing import Prose, configured
 from ..responses import fidelity as F
-from ..responses.hybrid import HybridModel, hybrid_model
+from ..responses.hybrid import HybridModel
 from ..responses.intersample import intersample_model
 from .output import Artifact, figure_with_data
 from .render import Section
@@ -448,17 +448,16 @@ def system_data(cfg, model: HybridModel, translation, label: str, stem: str | tu
     return data, artifacts
 
 
-def response_section(cfg, translation=None) -> Section:
+def response_section(cfg, translation) -> Section:
     """The hybrid-response section of a user's report (``build.py --config``): figures and metrics."""
-    from ..loops.translate import translate
+    from ..responses.route import response_model
 
-    translation = translation or translate(cfg)
     data = {"intro": "The continuous response of the configuration's closed loop with its aliases (Eqs. 16-17), "
                      "its steady-state response to a sinusoid between samples (Eqs. 18-19) and the fidelity "
                      "metrics of Sec. IV.A.", "systems": [], "overlay": None, "claims": [], "notes": []}
     artifacts: list[Artifact] = []
     try:
-        model = hybrid_model(cfg, translation=translation)
+        model = response_model(cfg, translation)
     except InputError as exc:  # no closed loop to respond: the rest of the report stands
         data["notes"].append(f"No hybrid response: {exc}.")
     else:

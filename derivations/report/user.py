@@ -1,8 +1,8 @@
 """A report for a user's own configuration (``python build.py --config system.toml``).
 
 The same pipeline as the seed's report: the configuration is read and validated
-(:mod:`derivations.program.config`), its programs translated (:mod:`derivations.loops.translate`)
-and the translation rendered.  Computers at different frame times are solved by the transition
+(:mod:`derivations.program.config`), its programs translated (:mod:`derivations.loops.translate`,
+by :func:`derivations.api.analyse`, the library's call) and the translation rendered.  Computers at different frame times are solved by the transition
 matrix instead (:mod:`derivations.report.multirate`); a JSBSim aircraft's report is
 :mod:`derivations.report.jsbsim`'s.  A user's configuration has no published values, so its
 ``checks.json`` (:mod:`derivations.report.checks_file`) lists the verifications its ledgers ran,
@@ -28,7 +28,8 @@ def user_sections(path: Path, progress: Callable[[str], None],
 
     ``allow_outside``: the configuration may name program files outside its directory.
     """
-    from ..loops.translate import translate
+    from ..api import analyse
+    from ..responses.route import uses_translator
     from .response_figures import response_section
     from .checks_file import checks_artifact, section_verifications
     from .results import results_artifact
@@ -49,13 +50,14 @@ def user_sections(path: Path, progress: Callable[[str], None],
         from .jsbsim import jsbsim_sections
 
         return jsbsim_sections(configuration, progress, meta)
-    if not configuration.timing.synchronous or configuration.skewed:  # the transition matrix (Sec. IV.B)
+    if not uses_translator(configuration):  # the transition matrix (Sec. IV.B)
         from .multirate import multirate_sections
 
         sections, artifacts = multirate_sections(configuration, progress)
         return sections, artifacts, meta
     progress(f"translating {configuration.title}")
-    translation = translate(configuration)
+    analysis = analyse(configuration)   # the library's calls (derivations.api): one translation
+    translation = analysis.translation
     sections = [translation_section(translation, figures=True)]
     sections.append(response_section(configuration, translation))  # Eqs. 16-19, Sec. IV.A
     return sections, [checks_artifact([], section_verifications(sections)), results_artifact(translation)], meta

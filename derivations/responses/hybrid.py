@@ -41,10 +41,13 @@ from dataclasses import dataclass
 import numpy as np
 import sympy as sp
 
-from ..core.errors import InputError
+from ..core.algebra import canonical
+from ..core.errors import DerivationError, InputError
 from ..core.numeric import FactoredRational, factored
 from ..core.symbols import s as _s, z as _z
-from ..program.config import Configuration, Wanted
+from ..program.model import Configuration, Wanted
+# the shared result types live with the interface (base.py); named here too for older callers
+from .base import HybridResponse, ResponseModel, UnstableLoopError, closed_loop_wanted
 
 __all__ = ["HybridModel", "HybridResponse", "UnstableLoopError", "hybrid_model", "hybrid_response",
            "closed_loop_wanted", "driving_transfer", "hold_response", "HOLDS"]
@@ -53,38 +56,6 @@ __all__ = ["HybridModel", "HybridResponse", "UnstableLoopError", "hybrid_model",
 HOLDS = ("plant", "zoh", "impulse")
 #: Name of the transfer function added to a configuration for the plant's driving sequence.
 _DRIVE = "_hybrid_drive"
-
-
-class UnstableLoopError(ValueError):
-    """The closed loop has poles on or outside the unit circle: no steady state exists.
-
-    ``poles`` are all the closed-loop poles (complex), ``outside`` those with |z| >= 1.
-    """
-
-    def __init__(self, where: str, poles: np.ndarray):
-        self.where = where
-        self.poles = np.asarray(poles)
-        self.outside = self.poles[np.abs(self.poles) >= 1.0]
-        listed = ", ".join(f"{p.real:.6g}{p.imag:+.6g}j (|z| = {abs(p):.6g})" for p in self.outside)
-        super().__init__(f"{where}: the closed loop is unstable, poles on or outside the unit circle: "
-                         f"{listed}; no steady-state response")
-
-
-def closed_loop_wanted(cfg: Configuration) -> Wanted:
-    """The configuration's closed loop d/d_c: a ``[transfer.NAME]`` without a cut, preferably one
-    whose output is fed back (a variable some other wanted transfer function cuts, as Case 1's d
-    where CONTROL reads it), then one whose output is a plant output, then the first."""
-    free = [w for w in cfg.transfer.values() if w.cut is None]
-    if not free:
-        raise InputError(cfg.where("transfer"), "no closed loop: every [transfer.NAME] has a cut, so there "
-                                                "is no d/d_c to respond (add one without cut)")
-    fed_back = {w.cut.variable for w in cfg.transfer.values() if w.cut is not None and w.cut.reader != "plant"}
-    plant_outputs = {p.output for p in cfg.plant}
-    for group in (fed_back, plant_outputs):
-        for w in free:
-            if w.output in group:
-                return w
-    return free[0]
 
 
 def driving_transfer(cfg: Configuration, output: str | None = None, input: str | None = None,
@@ -131,42 +102,7 @@ def hold_response(omega, T: float) -> np.ndarray:
 
 
 @dataclass(frozen=True)
-class HybridResponse:
-    """A_i + jB_i of Eq. 17 at test frequencies b (rows) and aliases i = -N..N (columns)."""
-
-    omega: np.ndarray          # b, rad/s, shape (F,)
-    aliases: np.ndarray        # i = -N..N, shape (2N + 1,)
-    coefficients: np.ndarray   # A_i + jB_i, shape (F, 2N + 1)
-    T: float
-    output: str
-    input: str
-    hold: str
-
-    @property
-    def frequencies(self) -> np.ndarray:
-        """omega_i = b + 2 pi i / T, shape (F, 2N + 1)."""
-        return self.omega[:, None] + 2 * np.pi * self.aliases[None, :] / self.T
-
-    @property
-    def fundamental(self) -> np.ndarray:
-        """A_0 + jB_0: the continuous output's component at the input frequency b."""
-        return self.alias(0)
-
-    def alias(self, i: int) -> np.ndarray:
-        """A_i + jB_i at every b."""
-        n = (len(self.aliases) - 1) // 2
-        if abs(i) > n:
-            raise IndexError(f"alias {i} not computed (aliases -{n}..{n})")
-        return self.coefficients[:, n + i]
-
-    @property
-    def total(self) -> np.ndarray:
-        """Eq. 16 truncated to the aliases computed (the output's value at t = 0 for e^{jbt})."""
-        return self.coefficients.sum(axis=1)
-
-
-@dataclass(frozen=True)
-class HybridModel:
+class HybridModel(ResponseModel):
     """A configuration's hybrid response, compiled once: H(z), P(s) and the closed-loop poles."""
 
     T: float
@@ -213,12 +149,27 @@ class HybridModel:
         return HybridResponse(omega, idx, coefficients, self.T, self.output, self.input, self.hold)
 
 
-def _translation(cfg: Configuration, name: str, translation):
-    if translation is not None and name in translation.transfer_functions:
-        return translation
-    from ..loops.translate import translate  # the translator is the expensive step: only when needed
+def _transfer_function(work: Configuration, name: str, translation) -> sp.Expr:
+    """The transfer function ``name`` of ``work`` in z: from ``translation`` when it holds it or
+    its closed loop's solution holds the driving sequence (the variable a plant's DAC reads,
+    Eq. 17's H), by the translator's own rule (d/d_c of the solved z-domain equations,
+    :func:`~derivations.loops.interconnection.ratio`, with the plants' (GM_0)^T written out);
+    translated here only when no translation is given (once: there is none to reuse)."""
+    if translation is None:
+        from ..loops.translate import translate  # the expensive step: only when no caller has done it
 
-    return translate(cfg)
+        return translate(work).transfer_functions[name]
+    if name in translation.transfer_functions:
+        return translation.transfer_functions[name]
+    w = work.transfer[name]
+    loop = next((q for q in translation.loops if q.cut is None), None)
+    out = translation.signals.output(w.output).symbol
+    if loop is None or out not in loop.solution:
+        raise DerivationError(work.where(f"transfer ({w.output}/{w.input})"),
+                              f"the translation's closed loop does not solve {w.output}: translate the "
+                              "configuration with this transfer function wanted")
+    H = canonical(sp.diff(loop.solution[out], translation.signals.outside(w.input).symbol))
+    return canonical(H.xreplace(translation.plant_symbols)) if translation.plant_symbols else H
 
 
 def hybrid_model(cfg: Configuration, output: str | None = None, input: str | None = None,
@@ -227,15 +178,14 @@ def hybrid_model(cfg: Configuration, output: str | None = None, input: str | Non
     configuration's closed loop, :func:`closed_loop_wanted`).
 
     ``hold``: ``None`` (``"plant"`` for a plant output, ``"zoh"`` for a computer's
-    variable) or ``"impulse"`` for an unheld computer output.  ``translation``: a
-    :class:`~derivations.loops.translate.Translation` of ``cfg`` to reuse when it has the
-    transfer function needed (otherwise the configuration is translated here).
+    variable) or ``"impulse"`` for an unheld computer output.  ``translation``: the
+    :class:`~derivations.loops.translate.Translation` of ``cfg``, whose closed loop gives the
+    driving sequence without translating again (``None``: the configuration is translated here).
     """
     work, name, hold = driving_transfer(cfg, output, input, hold)
-    tr = _translation(work, name, translation)
     values = cfg.values
     w = work.transfer[name]
-    H = factored(sp.sympify(tr.transfer_functions[name]).subs(values), _z)
+    H = factored(sp.sympify(_transfer_function(work, name, translation)).subs(values), _z)
     G = None
     if hold == "plant":
         path = next(p for p in cfg.plant if p.output == (output or closed_loop_wanted(cfg).output).upper())

@@ -35,7 +35,8 @@ from ..core.symbols import s as _s, z as _z
 from ..program.config import Configuration
 from ..transforms.zoh import zoh_residues
 from ..core.numeric import FactoredRational, factored
-from .hybrid import HybridModel, UnstableLoopError, hybrid_model
+from .base import Sinusoidal, UnstableLoopError
+from .hybrid import HybridModel, hybrid_model
 
 __all__ = ["IntersampleModel", "intersample_model", "sinusoid_response", "step_response"]
 
@@ -49,7 +50,7 @@ def _padded(r: FactoredRational) -> tuple[np.ndarray, np.ndarray]:
 
 
 @dataclass(frozen=True)
-class IntersampleModel:
+class IntersampleModel(Sinusoidal):
     """A configuration's continuous output at the phantom sampling instants kT/N."""
 
     hybrid: HybridModel

@@ -17,8 +17,9 @@ M_n(s) = (1 - e^{-sT/n})/s the computer's hold and W_n(s) = [1, e^{-sT/n}, ...] 
 the seed's d/d_c = (M_2 W_2/T) [A^T]^{-1} B^T W_{3*} for Case 4.  For a real input sin(bt)
 the steady state d_ss = sum_i (x_i sin omega_i t + y_i cos omega_i t), x_i + j y_i = A_i + jB_i.
 
-:class:`LiftedModel` answers like :class:`derivations.responses.hybrid.HybridModel` (``T``,
-``stable``, ``poles``, ``response``), so the fidelity metrics and the figures take either.
+:class:`LiftedModel` answers the response interface (:mod:`derivations.responses.base`: ``T``,
+``stable``, ``poles``, ``response``, ``sinusoid``), so the fidelity metrics and the figures take it
+as they take :class:`derivations.responses.hybrid.HybridModel`.
 Its symbolic-to-numeric step is :func:`derivations.core.numeric.compiled`, once per entry.
 """
 from __future__ import annotations
@@ -34,13 +35,14 @@ from ..core.numeric import compiled, factored, merged_poles
 from ..core.symbols import p as _p, z as _z
 from ..loops.elements import computer_transfers
 from ..transforms.vector_switch import hold_sample_matrix
-from .hybrid import HybridResponse, UnstableLoopError, closed_loop_wanted, hold_response
+from .base import HybridResponse, ResponseModel, Sinusoidal, UnstableLoopError, closed_loop_wanted
+from .hybrid import hold_response
 
 __all__ = ["LiftedModel", "lifted_model", "vector_switch_model", "characteristic_roots"]
 
 
 @dataclass(frozen=True)
-class LiftedModel:
+class LiftedModel(ResponseModel, Sinusoidal):
     """A lifted loop's response d/d_c: the solver of its held output's lifted vector, and the poles in p."""
 
     T: float                                   # the common period, s

@@ -4,8 +4,8 @@ system over one common period, built from its programs and timing, and its respo
 The state S is every computer's memory (the variables it computes), every computer's
 registers (the values it wrote at its latest frame start) and every plant's state x.  One
 common period T (the least common multiple of the frame times, :mod:`derivations.program.timing`)
-is walked event by event with the timing of the event-driven simulator
-(:mod:`derivations.simulation.events`, issue 11 item 3): at a frame start the starting
+is walked event by event by the timing rules the event-driven simulator it is checked against
+also follows (:mod:`derivations.program.timing`, one statement of them; issue 11 item 3): at a frame start the starting
 computers write (registers <- memory), then read (an outside input's sample, a plant's
 C x, another computer's register, or its memory for ``frame = "same"``) and execute their
 statements, each a linear map of S; between events a plant moves exactly,
@@ -41,8 +41,8 @@ from ..core.errors import InputError
 from ..difference.held_plant import HeldPlant
 from ..program.config import Configuration
 from ..program.fortran import FortranName
-from ..simulation.events import frame_order, frame_times, resolve_variable
-from .hybrid import HybridResponse, UnstableLoopError, closed_loop_wanted
+from ..program.timing import frame_order, frame_times, resolve_variable
+from .base import HybridResponse, ResponseModel, Sampled, Sinusoidal, UnstableLoopError, closed_loop_wanted
 
 __all__ = ["TransitionModel", "transition_model"]
 
@@ -76,7 +76,7 @@ def _coefficients(asg, floats: dict[str, float]) -> dict[str, float]:
 
 
 @dataclass(frozen=True)
-class TransitionModel:
+class TransitionModel(ResponseModel, Sinusoidal, Sampled):
     """A configuration's one-period map S -> Phi S + Gamma d_c and its readout (module docstring)."""
 
     T: float

@@ -55,6 +55,8 @@ import sympy as sp
 from ..core.errors import InputError
 from ..program.config import Computer, Configuration
 from ..program.fortran import FortranName
+# the timing rules shared with the transition matrix, which is checked against this simulator
+from ..program.timing import frame_order, frame_times, resolve_variable
 
 __all__ = ["Projection", "SimulationResult", "NotSteadyError", "simulate", "steady_state_gain",
            "commensurate", "test_frequency", "frame_times", "frame_order", "resolve_variable"]
@@ -83,19 +85,6 @@ class SimulationResult:
     samples: dict[str, np.ndarray]        # variable -> values at ``instants``
     integrals: list[complex]              # one per Projection, in order
     frames: dict[str, int]                # computer -> frames executed
-
-
-def _time(value) -> Fraction | float:
-    """A frame time as an exact fraction when it is rational, else a float."""
-    value = sp.nsimplify(value) if not isinstance(value, sp.Basic) else value
-    if isinstance(value, sp.Rational):
-        return Fraction(int(value.p), int(value.q))
-    return float(sp.N(value, 30))
-
-
-def frame_times(cfg: Configuration) -> dict[str, Fraction | float]:
-    """Each computer's frame time (exact where rational)."""
-    return {name: _time(q.value) for name, q in cfg.timing.schedules.items()}
 
 
 def _floats(cfg: Configuration) -> dict[str, float]:
@@ -173,43 +162,6 @@ class _Plant:
     def advance(self, h: float, u: float):
         Ad, Bd = self._step(h)
         self.x = Ad @ self.x + Bd * u
-
-
-def frame_order(cfg: Configuration, names) -> list[str]:
-    """Computers starting a frame together, same-frame writers before their readers."""
-    names, done = list(names), []
-
-    def visit(name):
-        if name in done:
-            return
-        for rd in cfg.computers[name].reads.values():
-            if rd.same_frame and rd.source in names:
-                visit(rd.source)
-        done.append(name)
-
-    for name in names:
-        visit(name)
-    return done
-
-
-def resolve_variable(cfg: Configuration, variable: str) -> tuple[str, str]:
-    """``("plant", NAME)`` or ``(computer, NAME)`` for a recorded variable (``COMPUTER.NAME`` allowed)."""
-    if "." in variable:
-        comp, name = variable.split(".", 1)
-        if comp not in cfg.computers or name.upper() not in cfg.computers[comp].computed:
-            raise InputError(cfg.where("computer"), f"no computer {comp} computing {name}")
-        return comp, name.upper()
-    name = variable.upper()
-    if any(p.output == name for p in cfg.plant):
-        return "plant", name
-    writer = cfg.writer(name)
-    if writer is not None:
-        return writer.name, name
-    owners = [c.name for c in cfg.computers.values() if name in c.computed]
-    if len(owners) != 1:
-        raise InputError(cfg.where("computer"), f"{name} is computed by {len(owners) or 'no'} computers"
-                                                f"{' (' + ', '.join(owners) + '): name one as COMPUTER.' + name if owners else ''}")
-    return owners[0], name
 
 
 def simulate(cfg: Configuration, until: float, inputs: dict[str, Callable[[float], float]] | None = None, *,

@@ -36,8 +36,9 @@ import numpy as np
 
 from ..core.errors import DerivationError, InputError, ToolkitError
 from ..responses.fidelity import alias_attenuation, continuous_reference, effective_delay, loop_margins, mismatch
-from ..responses.hybrid import HybridResponse, UnstableLoopError
+from ..responses.base import HybridResponse, Responding, UnstableLoopError
 from ..responses.integration_response import SCAN_POINTS, THETA_MAX, amplitude_db, first_limit, phase_deg
+from ..responses.route import uses_translator
 from ..responses.transition import TransitionModel, transition_model
 from .axes import apply
 from .variation import Variant
@@ -108,7 +109,7 @@ class Candidate:
         return apply(self.base, self.changes, self.name)
 
 
-class SampledView:
+class SampledView(Responding):
     """A transition model answering with its sampled response (Eqs. 12, 14), as a fidelity model."""
 
     def __init__(self, model: TransitionModel):
@@ -295,7 +296,7 @@ def _metrics(row: _Row, model, base, ref, variant, comparison: Comparison, wante
 def _margins(row: _Row, cfg) -> None:
     """The first declared open loop's gain and phase margins (Sec. IV.A; ``fidelity.loop_margins``,
     by the translator: a single-rate candidate without data skew only, else left as nan)."""
-    if not cfg.timing.synchronous or cfg.skewed:
+    if not uses_translator(cfg):
         return
     found = loop_margins(cfg)
     if found:
