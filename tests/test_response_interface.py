@@ -101,3 +101,18 @@ def test_the_factory_reuses_the_translation(monkeypatch):
     points = np.exp(1j * np.linspace(0.1, 3.0, 7))
     H = factored(fresh.subs(cfg.values), z)
     assert np.max(np.abs(model.H(points) - H(points))) <= 1e-12 * np.max(np.abs(H(points)))
+
+
+def test_a_variable_the_translation_eliminated_is_translated_for(monkeypatch):
+    """pi_euler's integrator state XI is neither written nor wanted: the translation's closed loop
+    does not hold it, so XI/YC is translated (once) with that transfer function wanted."""
+    cfg, tr = configuration("pi_euler"), translation("pi_euler")
+    real, calls = translate_module.translate, []
+    monkeypatch.setattr(translate_module, "translate", lambda c: calls.append(c) or real(c))
+    model = hybrid.hybrid_model(cfg, "XI", "YC", translation=tr)
+    assert len(calls) == 1 and "_hybrid_drive" in calls[0].transfer and model.hold == "zoh"
+    # against the transition matrix's held register of XI, an independent route
+    omega = np.geomspace(0.01, 20.0, 9)
+    ours, theirs = model.response(omega, 2).coefficients, transition_model(cfg, "XI", "YC").response(omega, 2).coefficients
+    gap = np.max(np.abs(ours - theirs)) / np.max(np.abs(theirs))
+    assert gap <= 1e-9, gap

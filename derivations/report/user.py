@@ -2,8 +2,9 @@
 
 The same pipeline as the seed's report: the configuration is read and validated
 (:mod:`derivations.program.config`), its programs translated (:mod:`derivations.loops.translate`,
-by :func:`derivations.api.analyse`, the library's call) and the translation rendered.  Computers at different frame times are solved by the transition
-matrix instead (:mod:`derivations.report.multirate`); a JSBSim aircraft's report is
+by :func:`derivations.api.analyse`, the library's call) and the translation rendered.
+Computers at different frame times are solved by the transition matrix instead
+(:mod:`derivations.report.multirate`); a JSBSim aircraft's report is
 :mod:`derivations.report.jsbsim`'s.  A user's configuration has no published values, so its
 ``checks.json`` (:mod:`derivations.report.checks_file`) lists the verifications its ledgers ran,
 with their measured differences, tolerances and ratios; ``results.json`` holds its transfer functions

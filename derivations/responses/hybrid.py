@@ -42,7 +42,7 @@ import numpy as np
 import sympy as sp
 
 from ..core.algebra import canonical
-from ..core.errors import DerivationError, InputError
+from ..core.errors import InputError
 from ..core.numeric import FactoredRational, factored
 from ..core.symbols import s as _s, z as _z
 from ..program.model import Configuration, Wanted
@@ -153,23 +153,22 @@ def _transfer_function(work: Configuration, name: str, translation) -> sp.Expr:
     """The transfer function ``name`` of ``work`` in z: from ``translation`` when it holds it or
     its closed loop's solution holds the driving sequence (the variable a plant's DAC reads,
     Eq. 17's H), by the translator's own rule (d/d_c of the solved z-domain equations,
-    :func:`~derivations.loops.interconnection.ratio`, with the plants' (GM_0)^T written out);
-    translated here only when no translation is given (once: there is none to reuse)."""
-    if translation is None:
-        from ..loops.translate import translate  # the expensive step: only when no caller has done it
+    :func:`~derivations.loops.interconnection.ratio`, with the plants' (GM_0)^T written out).
 
-        return translate(work).transfer_functions[name]
-    if name in translation.transfer_functions:
-        return translation.transfer_functions[name]
-    w = work.transfer[name]
-    loop = next((q for q in translation.loops if q.cut is None), None)
-    out = translation.signals.output(w.output).symbol
-    if loop is None or out not in loop.solution:
-        raise DerivationError(work.where(f"transfer ({w.output}/{w.input})"),
-                              f"the translation's closed loop does not solve {w.output}: translate the "
-                              "configuration with this transfer function wanted")
-    H = canonical(sp.diff(loop.solution[out], translation.signals.outside(w.input).symbol))
-    return canonical(H.xreplace(translation.plant_symbols)) if translation.plant_symbols else H
+    ``work`` is translated only when there is no translation, or the variable asked for is one
+    the translation eliminated (a computer's internal variable, neither written nor wanted)."""
+    if translation is not None:
+        if name in translation.transfer_functions:
+            return translation.transfer_functions[name]
+        w = work.transfer[name]
+        loop = next((q for q in translation.loops if q.cut is None), None)
+        out = translation.signals.output(w.output).symbol
+        if loop is not None and out in loop.solution:
+            H = canonical(sp.diff(loop.solution[out], translation.signals.outside(w.input).symbol))
+            return canonical(H.xreplace(translation.plant_symbols)) if translation.plant_symbols else H
+    from ..loops.translate import translate  # the expensive step: only when the translation lacks it
+
+    return translate(work).transfer_functions[name]
 
 
 def hybrid_model(cfg: Configuration, output: str | None = None, input: str | None = None,
