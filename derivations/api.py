@@ -163,9 +163,9 @@ class TransferFunction:
         --------
         >>> import derivations as da
         >>> a = da.analyse(da.load_text(da.api.EXAMPLE, programs={"gain.f": da.api.EXAMPLE_PROGRAM}))
-        >>> G = a.transfer_functions["closed"].to_control()    # doctest: +SKIP
-        >>> G.dt                                               # doctest: +SKIP
-        0.1
+        >>> G = a.transfer_functions["closed"].to_control()    # python-control is in the test extra
+        >>> G.dt, G.isdtime()
+        (0.1, True)
         """
         try:
             import control

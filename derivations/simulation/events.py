@@ -5,7 +5,9 @@ and the configuration model (:mod:`derivations.program`) and nothing of the
 transfer-function side -- no difference equations, residues, z-domain or interconnection.
 
 Timing (the seed's idealized timing, Sec. II.D, Fig. 11; the same rules as the translator,
-:mod:`derivations.program.config`):
+:mod:`derivations.program.config`; the frame times, the order of computers starting together and
+the naming of a recorded variable are :mod:`derivations.program.timing`'s, which the transition
+matrix it checks follows too):
 
 * Each computer has its own frame clock: an event queue holds every computer's next frame
   start k T_c (exact rationals when T_c is rational, so that frames of different computers
