@@ -297,14 +297,42 @@ def _positive_symbol(T):
 
 
 def _laplace(G, s):
-    """The Laplace variable of G: ``s`` when given, else G's one free symbol named ``s``."""
+    """G(s) and its Laplace variable: ``s`` when given, else G's one free symbol named ``s`` (the
+    report's s for a constant).  A state space ``(A, B, C, D)`` is G(s) = C (sI - A)^{-1} B + D
+    (one input, one output; D is the direct feedthrough)."""
+    if isinstance(G, (tuple, list)):
+        return _state_space(G, s)
     G = sp.sympify(G)
     if s is not None:
         return G, s
     named = [q for q in G.free_symbols if q.name == "s"]
+    if not named and not G.free_symbols:
+        from .core.symbols import s as s_
+
+        return G, s_
     if len(named) != 1:
         raise ValueError(f"name the Laplace variable of {G} (s=...): {len(named)} symbols are named s")
     return G, named[0]
+
+
+def _state_space(matrices, s):
+    """G(s) = C (sI - A)^{-1} B + D of a single-input single-output state space (Eq. A-4's form)."""
+    from .core.symbols import s as s_
+
+    if len(matrices) != 4:
+        raise ValueError(f"a state space is (A, B, C, D): got {len(matrices)} matrices")
+    A, B, C, D = (sp.Matrix(np.atleast_2d(np.asarray(q, dtype=object))) for q in matrices)
+    n = A.rows
+    if A.cols != n or B.rows != n or C.cols != n or D.shape != (C.rows, B.cols):
+        raise ValueError(f"state space shapes do not agree: A {A.shape}, B {B.shape}, C {C.shape}, D {D.shape} "
+                         "(A n x n, B n x m, C p x n, D p x m)")
+    if B.cols != 1 or C.rows != 1:
+        raise ValueError(f"a state space with {B.cols} inputs and {C.rows} outputs: the transforms take one "
+                         "input and one output")
+    s = s or s_
+    sI_A = s * sp.eye(n) - A
+    G = (C * sI_A.adjugate() * B)[0, 0] / sI_A.det() + D[0, 0]
+    return sp.cancel(sp.together(G)), s
 
 
 def zoh(G, T, s=None) -> sp.Expr:
@@ -312,8 +340,9 @@ def zoh(G, T, s=None) -> sp.Expr:
 
     Parameters
     ----------
-    G : sympy expression
-        A proper rational G(s) whose poles :func:`sympy.roots` finds.
+    G : sympy expression or (A, B, C, D)
+        A proper rational G(s) whose poles :func:`sympy.roots` finds (a direct feedthrough, G
+        biproper, is allowed), or a single-input single-output state space, G(s) = C (sI - A)^{-1} B + D.
     T : number or sympy Symbol
         The frame time: a number > 0, or any Symbol (one without ``positive=True`` is derived
         as a positive one and given back in the result).
@@ -331,6 +360,9 @@ def zoh(G, T, s=None) -> sp.Expr:
     >>> s, T = sp.symbols("s T")
     >>> sp.simplify(da.zoh(1/s, T))
     T/(z - 1)
+    >>> ss = ([[-1]], [[1]], [[1]], [[1]])                   # (A, B, C, D): G = 1/(s + 1) + 1
+    >>> sp.simplify(da.zoh(ss, T) - da.zoh(1/(s + 1) + 1, T))
+    0
     >>> da.zoh(1/(s + 1), 0)
     Traceback (most recent call last):
     ...
@@ -349,8 +381,8 @@ def advanced_z(G, T, delta, s=None) -> sp.Expr:
 
     Parameters
     ----------
-    G : sympy expression
-        A proper rational G(s).
+    G : sympy expression or (A, B, C, D)
+        A proper rational G(s), or a single-input single-output state space (as for :func:`zoh`).
     T : number or sympy Symbol
         The frame time (as for :func:`zoh`).
     delta : number or sympy expression

@@ -186,3 +186,30 @@ def test_advanced_z_at_no_advance_is_the_zoh():
     assert sp.simplify(da.advanced_z(G, T, 0) - da.zoh(G, T)) == 0
     with pytest.raises(ValueError, match=">= 0"):
         da.advanced_z(G, T, -1)
+
+
+def test_a_state_space_with_feedthrough_is_its_transfer_function():
+    """(A, B, C, D) -> C (sI - A)^{-1} B + D: a lightly damped mode plus a direct feedthrough, against
+    scipy's ZOH of the same state space (an independent route) at z on a circle."""
+    import scipy.signal
+    A, B, C, D = [[0, 1], [-4, -0.4]], [[0], [1]], [[2, 0.5]], [[0.25]]
+    T = 0.1
+    Gz = da.zoh((A, B, C, D), sp.Rational(1, 10))
+    Ad, Bd, Cd, Dd, _ = scipy.signal.cont2discrete(tuple(np.array(q, dtype=float) for q in (A, B, C, D)), T, "zoh")
+    b, a = scipy.signal.ss2tf(Ad, Bd, Cd, Dd)
+    points = 1.3 * np.exp(1j * np.linspace(0.2, 3.0, 9))
+    ours = np.array([complex(Gz.subs(_z, complex(q)).evalf(20)) for q in points])
+    theirs = np.polyval(b[0], points) / np.polyval(a, points)
+    assert np.max(np.abs(ours - theirs) / np.abs(theirs)) < 1e-12    # measured 2.4e-15
+    # the feedthrough is the transform's value at z -> infinity (the hold passes D at once)
+    assert abs(complex(sp.limit(Gz, _z, sp.oo)) - 0.25) < 1e-12
+
+
+@pytest.mark.parametrize("ss, message", [
+    (([[0, 1], [-1, 0]], [[0, 1], [1, 0]], [[1, 0]], [[0, 0]]), "2 inputs and 1 outputs"),
+    (([[0, 1], [-1, 0]], [[1]], [[1, 0]], [[0]]), "shapes do not agree"),
+    (([[1]], [[1]], [[1]]), r"\(A, B, C, D\): got 3"),
+])
+def test_a_state_space_the_transforms_cannot_take_is_refused(ss, message):
+    with pytest.raises(ValueError, match=message):
+        da.zoh(ss, 0.1)
