@@ -207,7 +207,8 @@ def response_table(model: Responding, omega, aliases: int = 0) -> Response:
         value = r.coefficients.reshape(-1)
         phase = np.angle(value, deg=True)
         phase = np.where(phase <= -180.0, phase + 360.0, phase)
-        magnitude = 20 * np.log10(np.abs(value))
+        # hypot, as abs() of one complex number: numpy's vectorized abs differs from it in the last bit
+        magnitude = 20 * np.log10(np.hypot(value.real, value.imag))
     count = len(r.aliases)
     return Response(np.repeat(r.omega, count), np.tile(r.aliases, len(r.omega)), r.frequencies.reshape(-1),
                     value, magnitude, phase)
