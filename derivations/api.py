@@ -33,7 +33,7 @@ from .core.errors import InputError
 from .core.files import parse_toml
 from .core.symbols import z as _z
 from .program.config import Configuration, configuration_from_data, load_configuration
-from .responses.base import Responding
+from .responses.base import Responding, ResponseModel
 from .responses.route import response_model, uses_translator
 
 __all__ = ["load", "load_text", "analyse", "Analysis", "TransferFunction", "Response", "response_table",
@@ -235,17 +235,17 @@ class Analysis:
         return translate(self.system)
 
     @cached_property
-    def model(self) -> Responding:
+    def model(self) -> ResponseModel:
         """The response model of the closed loop, by :func:`~derivations.responses.route.response_model`."""
         return response_model(self.system, self.translation if uses_translator(self.system) else None)
 
     @cached_property
     def transfer_functions(self) -> dict[str, TransferFunction]:
         """Every ``[transfer.NAME]`` of the configuration at its parameter values."""
-        from .core.numeric import factored
+        from .core.numeric import factored, number
 
         tr, cfg = self.translation, self.system
-        dt = float(sp.N(cfg.timing.frame_value, 30))
+        dt = number(cfg.timing.frame_value)
         out = {}
         for name, expr in tr.transfer_functions.items():
             f = factored(sp.sympify(expr).subs(cfg.values), _z)
