@@ -39,3 +39,25 @@ def test_one_accumulator_gives_1_over_z_minus_1(tmp_path):
     assert sp.cancel(H - 1 / (z - 1)) == 0
     with pytest.raises(InputError, match=r"^sys\.toml: transfer\.W\.output: Y is not a signal of this loop"):
         ratio(ledger, Wanted("W", "w", "W", "Y", "U", None, "transfer.W"), {}, signals, "c")
+
+
+def test_a_pair_and_a_lag_at_the_values_without_an_exact_gcd():
+    """Issue 22 item 0: G = a w^2/((s^2 + 2 zeta w s + w^2)(s + a)) with symbolic parameters; at the
+    values (zeta < 1) the exponentials are complex and an exact cancel over them took minutes. The
+    residue route's coprime N/D are evaluated instead, and still cross-checked against scipy."""
+    from derivations.loops.interconnection import plant_discrete
+    from derivations.program.model import PlantPath
+
+    w, zeta, a, T = sp.symbols("omega_n zeta a_p T", positive=True)
+    s = sp.Symbol("s")
+    G = a * w ** 2 / ((s ** 2 + 2 * zeta * w * s + w ** 2) * (s + a))
+    values = {w: 4, zeta: sp.Rational(2, 5), a: 3, T: sp.Rational(1, 20)}
+    path = PlantPath("a pair and a lag", "U", "Y", G, (48.0,), (1.0, 6.2, 25.6, 48.0), "plant[0]")
+    ledger = Ledger("t")
+    H = plant_discrete(ledger, path, T, values, "c", sp.Symbol("P"), "sys.toml: plant[0]")
+    step = ledger.steps[-1]
+    assert step.check == "cross-check" and step.measured < 1e-3 * step.tolerance
+    shown = step.result.rhs
+    num, den = sp.fraction(shown)
+    assert not shown.has(sp.I) and sp.degree(num, z) == 2 and sp.degree(den, z) == 3
+    assert float(sp.Poly(den, z).all_coeffs()[0]) == 1.0 and H.has(T)

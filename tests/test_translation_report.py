@@ -68,6 +68,44 @@ def test_a_users_names_and_titles_are_escaped(tmp_path):
     assert "<script>" not in html and "&lt;script&gt;" in html and "<b>bold" not in html
 
 
+def _underscored(tmp_path):
+    """A configuration whose file name has underscores (its key names the section's label)."""
+    (tmp_path / "p.f").write_text("      SUBROUTINE P\n      Y=Y+G*U\n      END\n")
+    (tmp_path / "lead_lag_v2.toml").write_text(textwrap.dedent("""
+        title = "A lead-lag"
+        [parameters]
+        G = { symbol = "g", value = 0.5 }
+        DT = { symbol = "T", value = 0.1 }
+        [computer.C]
+        frame_time = "DT"
+        programs = ["p.f"]
+        calls = ["P"]
+        reads = { U = "outside" }
+        writes = ["Y"]
+        [transfer.H]
+        output = "Y"
+        input = "U"
+        """))
+    return build_sections(load_configuration(tmp_path / "lead_lag_v2.toml"))
+
+
+def test_labels_are_anchors_whatever_the_file_name(tmp_path):
+    # a label is read inside \csname: an escaped underscore there is a fatal LaTeX error
+    import re
+
+    tex, _ = render(_underscored(tmp_path), META)
+    labels = re.findall(r"\\label\{([^}]*)\}", tex)
+    assert "translation-lead-lag-v2" in labels
+    assert all(re.fullmatch(r"[A-Za-z0-9:-]+", q) for q in labels), labels
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(shutil.which("latexmk") is None, reason="latexmk not installed")
+def test_an_underscored_configuration_compiles(tmp_path):
+    names = build_report(_underscored(tmp_path), META, out_dir=tmp_path / "report", extra=[], progress=lambda m: None)
+    assert "report.pdf" in names
+
+
 @pytest.mark.slow
 @pytest.mark.skipif(shutil.which("latexmk") is None, reason="latexmk not installed")
 def test_the_section_compiles(section, tmp_path):

@@ -63,7 +63,7 @@ def plant_discrete(ledger: Ledger, path: PlantPath, T: sp.Symbol, values: dict, 
         The residues need the poles of G(s) in closed form, and sympy finds none.
     """
     from ..core.agreement import evaluation_tolerance
-    from ..core.numeric import tf_eval
+    from ..core.numeric import coefficients, tf_eval
     from ..transforms.zoh import zoh_partial_fractions, zoh_residues, zoh_scipy
 
     # a title's $...$ are formulas (checked when the configuration was read): the action is Prose
@@ -79,7 +79,16 @@ def plant_discrete(ledger: Ledger, path: PlantPath, T: sp.Symbol, values: dict, 
                 sp.Eq(symbol, H, evaluate=False))
     points = unit_circle_points()
     numz, denz = zoh_scipy(path.numerator, path.denominator, float(sp.N(sp.sympify(T).subs(values))))
-    at_values = sp.cancel(H.subs(values))
+    at_values = H.subs(values)
+    if at_values.has(sp.I):
+        # complex poles: an exact cancel over their exponentials at the values is a multivariate gcd
+        # (minutes on a pair and a lag, issue 22 item 0); the residue route's N/D are coprime, so
+        # their coefficients are evaluated (30 digits) as they stand
+        num, den = coefficients(at_values, cancel=False, monic=True)
+        at_values = (sp.Poly([sp.Float(c, 15) for c in num], z).as_expr()
+                     / sp.Poly([sp.Float(c, 15) for c in den], z).as_expr())
+    else:
+        at_values = sp.cancel(at_values)
     ledger.cross_check("$(GM_0)^T$ at the parameter values on the unit circle", "Eq. 15",
                        sp.Eq(symbol, at_values, evaluate=False), frequency_values(at_values, points),
                        tf_eval(numz, denz, points), evaluation_tolerance(numz, denz, points),
