@@ -167,11 +167,19 @@ denominator = [[1, "2*Z1*W1", "W1*W1"], [1, "2*Z2*W2", "W2*W2"]]
     return path
 
 
-def _run(args: list[str]) -> tuple[float, str]:
-    """(CPU seconds of the process and its children, its stdout) for one fresh process."""
+#: A build still running after ten times the goal is stopped and reported as such.
+PLANT_LIMIT = 10 * PLANT_GOAL
+
+
+def _run(args: list[str], limit: float | None = None) -> tuple[float, str]:
+    """(CPU seconds of the process and its children, its stdout) for one fresh process; ``inf``
+    when it was stopped after ``limit`` seconds."""
     before = children_cpu()
-    done = subprocess.run([sys.executable, *args], cwd=ROOT, capture_output=True, text=True,
-                          env={**__import__("os").environ, "PYTHONPATH": str(ROOT)})
+    try:
+        done = subprocess.run([sys.executable, *args], cwd=ROOT, capture_output=True, text=True, timeout=limit,
+                              env={**__import__("os").environ, "PYTHONPATH": str(ROOT)})
+    except subprocess.TimeoutExpired:
+        return float("inf"), ""
     if done.returncode:
         raise SystemExit(f"{' '.join(args)} failed ({done.returncode}): {done.stderr.strip()[-500:]}")
     return children_cpu() - before, done.stdout
@@ -214,7 +222,7 @@ def main(argv=None) -> int:
             for k, (name, path) in enumerate(plants.items()):
                 out = where / f"report-{rep}-{k}"
                 cpu, _ = _run(["build.py", "--config", str(path), "--out", str(out), "--no-cache", "--quiet",
-                               "--allow-outside"])
+                               "--allow-outside"], PLANT_LIMIT)
                 builds[name].append(cpu)
             print(f"repetition {rep + 1}/{args.repeat} done", file=sys.stderr, flush=True)
     if chains:
@@ -234,7 +242,11 @@ def main(argv=None) -> int:
     if plants:
         print(f"a user's report, build.py --config --no-cache: CPU s (min median max) and ratio to {PLANT_GOAL:g} s")
         for name, cpus in builds.items():
-            print(f"  {name:42s} {_spread(cpus)}   ratio {statistics.median(cpus) / PLANT_GOAL:.3f}")
+            if math.isinf(max(cpus)):
+                print(f"  {name:42s} stopped after {PLANT_LIMIT:g} s wall in {sum(map(math.isinf, cpus))} of "
+                      f"{len(cpus)} runs (goal {PLANT_GOAL:g} s: not met)")
+            else:
+                print(f"  {name:42s} {_spread(cpus)}   ratio {statistics.median(cpus) / PLANT_GOAL:.3f}")
     return 0
 
 
