@@ -94,3 +94,9 @@ def test_long_words_may_break_after_dots_and_slashes():
         r"scipy.\allowbreak{}signal.\allowbreak{}cont2discrete (zoh)"
     assert str(breakwords("examples/io_front_end")) == r"examples/\allowbreak{}io\_front\_end"
     assert str(breakwords("Sec. II.D; (1/T) 100% $x$")) == r"Sec. II.D; (1/T) 100\% \$x\$"   # short: escaped only
+
+
+def test_breakable_identifiers_break_after_dots_and_slashes():
+    # a JSBSim property path in a narrow table column (it ran into the next column)
+    out = render.latex_environment().from_string("((( x|breakable )))").render(x="simulation/integrator/rate_rotational.v")
+    assert out == r"simulation/\allowbreak{}integrator/\allowbreak{}rate\_rotational.\allowbreak{}v"

@@ -125,9 +125,11 @@ def latex_environment() -> jinja2.Environment:
         line_statement_prefix=None, trim_blocks=True, lstrip_blocks=True,
         autoescape=True, finalize=_tex_finalize, undefined=jinja2.StrictUndefined,
         keep_trailing_newline=True)
-    # long identifiers (case1.gm0.partial_fractions) may break after their dots
+    # long identifiers (case1.gm0.partial_fractions, JSBSim's simulation/integrator/rate/rotational)
+    # may break after their dots and slashes
     env.filters["breakable"] = lambda text: markupsafe.Markup(
-        text.tex if isinstance(text, Transcribed) else escape_latex(text).replace(".", r".\allowbreak{}"))
+        text.tex if isinstance(text, Transcribed)
+        else escape_latex(text).replace(".", r".\allowbreak{}").replace("/", r"/\allowbreak{}"))
     env.filters["display"] = _tex_display
     # the PDF's metadata are text: a title's formulas as their LaTeX source
     env.filters["plain"] = lambda text: text.plain if isinstance(text, Prose) else str(text)
