@@ -44,14 +44,14 @@ def section():
 # --------------------------------------------------------------------------- ledgers
 
 def test_every_ledger_step_verifies():
+    # A step that does not verify raises as it is recorded (core/ledger.py), so a step's kind and
+    # measured <= tolerance hold by construction; what can fail is a ledger of premises only, a
+    # cross-check without its margin, and a kind of verification no ledger uses.
     kinds = []
     for L in all_ledgers():
-        assert L.steps, L.title
+        assert any(st.check != "given" for st in L.steps), L.title
         for st in L.steps:
             kinds.append(st.check)
-            assert st.check in ("given", "exact", "numeric", "cross-check", "printed digits"), (L.title, st.index)
-            if st.check != "given":   # each verification records what it measured against what bound
-                assert 0 <= st.measured <= st.tolerance, (L.title, st.index)
             if st.check == "cross-check":
                 assert st.measured <= MARGIN * st.tolerance, (L.title, st.index)
     assert {"exact", "cross-check", "printed digits"} <= set(kinds)

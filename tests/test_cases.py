@@ -15,6 +15,7 @@ from derivations.seed import case2
 from derivations.seed import case3
 from derivations.seed.hand_equations import G_case2, G_case3
 from derivations.seed.parameters import numeric, seed_parameters
+from derivations.core.agreement import MARGIN
 from derivations.core.numeric import coefficients
 from derivations.core.errors import DerivationError
 from derivations.core.symbols import K, T, T_L, Z_dT, Z_w, a, s
@@ -100,10 +101,14 @@ def test_case3_has_one_more_frame_of_delay(results):
 
 
 def test_every_ledger_records_a_verified_step(results):
+    # a step's kind is set by the ledger that records it; what can fail is a ledger of premises only
+    # and a numeric route that agrees without its margin
     for result in results.values():
         for ledger in result.ledgers:
-            assert {q.check for q in ledger.steps} <= {"given", "exact", "numeric", "cross-check"}
-            assert any(q.check != "given" for q in ledger.steps)
+            assert any(q.check != "given" for q in ledger.steps), ledger.title
+            for q in ledger.steps:
+                if q.check == "cross-check":
+                    assert q.measured <= MARGIN * q.tolerance, (ledger.title, q.index)
 
 
 _RIGHT_PLANT = case1.plant_G

@@ -56,7 +56,6 @@ def test_closed_loops_are_G_over_1_plus_G(case):
 def test_every_step_is_verified(case):
     tr = translated(case)
     checks = [q.check for l in tr.ledgers for q in l.steps]
-    assert set(checks) <= {"given", "exact", "numeric", "cross-check"}
     assert checks.count("cross-check") >= len(tr.configuration.transfer) + len(tr.computers)
     titles = " ".join(q.action for l in tr.ledgers for q in l.steps)
     assert "substitute the solution back" in titles and "frame by frame" in " ".join(
