@@ -5,8 +5,14 @@ boundary (:mod:`derivations.seed.parameters`).
 """
 import sympy as sp
 
-__all__ = ["s", "z", "p", "T", "a", "K", "T_L", "Z_w", "Z_dT", "Delta", "omega",
+__all__ = ["n", "t", "s", "z", "p", "T", "a", "K", "T_L", "Z_w", "Z_dT", "Delta", "omega",
            "LATEX_NAMES"]
+
+#: The frame index n of the difference equations (Sec. II.D rule (a): x_n, x_{n+1}).
+n = sp.Symbol("n", integer=True)
+#: Continuous time t, s; positive because every use is after the start: the step response
+#: f(t) for t > 0 (residues of F(s) e^{st}), the equations of motion, the time within a frame.
+t = sp.Symbol("t", positive=True)
 
 #: Laplace variable and the discrete transform variable z = e^{sT}.
 s = sp.Symbol("s")

@@ -19,11 +19,11 @@ from collections.abc import Iterable, Mapping
 
 from ..program.model import Computer, Cut
 from ..core.errors import InputError
+from ..core.symbols import n
 
 __all__ = ["Signal", "SignalTable", "n"]
 
 #: The frame index of the difference equations (rules (b), (c)).
-n = sp.Symbol("n", integer=True)
 
 
 @dataclass(frozen=True)

@@ -12,14 +12,13 @@ from dataclasses import dataclass
 import sympy as sp
 
 from ..transforms.advanced_z import advanced_z
-from ..core.symbols import Delta, T, s, z
+from ..core.symbols import Delta, T, n, s, z
 
 __all__ = ["n", "x", "y", "integrator_z", "Recursion", "recursion", "integration_recursion", "from_recursion",
            "fortran_statement", "common_name", "DELTA_EQ13", "TABLE1_DELTAS", "TABLE1_PRINTED",
            "table1_rows"]
 
 #: Frame index and the input/output sequences of Eq. 10.
-n = sp.Symbol("n", integer=True)
 x, y = sp.IndexedBase("x"), sp.IndexedBase("y")
 
 #: Eq. 13's advance ratio, exact.

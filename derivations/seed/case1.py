@@ -19,12 +19,11 @@ from ..core.ledger import Ledger
 from ..loops.algebra import factor_values, frequency_values, sensitivity, unit_circle_points
 from .parameters import numeric, seed_parameters
 from ..core.numeric import coefficients
-from ..core.symbols import T, Z_dT, Z_w, a, s, z
+from ..core.symbols import T, Z_dT, Z_w, a, s, t, z
 
 __all__ = ["derive", "plant_G"]
 
 _dT, _dTc, _d = sp.symbols(r"\delta_T \delta_{T_c} d")
-_t = sp.Symbol("t", real=True)
 
 
 def plant_G() -> sp.Expr:
@@ -34,9 +33,9 @@ def plant_G() -> sp.Expr:
 
 def _plant_ledger(result: CaseResult) -> sp.Expr:
     ledger = Ledger("Engine and airframe: $G(s) = d/\\delta_{T_c}$", "Fig. 13 item 3; Case 1 text")
-    dT, dTc, d = (sp.Function(n)(_t) for n in (r"\delta_T", r"\delta_{T_c}", "d"))
+    dT, dTc, d = (sp.Function(n)(t) for n in (r"\delta_T", r"\delta_{T_c}", "d"))
     ledger.given("equations of motion", "Fig. 6, Fig. 13", [
-        sp.Eq(dT.diff(_t), -a * dT + a * dTc), sp.Eq(d.diff(_t, 2), Z_w * d.diff(_t) - Z_dT * dT)])
+        sp.Eq(dT.diff(t), -a * dT + a * dTc), sp.Eq(d.diff(t, 2), Z_w * d.diff(t) - Z_dT * dT)])
     laplace = [sp.Eq(s * _dT, -a * _dT + a * _dTc), sp.Eq(s**2 * _d, Z_w * s * _d - Z_dT * _dT)]
     ledger.given("Laplace transform, zero initial conditions", "Case 1 text", laplace)
     ledger.mark("case1.plant")  # the printed s-domain equations are compared with this step

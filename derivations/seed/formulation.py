@@ -11,11 +11,10 @@ import sympy as sp
 
 from .hand_equations import controller_G1
 from ..core.ledger import Ledger
-from ..core.symbols import K, T, T_L, z
+from ..core.symbols import K, T, T_L, n, z
 
 __all__ = ["control_ledger", "SIGNALS"]
 
-n = sp.Symbol("n", integer=True)
 e, ehat, ep, dTc, dc, d = (sp.IndexedBase(name) for name in ("e", r"\hat{e}", "e_p", r"\delta_{T_c}", "d_c", "d"))
 #: z-domain signals of CONTROL, named as the report names them.
 SIGNALS = dict(zip(("e", "ehat", "ep", "dTc", "dc", "d"),

@@ -41,7 +41,7 @@ import math
 import numpy as np
 import sympy as sp
 
-from ..core.symbols import Delta, T, s, z
+from ..core.symbols import Delta, T, s, t, z
 from ..difference.held_plant import HeldPlant
 from ..core.algebra import generic_atoms
 from ..core.numeric import coefficients, evaluate
@@ -50,8 +50,6 @@ from .residues import expansion, rational_parts, step_expansion
 __all__ = ["t", "inverse_laplace", "step_transform", "advanced_z", "literal_advanced_z",
            "numeric_impulse", "z_sum", "z_values"]
 
-#: Continuous time, for the step response f(t).
-t = sp.Symbol("t", positive=True)
 
 
 def _tidy(expr, combine: bool = True) -> sp.Expr:

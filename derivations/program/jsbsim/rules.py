@@ -52,7 +52,7 @@ import sympy as sp
 
 from ...core.ledger import Ledger
 from ...core.numeric import impulse_coefficients
-from ...core.symbols import T, s, z
+from ...core.symbols import T, n, s, t, z
 
 __all__ = ["lag_coefficients", "lead_lag_coefficients", "washout_coefficients", "second_order_coefficients",
            "INTEGRATOR_WEIGHTS", "DEFAULT_PID_INTEGRATOR", "INTEGRATOR_DEFAULT", "integrator_type",
@@ -65,7 +65,6 @@ SOURCE = "JSBSim master 0b688c80 (1.3.2.dev1)"
 C1, C2, C3, C4, C5, C6 = sp.symbols("C_1:7", real=True)
 K_p, K_i, K_d = sp.symbols("K_p K_i K_d", real=True)
 _x, _y = sp.IndexedBase("x"), sp.IndexedBase("y")
-_n = sp.Symbol("n", integer=True)
 _X, _Y = sp.symbols("X Y")
 
 
@@ -129,7 +128,7 @@ def _solve_shift(equation):
     """Y/X of a difference equation in x_{n-k}, y_{n-k} (zero initial values: x_{n-k} -> z^-k X)."""
     shifts = {}
     for a in equation.atoms(sp.Indexed):
-        k = sp.simplify(a.indices[0] - _n)
+        k = sp.simplify(a.indices[0] - n)
         shifts[a] = (_X if a.base == _x else _Y) * z ** k
     Y = sp.solve(sp.Eq(equation.lhs.xreplace(shifts), equation.rhs.xreplace(shifts)), _Y)[0]
     return sp.cancel(Y / _X)
@@ -167,11 +166,11 @@ def pid_transfer(integrator: str | None, kp=K_p, ki=K_i, kd=K_d, dt=T, standard:
 # --------------------------------------------------------------------------- ledgers
 
 _JSB_EQUATIONS = {
-    "lag": lambda ca: sp.Eq(_y[_n], ca[0] * (_x[_n] + _x[_n - 1]) + ca[1] * _y[_n - 1]),
-    "lead_lag": lambda ca: sp.Eq(_y[_n], ca[0] * _x[_n] + ca[1] * _x[_n - 1] + ca[2] * _y[_n - 1]),
-    "washout": lambda ca: sp.Eq(_y[_n], ca[0] * _x[_n] - ca[0] * _x[_n - 1] + ca[1] * _y[_n - 1]),
-    "second_order": lambda ca: sp.Eq(_y[_n], ca[0] * _x[_n] + ca[1] * _x[_n - 1] + ca[2] * _x[_n - 2]
-                                     - ca[3] * _y[_n - 1] - ca[4] * _y[_n - 2]),
+    "lag": lambda ca: sp.Eq(_y[n], ca[0] * (_x[n] + _x[n - 1]) + ca[1] * _y[n - 1]),
+    "lead_lag": lambda ca: sp.Eq(_y[n], ca[0] * _x[n] + ca[1] * _x[n - 1] + ca[2] * _y[n - 1]),
+    "washout": lambda ca: sp.Eq(_y[n], ca[0] * _x[n] - ca[0] * _x[n - 1] + ca[1] * _y[n - 1]),
+    "second_order": lambda ca: sp.Eq(_y[n], ca[0] * _x[n] + ca[1] * _x[n - 1] + ca[2] * _x[n - 2]
+                                     - ca[3] * _y[n - 1] - ca[4] * _y[n - 2]),
 }
 CONTINUOUS = {
     "lag": C1 / (s + C1),
@@ -201,7 +200,7 @@ def _iterate(equation, frames: int, values: dict) -> np.ndarray:
     xs[0] = 1.0
 
     def at(a, k):
-        j = k + int(a.indices[0] - _n)
+        j = k + int(a.indices[0] - n)
         return 0.0 if j < 0 else (xs if a.base == _x else ys)[j]
 
     for k in range(frames):
@@ -245,7 +244,6 @@ def _lagrange_weights(k: int, lo, hi):
     """The weights of x_n ... x_{n-k+1} in (1/T) times the integral over [lo, hi] of the
     polynomial through (0, x_n), (-T, x_{n-1}), ...: over [0, T], Adams-Bashforth of order k
     (k = 1: the rectangle of x_n); k = 2 over [-T, 0], the trapezoid."""
-    t = sp.Symbol("t", real=True)
     nodes = [-j * T for j in range(k)]
     weights = []
     for j in range(k):
@@ -267,10 +265,10 @@ def _pid_ledger() -> Ledger:
     L.given("FGPID::Run: the integral grows by $K_i T \\delta_n$ each frame, the derivative is the backward "
             "difference, the output their sum with $K_p x_n$ ($K_p(x_n + I_n + K_d D_n)$ for type standard)",
             "FGPID.cpp, FGPID::Run",
-            [sp.Eq(I[_n], I[_n - 1] + K_i * T * dl), sp.Eq(D[_n], (_x[_n] - _x[_n - 1]) / T),
-             sp.Eq(_y[_n], K_p * _x[_n] + I[_n] + K_d * D[_n])])
-    increments = {"rect": _x[_n], "trap": (_x[_n] + _x[_n - 1]) / 2, "ab2": sp.Rational(3, 2) * _x[_n] - _x[_n - 1] / 2,
-                  "ab3": (23 * _x[_n] - 16 * _x[_n - 1] + 5 * _x[_n - 2]) / 12}
+            [sp.Eq(I[n], I[n - 1] + K_i * T * dl), sp.Eq(D[n], (_x[n] - _x[n - 1]) / T),
+             sp.Eq(_y[n], K_p * _x[n] + I[n] + K_d * D[n])])
+    increments = {"rect": _x[n], "trap": (_x[n] + _x[n - 1]) / 2, "ab2": sp.Rational(3, 2) * _x[n] - _x[n - 1] / 2,
+                  "ab3": (23 * _x[n] - 16 * _x[n - 1] + 5 * _x[n - 2]) / 12}
     L.given("$\\delta_n$ per integrator type: rect, trap, ab2 (also any other or no type on <ki>), ab3; "
             "<integrator> is a pid with $K_i = C_1$, trap by default",
             "FGPID.cpp, FGPID::FGPID and FGPID::Run; FGFCS.cpp, FGFCS::Load",
@@ -297,11 +295,11 @@ def _pid_ledger() -> Ledger:
            [pid_transfer("rect", 0, K_i, 0), pid_transfer(None, 0, 0, K_d)],
            [sp.cancel((K_i / s).subs(s, (z - 1) / (T * z))), sp.cancel((K_d * s).subs(s, (z - 1) / (T * z)))])
     ab3 = pid_transfer("ab3", K_p, K_i, K_d)
-    equations = [sp.Eq(I[_n], I[_n - 1] + K_i * T * increments["ab3"]),
-                 sp.Eq(_y[_n], K_p * _x[_n] + I[_n] + K_d * (_x[_n] - _x[_n - 1]) / T)]
-    shifted = {I[_n]: sp.Symbol("I_z"), I[_n - 1]: sp.Symbol("I_z") / z}
+    equations = [sp.Eq(I[n], I[n - 1] + K_i * T * increments["ab3"]),
+                 sp.Eq(_y[n], K_p * _x[n] + I[n] + K_d * (_x[n] - _x[n - 1]) / T)]
+    shifted = {I[n]: sp.Symbol("I_z"), I[n - 1]: sp.Symbol("I_z") / z}
     for k in range(3):
-        shifted[_x[_n - k]] = _X * z**-k
+        shifted[_x[n - k]] = _X * z**-k
     Iz = sp.solve(equations[0].lhs.xreplace(shifted) - equations[0].rhs.xreplace(shifted), sp.Symbol("I_z"))[0]
     Yz = equations[1].rhs.xreplace(shifted).subs(sp.Symbol("I_z"), Iz)
     L.step("ab3 with $K_p$ and $K_d$: the transfer function of the whole PID", "shift theorem",
@@ -349,9 +347,9 @@ def _delay_ledger() -> Ledger:
     L.given("FGFCSComponent::Delay: output_array[index] = Output; index advances modulo D; Output = "
             "output_array[index]: the slot written D - 1 runs before (D = 1 returns the value just stored); "
             "D = (unsigned int)(delay/dt) for type time (the default), the delay itself for type frames",
-            "FGFCSComponent.cpp, Delay", sp.Eq(_y[_n], _x[_n - D + 1]))
+            "FGFCSComponent.cpp, Delay", sp.Eq(_y[n], _x[n - D + 1]))
     L.step("its z-transform, zero initial values", "shift theorem", sp.Eq(sp.Symbol("H(z)"), z**(1 - D)),
-           sp.Eq(sp.Symbol("H(z)"), _solve_shift(sp.Eq(_y[_n], _x[_n - D + 1]))))
+           sp.Eq(sp.Symbol("H(z)"), _solve_shift(sp.Eq(_y[n], _x[n - D + 1]))))
     return L
 
 
