@@ -14,12 +14,12 @@ import sympy as sp
 
 from derivations.seed import algorithmic_delay as ad
 from derivations.checks.registry import check_all, load_registry
-from derivations.responses.integration import (DELTA_EQ13, TABLE1_PRINTED, common_name, fortran_statement,
-                                                integration_recursion, recursion, table1_rows)
+from derivations.responses.integration import DELTA_EQ13, fortran_statement, integration_recursion, recursion
 from derivations.seed.integration_figures import fig2_data, fig3_data
 from derivations.seed.integration_ledgers import all_ledgers, eq12_printed, eq13_ledger
-from derivations.responses.integration_response import (AMPLITUDE_DB, CASES, PHASE_DEG, THETA_MAX, band, first_limit,
-                                              normalized_response, single_ratio, double_ratio, table2_limits)
+from derivations.responses.integration_response import (AMPLITUDE_DB, PHASE_DEG, THETA_MAX, band, first_limit,
+                                              normalized_response, single_ratio, double_ratio)
+from derivations.seed.integration_tables import CASES, TABLE1_PRINTED, common_name, table1_rows, table2_limits
 from derivations.seed.table2 import (REGISTRY, computed_values, extra_checks, latex_safe, load_glyphs,
                                             load_marks, table2_checks)
 from derivations.report.render import render

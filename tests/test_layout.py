@@ -6,6 +6,7 @@ test files that exercise it (each must reach it through its imports).  A new sub
 gets a place in :data:`LAYERS` and in pyproject's package list.
 """
 import ast
+import re
 import tomllib
 from functools import lru_cache
 from pathlib import Path
@@ -64,6 +65,7 @@ COVERED_BY = {
     "derivations.seed.integration_ledgers": ("test_algorithmic_delay.py", "test_advanced_z.py"),
     "derivations.seed.sources": ("test_configuration.py", "test_checks.py"),
     "derivations.seed.table2": ("test_algorithmic_delay.py",),
+    "derivations.seed.integration_tables": ("test_algorithmic_delay.py",),
     "derivations.seed.translation": ("test_translation_report.py",),
     "derivations.core.numeric": ("test_z_domain.py", "test_translator_properties.py"),
     "derivations.program.jsbsim.xmlfile": ("test_jsbsim_xml.py",),
@@ -312,6 +314,91 @@ def test_the_layer_check_can_fail(tmp_path, monkeypatch):
 
 
 _read = Path.read_text
+
+
+# --------------------------------------------------------------------------- printed values live in seed/
+
+#: A decimal number as the seed prints it or code writes it: ``0.26498e-4``, ``3.6720``, ``2.4442E-04``.
+_DECIMAL = re.compile(r"(?<![\w.])(\d+\.\d*|\.\d+|\d+)(?:[eE]([+-]?\d+))?(?!\w|\.\d)")
+#: Fewer significant digits than this are common numbers (0.5, 1.5, 45.0, 3.7), not a fingerprint
+#: of the seed's tables; 4 or more (0.26498e-4, 3.6720, 0.81831) are.
+SIGNIFICANT = 4
+
+
+def _fingerprints(text: str) -> set[float]:
+    """The decimals (a point or an exponent) in ``text`` with >= :data:`SIGNIFICANT` significant
+    digits, as floats: ``0.26498e-4`` and ``2.6498e-05`` are the same value."""
+    out = set()
+    for m in _DECIMAL.finditer(text):
+        if ("." in m.group(1) or m.group(2)) and len(m.group(1).replace(".", "").lstrip("0")) >= SIGNIFICANT:
+            out.add(float(m.group(0)))
+    return out
+
+
+def _printed_values(published: Path) -> dict[float, str]:
+    """Every fingerprint in the ``printed`` fields of the seed's published tables -> its id."""
+    out = {}
+    for path in sorted(published.glob("*.toml")):
+        for entry in tomllib.loads(path.read_text()).get("value", []):
+            for value in sorted(_fingerprints(str(entry.get("printed", "")))):
+                out.setdefault(value, entry["id"])
+    return out
+
+
+def _stray_printed_values(paths, printed: dict[float, str]) -> list[str]:
+    """``file:line: literal (id)`` for each printed value found in ``paths``: in a Python file, a
+    float literal or a string (docstrings included: an example quoting the seed's number is the
+    seed's material); in any other file (a template), anywhere in its text."""
+    found = []
+    for path in paths:
+        text = path.read_text()
+        if path.suffix != ".py":
+            hits = [(1 + text[:m.start()].count("\n"), m.group(0)) for m in _DECIMAL.finditer(text)
+                    if _fingerprints(m.group(0))]
+        else:
+            hits = []
+            for node in ast.walk(ast.parse(text, str(path))):
+                if isinstance(node, ast.Constant) and isinstance(node.value, float):
+                    hits.append((node.lineno, repr(node.value)))
+                elif isinstance(node, ast.Constant) and isinstance(node.value, str):
+                    hits += [(node.lineno, m.group(0)) for m in _DECIMAL.finditer(node.value)]
+        for line, literal in hits:
+            for value in _fingerprints(literal):
+                if value in printed:
+                    found.append(f"{path.relative_to(ROOT) if path.is_relative_to(ROOT) else path}:{line}: "
+                                 f"{literal} ({printed[value]})")
+    return found
+
+
+def _outside_seed() -> list[Path]:
+    code = [p for p in sorted(PACKAGE.rglob("*.py")) if not p.is_relative_to(PACKAGE / "seed")]
+    return code + [p for p in sorted((ROOT / "templates").rglob("*")) if p.is_file()]
+
+
+def test_printed_values_live_in_seed():
+    """Only ``derivations/seed/`` holds the 1980 report's printed values (README, "Where things are").
+
+    The rule: a number printed in the seed's published tables (``seed/data/published/*.toml``)
+    with at least :data:`SIGNIFICANT` significant digits is the seed's fingerprint; it must not
+    appear in the toolkit's code or templates (same value, in any spelling). A toolkit that needs
+    such a number takes it from the seed's data, as a user's configuration would give its own.
+    """
+    printed = _printed_values(PACKAGE / "seed" / "data" / "published")
+    assert len(printed) >= 20, f"only {len(printed)} printed values with {SIGNIFICANT}+ digits: the tables moved?"
+    stray = _stray_printed_values(_outside_seed(), printed)
+    assert not stray, "printed values outside seed/:\n" + "\n".join(stray)
+
+
+def test_the_printed_value_scan_can_fail(tmp_path):
+    """A planted float literal, a docstring's number and a template's are found; a 3-digit one is not."""
+    printed = _printed_values(PACKAGE / "seed" / "data" / "published")
+    module = tmp_path / "planted.py"
+    module.write_text('"""The zero at -3.6720."""\nGAIN = 2.6498e-05\nCOMMON = 0.127\n')
+    template = tmp_path / "planted.html"
+    template.write_text("<p>K = 0.127, zero (z + 0.26363)</p>\n")
+    stray = _stray_printed_values([module, template], printed)
+    assert [q.split(": ", 1)[1] for q in stray] == [
+        "3.6720 (case1.gm0.zero2)", "2.6498e-05 (case1.gm0.gain)", "0.26363 (case1.gm0.zero1)"], stray
 
 
 def test_pyproject_lists_every_package():

@@ -109,16 +109,16 @@ def _number(text: str) -> tuple[Decimal, Decimal]:
 def parse_printed(printed: str, kind: str) -> list[tuple[Decimal, Decimal]]:
     """Parse a printed value into ``[(value, half_unit), ...]``.
 
-    ``number``: ``"2.4442e-4"`` (the seed's ``2.4442 × 10^-4``); ``factor``: ``"(z + 3.6720)"``,
-    a real root (here -3.6720); ``pair``: ``"[-0.99987; 0.99275]"``, the seed's
+    ``number``: ``"1.2345e-4"`` (the seed's ``1.2345 × 10^-4``); ``factor``: ``"(z + 1.2340)"``,
+    a real root (here -1.2340); ``pair``: ``"[-0.51234; 0.87654]"``, the seed's
     ``[a; b]_z = z^2 + 2ab z + b^2``.
 
     Examples
     --------
-    >>> parse_printed("2.4442e-4", "number")
-    [(Decimal('0.00024442'), Decimal('5E-9'))]
-    >>> parse_printed("(z + 3.6720)", "factor")
-    [(Decimal('-3.6720'), Decimal('0.00005'))]
+    >>> parse_printed("1.2345e-4", "number")
+    [(Decimal('0.00012345'), Decimal('5E-9'))]
+    >>> parse_printed("(z + 1.2340)", "factor")
+    [(Decimal('-1.2340'), Decimal('0.00005'))]
     """
     text = printed.replace(" ", "")
     if kind == "number" and _NUMBER.fullmatch(text):
@@ -203,11 +203,11 @@ def check(entry: Published, computed: dict) -> CheckResult:
 
     Examples
     --------
-    >>> entry = Published("x", "Case 2: G(z)", "zero of G(z)", "(z - 0.95238)", "factor", "zeros")
-    >>> check(entry, {"zeros": [0.5, 0.952381]}).status
+    >>> entry = Published("x", "Case 2: G(z)", "zero of G(z)", "(z - 0.61234)", "factor", "zeros")
+    >>> check(entry, {"zeros": [0.5, 0.612341]}).status
     <Status.AGREES: 'agrees'>
     >>> check(entry, {"zeros": [0.9]}).note
-    'differs by 5.24e+03 units of the last printed digit'
+    'differs by 2.88e+04 units of the last printed digit'
     """
     if entry.source not in computed:
         raise KeyError(f"{entry.id}: no computed quantity {entry.source!r}")

@@ -2,8 +2,8 @@
 
 G(z, Δ) of the integrator G(s) = 1/s (:func:`integrator_z`, Eq. 9) is read back as a
 recursion by its coefficients (:func:`recursion`, Eq. 10), and the recursion printed as a
-FORTRAN statement (:func:`fortran_statement`, Table 1).  The names of Table 1 are
-conventions, looked up by Δ (:func:`common_name`).
+FORTRAN statement (:func:`fortran_statement`, Table 1).  Table 1's printed statements and
+names are the seed's (:mod:`derivations.seed.integration_tables`).
 """
 from __future__ import annotations
 
@@ -15,8 +15,7 @@ from ..transforms.advanced_z import advanced_z
 from ..core.symbols import Delta, T, n, s, z
 
 __all__ = ["n", "x", "y", "integrator_z", "Recursion", "recursion", "integration_recursion", "from_recursion",
-           "fortran_statement", "common_name", "DELTA_EQ13", "TABLE1_DELTAS", "TABLE1_PRINTED",
-           "table1_rows"]
+           "fortran_statement", "DELTA_EQ13", "TABLE1_DELTAS"]
 
 #: Frame index and the input/output sequences of Eq. 10.
 x, y = sp.IndexedBase("x"), sp.IndexedBase("y")
@@ -25,15 +24,6 @@ x, y = sp.IndexedBase("x"), sp.IndexedBase("y")
 DELTA_EQ13 = sp.Rational(1, 2) + 1 / sp.pi
 #: Table 1's advance ratios, then Eq. 13's fifth value (not a row of Table 1).
 TABLE1_DELTAS = (sp.Integer(0), sp.Rational(1, 2), sp.Integer(1), sp.Rational(3, 2), DELTA_EQ13)
-#: Table 1 as the transcription prints it, keyed by Δ: (FORTRAN statement, common name).
-TABLE1_PRINTED = {
-    sp.Integer(0): ("Y = Y + T * XPAST", "Euler"),
-    sp.Rational(1, 2): ("Y = Y + T * (X/2 + XPAST/2)", "Trapezoidal"),
-    sp.Integer(1): ("Y = Y + T * X", "Rectangular"),
-    sp.Rational(3, 2): ("Y = Y + T * (3*X/2 - XPAST/2)", "Second order Adams"),
-}
-
-
 def integrator_z(delta=Delta) -> sp.Expr:
     """G(z, Δ) of the ZOH integrator, M0(s)/s advanced by ΔT (Eqs. 8-9)."""
     return advanced_z(1 / s, delta)
@@ -91,7 +81,7 @@ def from_recursion(rec: Recursion) -> sp.Expr:
 
 
 def _term(coeff, name: str, digits: int) -> str:
-    """|coeff| * name in FORTRAN: 'X', '3*X', 'X/2', '3*X/2' or '0.818310*X'."""
+    """|coeff| * name in FORTRAN: 'X', '3*X', 'X/2', '3*X/2' or '0.635700*X'."""
     c = abs(coeff)
     if c.is_Rational:
         p, q = int(c.p), int(c.q)
@@ -132,22 +122,3 @@ def fortran_statement(rec: Recursion, names: tuple[str, str, str] = ("Y", "X", "
         return f"{yname} = {yname}"
     body = out[0] if len(out) == 1 and coeffs.count(1) == 1 else "(" + " ".join(out) + ")"
     return f"{yname} = {yname} + {sp.sstr(step)} * {body}"
-
-
-def common_name(delta) -> str:
-    """Table 1's common name for Δ (a convention, not derived); '' when Table 1 has none."""
-    entry = TABLE1_PRINTED.get(sp.nsimplify(delta) if not isinstance(delta, sp.Basic) else delta)
-    return entry[1] if entry else ""
-
-
-def table1_rows() -> list[dict]:
-    """Table 1 regenerated: Δ, the recursion, the printed statement, its name, the seed's text."""
-    rows = []
-    for d in TABLE1_DELTAS:
-        rec = integration_recursion(d)
-        printed = TABLE1_PRINTED.get(d, ("", ""))[0]
-        statement = fortran_statement(rec)
-        rows.append({"delta": d, "recursion": rec.equation(), "statement": statement,
-                     "name": common_name(d), "printed": printed,
-                     "matches": (statement == printed) if printed else None})
-    return rows

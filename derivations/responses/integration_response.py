@@ -24,12 +24,12 @@ import numpy as np
 import scipy.optimize
 import sympy as sp
 
-from .integration import DELTA_EQ13, integrator_z
+from .integration import integrator_z
 from ..core.symbols import Delta, T, z
 
-__all__ = ["AMPLITUDE_DB", "PHASE_DEG", "THETA_MAX", "SCAN_POINTS", "COLUMNS", "Case", "CASES",
+__all__ = ["AMPLITUDE_DB", "PHASE_DEG", "THETA_MAX", "SCAN_POINTS", "COLUMNS",
            "normalized_response", "single_ratio", "double_ratio", "amplitude_db", "phase_deg",
-           "Limit", "first_limit", "deviation_function", "case_limits", "table2_limits", "band",
+           "Limit", "first_limit", "deviation_function", "case_limits", "band",
            "Optimum", "SENSITIVITY",
            "optimal_single", "optimal_double", "band_grid"]
 
@@ -42,30 +42,6 @@ THETA_MAX = 10.0
 SCAN_POINTS = 20000
 #: Table 2's columns: amplitude, phase (no delay), phase (T delay).
 COLUMNS = ("amplitude", "phase_no_delay", "phase_delay")
-
-
-@dataclass(frozen=True)
-class Case:
-    """A row of Table 2: one integrator (single) or two in series (double)."""
-
-    key: str
-    label: str
-    deltas: tuple
-
-    @property
-    def double(self) -> bool:
-        return len(self.deltas) == 2
-
-
-CASES = (
-    Case("euler", "Δ = 0 (Euler)", (sp.Integer(0),)),
-    Case("trap", "Δ = 0.5 (trapezoidal)", (sp.Rational(1, 2),)),
-    Case("eq13", "Δ = 0.5 + 1/π", (DELTA_EQ13,)),
-    Case("rect", "Δ = 1 (rectangular)", (sp.Integer(1),)),
-    Case("adams", "Δ = 1.5 (Adams)", (sp.Rational(3, 2),)),
-    Case("adams_trap", "Δ = 1.5, 0.5 (Adams plus trapezoidal)", (sp.Rational(3, 2), sp.Rational(1, 2))),
-    Case("rect_eq13", "Δ = 1, 0.5 + 1/π (rectangular plus Δ = 0.81831)", (sp.Integer(1), DELTA_EQ13)),
-)
 
 
 def normalized_response() -> sp.Expr:
@@ -187,12 +163,6 @@ def case_limits(deltas: tuple, points: int = SCAN_POINTS, theta_max: float = THE
     thresholds = {"amplitude": AMPLITUDE_DB, "phase_no_delay": PHASE_DEG, "phase_delay": PHASE_DEG}
     return {col: first_limit(deviation_function(deltas, col), thresholds[col], theta_max, points)
             for col in COLUMNS}
-
-
-@lru_cache(maxsize=1)
-def table2_limits() -> dict:
-    """Every Table 2 limit: ``{(case key, column): Limit}`` at full scan resolution."""
-    return {(c.key, col): lim for c in CASES for col, lim in case_limits(c.deltas).items()}
 
 
 def band(deltas: tuple, delay: bool, points: int = SCAN_POINTS,

@@ -25,10 +25,11 @@ import sympy as sp
 from . import integration_figures as figs
 from ..checks.registry import CheckResult
 from ..checks.status import Status, count_statuses
-from ..responses.integration import fortran_statement, integration_recursion, table1_rows
+from ..responses.integration import fortran_statement, integration_recursion
 from .integration_ledgers import all_ledgers
-from ..responses.integration_response import (AMPLITUDE_DB, CASES, PHASE_DEG, SENSITIVITY, THETA_MAX, band, band_grid,
-                                   optimal_double, optimal_single, table2_limits)
+from ..responses.integration_response import (AMPLITUDE_DB, PHASE_DEG, SENSITIVITY, THETA_MAX, band, band_grid,
+                                   optimal_double, optimal_single)
+from .integration_tables import CASES, table1_rows, table2_limits
 from .table2 import (computed_values as _computed_values, deviation_at, extra_checks as _extra_checks,
                                  format_limit, latex_safe, load_glyphs, transcribed, parse_source, table2_checks)
 from ..core.printing import Math, Prose

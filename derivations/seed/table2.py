@@ -32,7 +32,8 @@ from ..checks.registry import CheckResult, Published, check, check_all, load_reg
 from ..checks.status import Status
 from ..core.printing import Transcribed
 from ..responses.integration import DELTA_EQ13
-from ..responses.integration_response import CASES, COLUMNS, THETA_MAX, deviation_function, table2_limits
+from ..responses.integration_response import COLUMNS, THETA_MAX, deviation_function
+from .integration_tables import CASES, table2_limits
 
 __all__ = ["REGISTRY", "SUITABILITY", "Glyph", "computed_values", "load_glyphs", "load_marks",
            "check_glyph", "check_mark", "extra_checks", "table2_checks", "latex_safe", "transcribed",
