@@ -93,7 +93,7 @@ def _order(computers: Mapping[str, Computer]) -> list[str]:
         if name in done:
             return
         if name in stack:
-            # the configuration refuses such a cycle (config._same_frame_loops); reaching it is a bug
+            # the configuration refuses such a cycle (config_validate.same_frame_loops); reaching it is a bug
             raise DerivationError(f"execution: {computers[name].key}",
                                   f"algebraic loop through {name} (same-frame reads around a cycle)")
         for rd in computers[name].reads.values():
