@@ -1,7 +1,11 @@
 """derivations.cli through ``python build.py``: one line per error, exit statuses, a report that a
 failed build never changes, signals, locales, and the audit and check subcommands.
 
-Most builds use examples/pi_euler (seconds); the one seed build is marked slow.
+Most builds use examples/pi_euler (seconds); the one seed build is marked slow.  What a
+separate process adds nothing to (an early refusal, a fault injected into the build, audit's
+text) runs :func:`derivations.cli.main` in this process; one end-to-end ``python build.py``
+per command remains (the ``built`` fixture's build, the closed pipe's audit), with every test
+that needs a real process: a terminal, a locale, a resource limit, a signal, a kill.
 """
 import json
 import os
@@ -13,6 +17,7 @@ import subprocess
 import sys
 import time
 from pathlib import Path
+from typing import NamedTuple
 
 import pytest
 
@@ -25,14 +30,31 @@ EXAMPLE = ROOT / "examples" / "pi_euler" / "system.toml"
 HAS_LATEXMK = shutil.which("latexmk") is not None
 
 
-def run(*args, env=None, tmp=None, prelude=None, timeout=600, **kwargs):
-    """``python build.py ARGS`` (or the CLI after ``prelude``, code that injects a fault)."""
+def run(*args, env=None, tmp=None, timeout=600, **kwargs):
+    """``python build.py ARGS`` in a process of its own (``tmp``: its $TMPDIR)."""
     environment = dict(os.environ, **(env or {}))
     if tmp is not None:
         environment["TMPDIR"] = str(tmp)
-    command = [sys.executable, str(BUILD), *args] if prelude is None else \
-        [sys.executable, "-c", prelude + "\nimport sys\nfrom derivations.cli import main\nsys.exit(main(sys.argv[1:]))", *args]
+    command = [sys.executable, str(BUILD), *args]
     return subprocess.run(command, capture_output=True, text=True, env=environment, cwd=ROOT, timeout=timeout, **kwargs)
+
+
+class Ran(NamedTuple):
+    returncode: int
+    stdout: str
+    stderr: str
+
+
+def call(capsys, *args) -> Ran:
+    """``derivations.cli.main(ARGS)`` in this process, as ``run`` would report it (an argparse
+    error's ``SystemExit`` is its exit status)."""
+    capsys.readouterr()
+    try:
+        status = cli.main(list(args))
+    except SystemExit as exc:
+        status = exc.code
+    out, err = capsys.readouterr()
+    return Ran(status, out, err)
 
 
 def one_line(result) -> str:
@@ -93,17 +115,17 @@ def test_a_quiet_build_prints_nothing_and_publishes_a_link(report):
     assert manifest["not_produced"] == {}
 
 
-def test_bad_input_is_one_line_exit_2_and_the_report_unchanged(report, tmp_path):
+def test_bad_input_is_one_line_exit_2_and_the_report_unchanged(report, tmp_path, capsys):
     out, before = report
     bad = tmp_path / "bad.toml"
     bad.write_text('title = "x"\n[computer\n')
-    result = run("--quiet", "--config", str(bad), "--out", str(out))
+    result = call(capsys, "--quiet", "--config", str(bad), "--out", str(out))
     assert result.returncode == 2 and re.match(r"bad\.toml:2:10: not valid TOML: Expected '\]'", one_line(result))
     assert snapshot(out.parent) == before
 
 
 @pytest.mark.parametrize("where", ["repository", "parent of the configuration", "foreign directory", "root"])
-def test_a_forbidden_out_is_refused_in_one_line(tmp_path, where):
+def test_a_forbidden_out_is_refused_in_one_line(tmp_path, where, capsys):
     config_dir = tmp_path / "project"
     shutil.copytree(EXAMPLE.parent, config_dir)
     foreign = tmp_path / "thesis"
@@ -112,14 +134,14 @@ def test_a_forbidden_out_is_refused_in_one_line(tmp_path, where):
     out = {"repository": ROOT, "parent of the configuration": tmp_path, "foreign directory": foreign,
            "root": Path("/")}[where]
     before = snapshot(tmp_path)
-    result = run("--quiet", "--config", str(config_dir / "system.toml"), "--out", str(out))
+    result = call(capsys, "--quiet", "--config", str(config_dir / "system.toml"), "--out", str(out))
     assert result.returncode == 2
     assert re.match(rf"{re.escape(str(out))}: (refusing|is not empty)", one_line(result))
     assert snapshot(tmp_path) == before and (ROOT / ".git").exists()
 
 
-def test_unknown_section_lists_the_keys(tmp_path):
-    result = run("--quiet", "--only", "case9", "--out", str(tmp_path / "r"))
+def test_unknown_section_lists_the_keys(tmp_path, capsys):
+    result = call(capsys, "--quiet", "--only", "case9", "--out", str(tmp_path / "r"))
     assert result.returncode == 2
     assert one_line(result) == ("--only: no section 'case9' (sections: errata, algorithmic_delay, formulation, "
                                 "translation, parameters, case1, case2, case3, responses, case4, beyond, studies, "
@@ -127,8 +149,8 @@ def test_unknown_section_lists_the_keys(tmp_path):
     assert not (tmp_path / "r").exists()
 
 
-def test_a_bad_option_is_one_line(tmp_path):
-    result = run("--format", "docx", "--out", str(tmp_path / "r"))
+def test_a_bad_option_is_one_line(tmp_path, capsys):
+    result = call(capsys, "--format", "docx", "--out", str(tmp_path / "r"))
     assert result.returncode == 2 and "invalid choice: 'docx'" in one_line(result)
 
 
@@ -139,29 +161,32 @@ _FAULTS = {
 
 
 @pytest.mark.parametrize("fault", sorted(_FAULTS))
-def test_a_full_or_read_only_output_directory_is_one_line(report, changed, fault):
+def test_a_full_or_read_only_output_directory_is_one_line(report, changed, fault, capsys, monkeypatch):
+    import errno
+
     out, before = report
-    code = _FAULTS[fault]
+    code = getattr(errno, _FAULTS[fault])
+    parent = str(out.parent)
+    _write, _mkdir = os.write, os.mkdir
+
     # the fault hits only files and directories under the output's parent (nothing else of the run)
-    prelude = f"""
-import errno, os
-PARENT = {str(out.parent)!r}
-def _under(path):
-    return os.path.abspath(os.fsdecode(path)).startswith(PARENT)
-_write, _mkdir = os.write, os.mkdir
-def write(fd, data):
-    if _under(os.readlink(f"/proc/self/fd/{{fd}}")):
-        raise OSError(errno.{code}, os.strerror(errno.{code}))
-    return _write(fd, data)
-def mkdir(path, *args, **kwargs):
-    if _under(path) and errno.{code} == errno.EROFS:
-        raise OSError(errno.EROFS, os.strerror(errno.EROFS), path)
-    return _mkdir(path, *args, **kwargs)
-os.write, os.mkdir = write, mkdir
-"""
-    result = run("--quiet", "--config", str(changed), "--format", "html", "--out", str(out), prelude=prelude)
-    strerror = os.strerror({"ENOSPC": 28, "EROFS": 30}[code])
-    assert result.returncode == 2 and one_line(result) == f"{out}: cannot write the report: {strerror}"
+    def under(path) -> bool:
+        return os.path.abspath(os.fsdecode(path)).startswith(parent)
+
+    def write(fd, data):
+        if under(os.readlink(f"/proc/self/fd/{fd}")):
+            raise OSError(code, os.strerror(code))
+        return _write(fd, data)
+
+    def mkdir(path, *args, **kwargs):
+        if under(path) and code == errno.EROFS:
+            raise OSError(errno.EROFS, os.strerror(errno.EROFS), path)
+        return _mkdir(path, *args, **kwargs)
+    monkeypatch.setattr(os, "write", write)
+    monkeypatch.setattr(os, "mkdir", mkdir)
+    result = call(capsys, "--quiet", "--config", str(changed), "--format", "html", "--out", str(out))
+    monkeypatch.undo()
+    assert result.returncode == 2 and one_line(result) == f"{out}: cannot write the report: {os.strerror(code)}"
     assert snapshot(out.parent) == before
 
 
@@ -188,12 +213,22 @@ def test_a_read_only_directory_is_one_line(report, changed):
     assert snapshot(out.parent) == before
 
 
-def test_an_unexpected_exception_is_one_line_and_a_log(report, tmp_path):
+def _fault(monkeypatch, tmp_path, error):
+    """The translator raises ``error`` in this process; failure logs go under ``tmp_path`` ($TMPDIR)."""
+    import tempfile
+
+    import derivations.loops.translate as t
+
+    def boom(cfg):
+        raise error
+    monkeypatch.setattr(t, "translate", boom)
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))
+
+
+def test_an_unexpected_exception_is_one_line_and_a_log(report, tmp_path, capsys, monkeypatch):
     out, before = report
-    prelude = ("import derivations.loops.translate as t\n"
-               "def boom(cfg):\n    raise RecursionError('maximum recursion depth exceeded')\n"
-               "t.translate = boom\n")
-    result = run("--quiet", "--config", str(EXAMPLE), "--out", str(out), tmp=tmp_path, prelude=prelude)
+    _fault(monkeypatch, tmp_path, RecursionError("maximum recursion depth exceeded"))
+    result = call(capsys, "--quiet", "--config", str(EXAMPLE), "--out", str(out))
     line = one_line(result)
     assert result.returncode == 1
     match = re.fullmatch(rf"build failed, {re.escape(str(out))} left untouched: RecursionError: "
@@ -204,25 +239,27 @@ def test_an_unexpected_exception_is_one_line_and_a_log(report, tmp_path):
     assert snapshot(out.parent) == before
 
 
-def test_without_latexmk_one_line_names_the_missing_pdf(report, tmp_path):
+def test_without_latexmk_one_line_names_the_missing_pdf(report, tmp_path, capsys, monkeypatch):
     out, _ = report
     empty = tmp_path / "bin"
     empty.mkdir()
-    result = run("--quiet", "--config", str(EXAMPLE), "--out", str(out), env={"PATH": str(empty)})
+    monkeypatch.setenv("PATH", str(empty))
+    result = call(capsys, "--quiet", "--config", str(EXAMPLE), "--out", str(out))
     assert result.returncode == 0
     assert one_line(result).startswith("report.pdf not produced: latexmk not found (install: apt-get install latexmk")
     assert json.loads((out / MANIFEST).read_text())["not_produced"] == {"report.pdf": "latexmk not found"}
     assert (out / "report.tex").exists() and not (out / "report.pdf").exists()
-    result = run("--quiet", "--config", str(EXAMPLE), "--format", "pdf", "--out", str(out), env={"PATH": str(empty)})
+    result = call(capsys, "--quiet", "--config", str(EXAMPLE), "--format", "pdf", "--out", str(out))
     assert result.returncode == 2 and one_line(result).startswith("--format pdf: latexmk not found")
 
 
-def test_format_html_only_section(tmp_path):
+def test_format_html_only_section(tmp_path, capsys):
     out = tmp_path / "r"
-    result = run("--quiet", "--config", str(EXAMPLE), "--only", "translation", "--format", "html", "--out", str(out))
+    result = call(capsys, "--quiet", "--config", str(EXAMPLE), "--only", "translation", "--format", "html",
+                  "--out", str(out))
     assert result.returncode == 0 and result.stderr == ""
     assert {p.name for p in out.iterdir()} == {"report.html", "checks.json", "results.json", "figures", MANIFEST}
-    result = run("--quiet", "--config", str(EXAMPLE), "--only", "case1", "--out", str(out))
+    result = call(capsys, "--quiet", "--config", str(EXAMPLE), "--only", "case1", "--out", str(out))
     assert result.returncode == 2 and one_line(result) == "--only: no section 'case1' (sections: translation, responses)"
 
 
@@ -329,8 +366,8 @@ def test_a_killed_build_leaves_scratch_that_the_next_build_removes(report, tmp_p
     assert list(scratch_root.glob("delay-report-*")) == []
 
 
-def test_audit_prints_every_step_and_its_verification():
-    result = run("audit", str(EXAMPLE))
+def test_audit_prints_every_step_and_its_verification(capsys):
+    result = call(capsys, "audit", str(EXAMPLE))
     assert result.returncode == 0 and result.stderr == ""
     from derivations.loops.translate import translate
     from derivations.program.config import load_configuration
@@ -382,23 +419,19 @@ def test_audit_json_of_a_builtin_case(capsys):
     assert all(q["tex"] and q["result"] for q in steps)
 
 
-_BOOM = ("import derivations.loops.translate as t\n"
-         "def boom(cfg):\n    raise RuntimeError('boom')\n"
-         "t.translate = boom\n")
-
-
-def test_each_failing_run_names_its_own_log(report, tmp_path):
+def test_each_failing_run_names_its_own_log(report, tmp_path, capsys, monkeypatch):
     out, before = report
+    _fault(monkeypatch, tmp_path, RuntimeError("boom"))
     logs = []
     for _ in range(2):
-        line = one_line(run("--quiet", "--config", str(EXAMPLE), "--out", str(out), tmp=tmp_path, prelude=_BOOM))
+        line = one_line(call(capsys, "--quiet", "--config", str(EXAMPLE), "--out", str(out)))
         logs.append(Path(re.search(r"\(traceback: (.+)\)$", line).group(1)))
     assert logs[0] != logs[1] and all("RuntimeError: boom" in log.read_text() for log in logs)
     assert snapshot(out.parent) == before
 
 
 @pytest.mark.skipif(os.geteuid() != 0, reason="a directory owned by another user needs root (chown)")
-def test_a_log_directory_planted_by_another_user_is_not_written(report, tmp_path):
+def test_a_log_directory_planted_by_another_user_is_not_written(report, tmp_path, capsys, monkeypatch):
     """Issue 20, item 2: nobody's $TMPDIR/delay-analysis-<uid>/ with a link at the log's old name."""
     out, before = report
     victim = tmp_path / "victim"
@@ -409,7 +442,8 @@ def test_a_log_directory_planted_by_another_user_is_not_written(report, tmp_path
     planted.chmod(0o777)
     (planted / "build-failure.log").symlink_to(victim)
     os.chown(planted, 65534, 65534)
-    line = one_line(run("--quiet", "--config", str(EXAMPLE), "--out", str(out), tmp=shared, prelude=_BOOM))
+    _fault(monkeypatch, shared, RuntimeError("boom"))
+    line = one_line(call(capsys, "--quiet", "--config", str(EXAMPLE), "--out", str(out)))
     assert re.search(r"RuntimeError: boom \(traceback not saved: .*delay-analysis-0 is owned by uid 65534, not by "
                      r"you", line), line
     assert victim.read_text() == "precious" and snapshot(out.parent) == before
