@@ -615,7 +615,8 @@ def _has_pair(plant: Plant) -> bool:
 
 
 @pytest.mark.parametrize("stable", [True, False], ids=["stable", "unstable"])
-@pytest.mark.parametrize("order", [5, 6, 7, 8])
+# order 8 takes about 11 s a plant: slow (orders 5-7 run in the fast suite, the same route)
+@pytest.mark.parametrize("order", [5, 6, 7, pytest.param(8, marks=pytest.mark.slow)])
 def test_generated_residues_with_pairs(order, stable):
     """Seeded plants of orders 5..8 that have complex pairs, at their own T and at T = 2 s."""
     seed = next(k for k in range(50) if _has_pair(random_plant(k, order, stable)))
