@@ -6,7 +6,7 @@ import sympy as sp
 
 import build
 from derivations.core.errors import (DerivationError, InputError, NoUniqueSolution, ToolkitError,
-                                     UnshowableResult)
+                                     UnshowableResult, UnstableLoopError)
 
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "pi_euler" / "system.toml"
 
@@ -23,6 +23,15 @@ def test_the_family():
     # a ledger's message, already where: what, is kept as written
     assert str(DerivationError("Case X: step 2 (expand, algebra) does not verify")) == \
         "Case X: step 2 (expand, algebra) does not verify"
+
+
+def test_an_error_raised_in_a_worker_process_pickles_back():
+    # a sweep's pool and Dask send the toolkit's own errors between its own processes
+    import pickle
+
+    assert str(pickle.loads(pickle.dumps(InputError("a.toml: key", "bad")))) == "a.toml: key: bad"
+    e = UnstableLoopError("system.toml: transfer (D/DC)", [0.5, 1.5])
+    assert str(pickle.loads(pickle.dumps(e))) == str(e)
 
 
 @pytest.mark.parametrize("error, code, line", [

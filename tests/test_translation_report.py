@@ -13,6 +13,7 @@ from derivations.seed.translation import seed_comparison
 from translation_cache import translated
 
 META = {"title": "t", "subtitle": "s", "abstract": "a"}
+ACC = "      SUBROUTINE P\n      Y=Y+G*U\n      END\n"
 
 
 @pytest.fixture(scope="module")
@@ -68,32 +69,11 @@ def test_a_users_names_and_titles_are_escaped(tmp_path):
     assert "<script>" not in html and "&lt;script&gt;" in html and "<b>bold" not in html
 
 
-def _underscored(tmp_path):
-    """A configuration whose file name has underscores (its key names the section's label)."""
-    (tmp_path / "p.f").write_text("      SUBROUTINE P\n      Y=Y+G*U\n      END\n")
-    (tmp_path / "lead_lag_v2.toml").write_text(textwrap.dedent("""
-        title = "A lead-lag"
-        [parameters]
-        G = { symbol = "g", value = 0.5 }
-        DT = { symbol = "T", value = 0.1 }
-        [computer.C]
-        frame_time = "DT"
-        programs = ["p.f"]
-        calls = ["P"]
-        reads = { U = "outside" }
-        writes = ["Y"]
-        [transfer.H]
-        output = "Y"
-        input = "U"
-        """))
-    return build_sections(load_configuration(tmp_path / "lead_lag_v2.toml"))
-
-
 def test_labels_are_anchors_whatever_the_file_name(tmp_path):
     # a label is read inside \csname: an escaped underscore there is a fatal LaTeX error
     import re
 
-    tex, _ = render(_underscored(tmp_path), META)
+    tex, _ = render(_user(tmp_path, ACC, name="lead_lag_v2.toml"), META)
     labels = re.findall(r"\\label\{([^}]*)\}", tex)
     assert "translation-lead-lag-v2" in labels
     assert all(re.fullmatch(r"[A-Za-z0-9:-]+", q) for q in labels), labels
@@ -102,7 +82,7 @@ def test_labels_are_anchors_whatever_the_file_name(tmp_path):
 @pytest.mark.slow
 @pytest.mark.skipif(shutil.which("latexmk") is None, reason="latexmk not installed")
 def test_an_underscored_configuration_compiles(tmp_path):
-    names = build_report(_underscored(tmp_path), META, out_dir=tmp_path / "report", extra=[], progress=lambda m: None)
+    names = build_report(_user(tmp_path, ACC, name="lead_lag_v2.toml"), META, out_dir=tmp_path / "report", extra=[], progress=lambda m: None)
     assert "report.pdf" in names
 
 
@@ -113,9 +93,10 @@ def test_the_section_compiles(section, tmp_path):
     assert "report.pdf" in names and (tmp_path / "report" / "report.pdf").stat().st_size > 10000
 
 
-def _user(tmp_path, program, toml_extra="", title_computer=""):
+def _user(tmp_path, program, toml_extra="", title_computer="", name="c.toml"):
+    """A user's one-computer configuration (file ``name``: its key names the section's label)."""
     (tmp_path / "p.f").write_text(program)
-    (tmp_path / "c.toml").write_text(textwrap.dedent(f"""
+    (tmp_path / name).write_text(textwrap.dedent(f"""
         title = "user"
         [parameters]
         G = {{ symbol = "g", value = 0.5 }}
@@ -131,7 +112,7 @@ def _user(tmp_path, program, toml_extra="", title_computer=""):
         output = "Y"
         input = "U"
         """) + toml_extra)
-    return build_sections(load_configuration(tmp_path / "c.toml"))
+    return build_sections(load_configuration(tmp_path / name))
 
 
 def test_a_zero_transfer_function_names_the_statement_and_its_note(tmp_path):

@@ -20,11 +20,9 @@ mistaken for the user's mistake.
 >>> e = NoUniqueSolution("solve", "singular")
 >>> isinstance(e, DerivationError), isinstance(e, ValueError)
 (True, False)
->>> import pickle; str(pickle.loads(pickle.dumps(InputError("a.toml: key", "bad"))))
-'a.toml: key: bad'
 >>> e = UnstableLoopError("system.toml: transfer (D/DC)", [0.5, 1.5])
->>> isinstance(e, DerivationError), e.outside.tolist(), str(pickle.loads(pickle.dumps(e))) == str(e)
-(True, [(1.5+0j)], True)
+>>> isinstance(e, DerivationError), e.outside.tolist()
+(True, [(1.5+0j)])
 """
 __all__ = ["ToolkitError", "InputError", "DerivationError", "NoUniqueSolution", "UnshowableResult",
            "UnstableLoopError"]

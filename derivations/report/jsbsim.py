@@ -305,6 +305,14 @@ def _version() -> str:
     return jsbsim.__version__
 
 
+def _against_amplitude(proof, dt) -> dict:
+    """The table of a proof against amplitude: every measurement, and the largest difference at each amplitude."""
+    return {"rows": [{k: (f"{v:.4g}" if isinstance(v, float) else v) for k, v in r.items()} for r in proof.rows(dt)],
+            "summary": [{"amplitude": _g(a), "difference": f"{d:.2e}"}
+                        for a, d in zip(proof.amplitudes, proof.differences())],
+            "modes": proof.modes}
+
+
 def jsbsim_section(cfg, progress, reference=None) -> Section:
     """The section ``jsbsim`` (module docstring)."""
     from ..program.jsbsim import rules
@@ -331,11 +339,7 @@ def jsbsim_section(cfg, progress, reference=None) -> Section:
         progress("the closed loop in JSBSim")
         closed = prove_closed_loop(cfg, amplitudes)
         ledgers.append(closed.ledger)
-        data["closed"] = {"rows": [{k: (f"{v:.4g}" if isinstance(v, float) else v) for k, v in r.items()}
-                                   for r in closed.rows(fe.dt)],
-                          "summary": [{"amplitude": _g(a), "difference": f"{d:.2e}"}
-                                      for a, d in zip(closed.amplitudes, closed.differences())],
-                          "modes": closed.modes}
+        data["closed"] = _against_amplitude(closed, fe.dt)
         data["notes"].append("The loop through the airframe is solved by the transition matrix, not translated: its "
                              "coefficients are JSBSim's measured derivatives (doubles, exact as rationals of 17 digits), "
                              "and the exact z-domain transfer function of a loop of this order is a ratio of "
@@ -356,11 +360,7 @@ def jsbsim_section(cfg, progress, reference=None) -> Section:
             study = prove_closed_loop(target, amplitudes if len(amplitudes) > 1 else
                                       (amplitudes[0], amplitudes[0] / 10, amplitudes[0] / 100))
             ledgers.append(study.ledger)
-            data["closed"] = {"rows": [{k: (f"{v:.4g}" if isinstance(v, float) else v) for k, v in r.items()}
-                                       for r in study.rows(fe.dt)],
-                              "summary": [{"amplitude": _g(a), "difference": f"{d:.2e}"}
-                                          for a, d in zip(study.amplitudes, study.differences())],
-                              "modes": study.modes}
+            data["closed"] = _against_amplitude(study, fe.dt)
         else:
             progress("the control system alone in JSBSim")
             proof = prove(target, "fcs", amplitude=amplitudes[0])

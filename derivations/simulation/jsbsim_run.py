@@ -123,12 +123,7 @@ def measure(source: AircraftSource, dt: Fraction, input: str, output: str, tests
             fdm = _operating(source, dt, initial, trim, properties, frozen)
             fdm[FREEZE_AIRFRAME] = 1
         else:
-            fdm = open_fdm(source, dt, initial)
-            if trim is not None:
-                fdm["simulation/do_simple_trim"] = trim
-            for name, value in (properties or {}).items():
-                fdm[name] = value
-            fdm[FREEZE_AIRFRAME] = 0
+            fdm = _started(source, dt, initial, trim, properties)
         manager = fdm.get_property_manager()
         for name in (input, output):
             if not manager.hasNode(name):
@@ -152,15 +147,22 @@ def measure(source: AircraftSource, dt: Fraction, input: str, output: str, tests
     return out
 
 
-def _operating(source: AircraftSource, dt: Fraction, initial, trim, properties, frozen: int):
-    """JSBSim at the operating point as the front end reaches it: the airframe frozen for
-    ``frozen`` frames after the properties are set."""
+def _started(source: AircraftSource, dt: Fraction, initial, trim, properties):
+    """JSBSim loaded at ``initial``, trimmed (``trim``: do_simple_trim's mode), ``properties`` set,
+    the airframe running."""
     fdm = open_fdm(source, dt, initial)
     if trim is not None:
         fdm["simulation/do_simple_trim"] = trim
     for name, value in (properties or {}).items():
         fdm[name] = value
     fdm[FREEZE_AIRFRAME] = 0
+    return fdm
+
+
+def _operating(source: AircraftSource, dt: Fraction, initial, trim, properties, frozen: int):
+    """JSBSim at the operating point as the front end reaches it: the airframe frozen for
+    ``frozen`` frames after the properties are set."""
+    fdm = _started(source, dt, initial, trim, properties)
     for _ in range(max(1, frozen)):
         fdm.run()
     return fdm

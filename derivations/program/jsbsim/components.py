@@ -484,12 +484,15 @@ def _function(c: _Component):
     c.finish(c.expr(value))
 
 
-def _failure_flags(c: _Component, flags: tuple[str, ...]) -> str | None:
-    for flag in flags:
-        prop = f"{c.name}/malfunction/{flag}"
-        if c.ctx.env.values.get(prop, 0.0):
-            return flag
-    return None
+def _malfunctioning(c: _Component, flags: tuple[str, ...]) -> bool:
+    """A set malfunction flag (FGActuator's, FGSensor's): the output does not follow the input;
+    noted, and the component finished at slope 0."""
+    failed = next((flag for flag in flags if c.ctx.env.values.get(f"{c.name}/malfunction/{flag}", 0.0)), None)
+    if failed:
+        c.note("malfunction", f"{failed} is set: the output does not follow the input (slope 0)",
+               f"while {c.name}/malfunction/{failed} is set")
+        c.finish(sp.Integer(0))
+    return failed is not None
 
 
 def _lag_stage(c: _Component, value: sp.Expr, lag) -> sp.Expr:
@@ -504,11 +507,7 @@ def _lag_stage(c: _Component, value: sp.Expr, lag) -> sp.Expr:
 def _actuator(c: _Component):
     """FGActuator::Run: lag, rate limit, deadband, hysteresis, bias, delay, then clip."""
     (u,) = c.inputs()
-    failed = _failure_flags(c, ("fail_zero", "fail_hardover", "fail_stuck"))
-    if failed:
-        c.note("malfunction", f"{failed} is set: the output does not follow the input (slope 0)",
-               f"while {c.name}/malfunction/{failed} is set")
-        c.finish(sp.Integer(0))
+    if _malfunctioning(c, ("fail_zero", "fail_hardover", "fail_stuck")):
         return
     value = analog = c.expr(u)
     if c.node.find("lag") is not None:
@@ -542,11 +541,7 @@ def _actuator(c: _Component):
 def _sensor(c: _Component):
     """FGSensor::ProcessSensorSignal: lag, noise, drift, gain, bias, delay, quantization, clip."""
     (u,) = c.inputs()
-    failed = _failure_flags(c, ("fail_stuck", "fail_low", "fail_high"))
-    if failed:
-        c.note("malfunction", f"{failed} is set: the output does not follow the input (slope 0)",
-               f"while {c.name}/malfunction/{failed} is set")
-        c.finish(sp.Integer(0))
+    if _malfunctioning(c, ("fail_stuck", "fail_low", "fail_high")):
         return
     value = analog = c.expr(u)
     lag = c.number("lag")
