@@ -234,7 +234,9 @@ _plants = st.one_of(
 def test_any_delta_of_three_decimals_answers_and_matches_the_table(plant, thousandths, Tv):
     kind, G = plant
     m = sp.Rational(thousandths, 1000)
-    with _time_bound(10.0):
+    # a hang never returns; sympy's factor (Wang's algorithm, random evaluation points) took over
+    # 10 s on one example in one CI run of forty: the bound catches hangs, not a slow draw
+    with _time_bound(60.0):
         Gz = advanced_z(G, m)
     ours = evaluate(Gz.subs(T, sp.Rational(str(Tv))), z, POINTS, dps=30)
     table = _table(G, thousandths / 1000, Tv, np.asarray(POINTS))
