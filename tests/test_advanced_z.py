@@ -234,9 +234,7 @@ _plants = st.one_of(
 def test_any_delta_of_three_decimals_answers_and_matches_the_table(plant, thousandths, Tv):
     kind, G = plant
     m = sp.Rational(thousandths, 1000)
-    # a hang never returns; sympy's factor (Wang's algorithm, random evaluation points) took over
-    # 10 s on one example in one CI run of forty: the bound catches hangs, not a slow draw
-    with _time_bound(60.0):
+    with _time_bound(10.0):
         Gz = advanced_z(G, m)
     ours = evaluate(Gz.subs(T, sp.Rational(str(Tv))), z, POINTS, dps=30)
     table = _table(G, thousandths / 1000, Tv, np.asarray(POINTS))
@@ -245,9 +243,12 @@ def test_any_delta_of_three_decimals_answers_and_matches_the_table(plant, thousa
 
 
 @pytest.mark.parametrize("G, d", [(s / ((s + 1) * (s + 4)), "0.97"), (s / ((s + 1) * (s + 4)), "0.99"),
-                                  (s / ((s + 1) * (s + 4)), "0.999"), (1 / ((s + 1) * (s + 2)), "0.123")])
+                                  (s / ((s + 1) * (s + 4)), "0.999"), (1 / ((s + 1) * (s + 2)), "0.123"),
+                                  (25 / (s**2 + 3 * s + 25), "0.012")])
 def test_the_deltas_that_hung_answer(G, d):
-    # issue 19: these never returned (sympy's factoring of e^{T/1000} raised to hundreds)
+    # issue 19: the first four never returned (sympy's factoring of e^{T/1000} raised to hundreds);
+    # the last took over 60 s in one CI run, by sympy's factor drawing its evaluation points at
+    # random (0.07 s to 280 s by the draw), so the tidy no longer factors
     with _time_bound(10.0):
         Gz = advanced_z(G, sp.Rational(d))
     ours = evaluate(Gz.subs(T, sp.Rational(1, 10)), z, POINTS, dps=30)

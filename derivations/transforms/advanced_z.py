@@ -52,21 +52,34 @@ __all__ = ["t", "inverse_laplace", "step_transform", "advanced_z", "literal_adva
 
 
 
-def _tidy(expr, combine: bool = True) -> sp.Expr:
-    """One rational function of z; factored when the coefficients are real-looking.
+def _in_z(p) -> tuple[sp.Expr, sp.Expr]:
+    """(rational constant, rest) of a polynomial in z written as its content, its power of z
+    and its primitive part: a form read off the coefficients, with no factoring."""
+    (k,), poly = sp.Poly(p, z).terms_gcd()
+    content, primitive = poly.primitive()
+    constant, monomial = sp.factor_terms(content).as_coeff_Mul()
+    return constant, monomial * z ** k * sp.expand(primitive.as_expr())
 
-    The exponentials are held as generic atoms while cancelling and factoring
+
+def _tidy(expr, combine: bool = True) -> sp.Expr:
+    """One cancelled rational function of z, numerator and denominator each as content times
+    primitive part in z.
+
+    The exponentials are held as generic atoms while cancelling
     (:func:`~derivations.core.algebra.generic_atoms`): with a numeric Δ of a few decimals,
-    e^{-0.97 T} and e^{-3.88 T} are powers of one e^{T/100}, and sympy's factoring of the
-    collapsed polynomial (degree in the hundreds) does not return (issue 19 item 4).  The
-    identities hold for every value of the atoms, so in particular for theirs.  ``combine=False``
-    leaves products of exponentials as they are (a transform already tidied, then substituted).
+    e^{-0.97 T} and e^{-3.88 T} are powers of one e^{T/100}, and sympy's polynomial arithmetic
+    on the collapsed polynomial (degree in the hundreds) does not return (issue 19 item 4).  The
+    identities hold for every value of the atoms, so in particular for theirs.  The result is
+    not factored: sympy's factor (Wang's algorithm, random evaluation points) took from 0.07 s
+    to 280 s on one G(z, 0.012) of a complex pair (eleven generators), by the draw.
+    ``combine=False`` leaves products of exponentials as they are (a transform already tidied,
+    then substituted).
     """
     if combine:
         expr = sp.powsimp(sp.expand(expr))
     forward, backward = generic_atoms([expr])
-    held = sp.cancel(sp.together(expr.xreplace(forward)))
-    return (held if held.has(sp.I) else sp.factor(held)).xreplace(backward)
+    (cn, num), (cd, den) = map(_in_z, sp.fraction(sp.cancel(sp.together(expr.xreplace(forward)))))
+    return (cn / cd * num / den).xreplace(backward)
 
 
 def inverse_laplace(F, time=t) -> sp.Expr:
