@@ -3,7 +3,7 @@
 
     python benchmarks/jsbsim_proof.py [--repeat 1]
 
-For every proof case of tests/test_jsbsim_proof.py (one channel per linear component type of
+For every proof case of tests/responses/test_jsbsim_proof.py (one channel per linear component type of
 tests/jsbsim/aircraft/fcs_proof, the execrate-4 chain, the section order, the shipped c172x
 altitude hold): the configuration read (XML, and the operating point from JSBSim), the
 toolkit's prediction (the translator's transfer function, or the transition matrix, on the

@@ -13,7 +13,7 @@ from derivations.program.config import load_configuration
 from derivations.responses.hybrid import hybrid_model
 from derivations.seed.sources import CONFIGS_DIR, builtin_configuration
 
-from translation_cache import translated
+from tests.translation_cache import translated
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 EXAMPLE = EXAMPLES / "pi_euler" / "system.toml"

@@ -15,7 +15,7 @@ from derivations.study.measure import SampledView
 from derivations.transforms.advanced_z import advanced_z as core_advanced_z
 from derivations.transforms.zoh import zoh_residues
 
-from hybrid_cache import EXAMPLE as PI_EULER, EXAMPLES
+from tests.hybrid_cache import EXAMPLE as PI_EULER, EXAMPLES
 
 OMEGA = np.geomspace(0.05, 30.0, 17)    # rad/s, up to omega T = 3 (below pi) at T = 0.1 s
 

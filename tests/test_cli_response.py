@@ -8,7 +8,7 @@ import pytest
 
 from derivations import cli
 
-from hybrid_cache import EXAMPLE, model, scaled_gain
+from tests.hybrid_cache import EXAMPLE, model, scaled_gain
 
 
 def _run(capsys, *argv):

@@ -29,10 +29,10 @@ def test_pi_euler_translates():
 
 
 #: The examples of the FORTRAN route; those naming a JSBSim aircraft ([jsbsim]) need the jsbsim
-#: package and are tested in tests/test_jsbsim_report.py.
+#: package and are tested in tests/report/test_jsbsim_report.py.
 EXAMPLES = sorted(p.parent.name for p in (EXAMPLE.parents[1]).glob("*/system.toml")
                   if "[jsbsim]" not in p.read_text(encoding="utf-8"))
-#: The examples at one frame time (the translator's); the others are multirate (tests/test_transition.py).
+#: The examples at one frame time (the translator's); the others are multirate (tests/responses/test_transition.py).
 SINGLE_RATE = [q for q in EXAMPLES
                if load_configuration(EXAMPLE.parents[1] / q / "system.toml", multirate=True).timing.synchronous]
 

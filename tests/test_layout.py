@@ -1,9 +1,12 @@
 """The layout: every module has its tests, declares ``__all__``, and imports down the stack.
 
-Read from the source with :mod:`ast`, nothing is imported.  A new module either gets
-``tests/test_<name>.py`` (which must import it) or an entry in :data:`COVERED_BY` naming the
-test files that exercise it (each must reach it through its imports).  A new subpackage
-gets a place in :data:`LAYERS` and in pyproject's package list.
+Read from the source with :mod:`ast`, nothing is imported.  The tests mirror the package: the
+tests of ``derivations/<sub>/<name>.py`` are ``tests/<sub>/test_<name>.py`` (``tests/test_<name>.py``
+for a top-level module such as ``cli.py``).  A new module either gets that file (which must import
+it) or an entry in :data:`COVERED_BY` naming the test files that exercise it (each must reach it
+through its imports).  A test module named for a module it imports sits at that module's mirror,
+and every directory of test modules mirrors a package.  A new subpackage gets a place in
+:data:`LAYERS` and in pyproject's package list.
 """
 import ast
 import re
@@ -25,75 +28,77 @@ LAYERS = ("core", "program", "difference", "simulation", "transforms", "loops", 
 #: never reaches into the 1980 report's own material.
 FORBIDDEN = {("report", "seed")}
 
-#: Modules whose tests are not (only) in tests/test_<name>.py: module -> the test files that
-#: cover it.  Extend it when a module is tested elsewhere (the test says which entries are missing).
+#: Modules whose tests are not (only) at their mirror, tests/<sub>/test_<name>.py: module -> the
+#: test files that cover it, relative to tests/.  Extend it when a module is tested elsewhere (the
+#: test says which entries are missing).
 COVERED_BY = {
-    "derivations.checks.registry": ("test_checks.py",),
-    "derivations.checks.routes": ("test_multirate.py", "test_beyond.py"),
-    "derivations.study.file": ("test_study.py",),
-    "derivations.report.study": ("test_study.py",),
-    "derivations.core.algebra": ("test_z_domain.py",),
-    "derivations.core.errors": ("test_configuration.py", "test_program_text.py", "test_build.py"),
-    "derivations.core.notation": ("test_seed_notation.py",),
-    "derivations.core.printing": ("test_report.py",),
-    "derivations.core.symbols": ("test_configuration.py", "test_cases.py"),
-    "derivations.difference.execution": ("test_difference_equations.py", "test_translator_properties.py"),
-    "derivations.difference.rules": ("test_difference_equations.py",),
-    "derivations.difference.signals": ("test_difference_equations.py",),
-    "derivations.loops.algebra": ("test_cases.py",),
-    "derivations.loops.interconnection": ("test_translator.py", "test_configuration.py"),
-    "derivations.loops.solve": ("test_z_domain.py",),
-    "derivations.loops.translate": ("test_translator.py", "test_translator_properties.py"),
-    "derivations.program.config": ("test_configuration.py",),
+    "derivations.checks.registry": ("checks/test_checks.py",),
+    "derivations.checks.routes": ("report/test_multirate.py", "seed/test_beyond.py"),
+    "derivations.study.file": ("report/test_study.py",),
+    "derivations.report.study": ("report/test_study.py",),
+    "derivations.core.algebra": ("transforms/test_z_domain.py",),
+    "derivations.core.errors": ("program/test_configuration.py", "program/test_program_text.py", "test_build.py"),
+    "derivations.core.notation": ("core/test_seed_notation.py",),
+    "derivations.core.printing": ("report/test_report.py",),
+    "derivations.core.symbols": ("program/test_configuration.py", "seed/test_cases.py"),
+    "derivations.difference.execution": ("difference/test_difference_equations.py",
+                                          "loops/test_translator_properties.py"),
+    "derivations.difference.rules": ("difference/test_difference_equations.py",),
+    "derivations.difference.signals": ("difference/test_difference_equations.py",),
+    "derivations.loops.algebra": ("seed/test_cases.py",),
+    "derivations.loops.interconnection": ("loops/test_translator.py", "program/test_configuration.py"),
+    "derivations.loops.solve": ("transforms/test_z_domain.py",),
+    "derivations.loops.translate": ("loops/test_translator.py", "loops/test_translator_properties.py"),
+    "derivations.program.config": ("program/test_configuration.py",),
     # program/config.py's parts, tested through it: the error corpus names each one's keys
-    "derivations.program.config_reader": ("test_configuration.py", "test_bad_inputs.py"),
-    "derivations.program.config_parameters": ("test_configuration.py", "test_bad_inputs.py"),
-    "derivations.program.config_computers": ("test_configuration.py", "test_bad_inputs.py"),
-    "derivations.program.config_plant": ("test_configuration.py", "test_bad_inputs.py"),
-    "derivations.program.config_transfer": ("test_configuration.py", "test_bad_inputs.py"),
-    "derivations.program.config_validate": ("test_configuration.py", "test_bad_inputs.py"),
-    "derivations.program.latex_names": ("test_configuration.py", "test_config_friction.py"),
-    "derivations.program.fortran": ("test_program_text.py",),
-    "derivations.report.output": ("test_report.py",),
-    "derivations.report.render": ("test_report.py",),
-    "derivations.report.translation": ("test_translation_report.py",),
+    "derivations.program.config_reader": ("program/test_configuration.py", "test_bad_inputs.py"),
+    "derivations.program.config_parameters": ("program/test_configuration.py", "test_bad_inputs.py"),
+    "derivations.program.config_computers": ("program/test_configuration.py", "test_bad_inputs.py"),
+    "derivations.program.config_plant": ("program/test_configuration.py", "test_bad_inputs.py"),
+    "derivations.program.config_transfer": ("program/test_configuration.py", "test_bad_inputs.py"),
+    "derivations.program.config_validate": ("program/test_configuration.py", "test_bad_inputs.py"),
+    "derivations.program.latex_names": ("program/test_configuration.py", "program/test_config_friction.py"),
+    "derivations.program.fortran": ("program/test_program_text.py",),
+    "derivations.report.output": ("report/test_report.py",),
+    "derivations.report.render": ("report/test_report.py",),
+    "derivations.report.translation": ("report/test_translation_report.py",),
     "derivations.report.user": ("test_build.py",),
-    "derivations.responses.integration": ("test_algorithmic_delay.py", "test_advanced_z.py"),
-    "derivations.responses.integration_response": ("test_algorithmic_delay.py",),
-    "derivations.seed.case1": ("test_cases.py", "test_checks.py"),
-    "derivations.seed.case2": ("test_cases.py", "test_checks.py"),
-    "derivations.seed.case3": ("test_cases.py", "test_checks.py"),
-    "derivations.seed.case_result": ("test_cases.py",),
-    "derivations.seed.check_places": ("test_targets.py", "test_report.py"),
-    "derivations.seed.contents": ("test_report.py",),
-    "derivations.seed.digital_loop": ("test_cases.py",),
-    "derivations.seed.formulation": ("test_report.py",),
-    "derivations.seed.hand_equations": ("test_cases.py", "test_translator.py"),
-    "derivations.seed.integration_figures": ("test_algorithmic_delay.py",),
-    "derivations.seed.integration_ledgers": ("test_algorithmic_delay.py", "test_advanced_z.py"),
-    "derivations.seed.sources": ("test_configuration.py", "test_checks.py"),
-    "derivations.seed.table2": ("test_algorithmic_delay.py",),
-    "derivations.seed.integration_tables": ("test_algorithmic_delay.py",),
-    "derivations.seed.translation": ("test_translation_report.py",),
-    "derivations.core.numeric": ("test_z_domain.py", "test_translator_properties.py"),
-    "derivations.program.jsbsim.xmlfile": ("test_jsbsim_xml.py",),
-    "derivations.program.jsbsim.rules": ("test_jsbsim_rules.py",),
+    "derivations.responses.integration": ("seed/test_algorithmic_delay.py", "transforms/test_advanced_z.py"),
+    "derivations.responses.integration_response": ("seed/test_algorithmic_delay.py",),
+    "derivations.seed.case1": ("seed/test_cases.py", "checks/test_checks.py"),
+    "derivations.seed.case2": ("seed/test_cases.py", "checks/test_checks.py"),
+    "derivations.seed.case3": ("seed/test_cases.py", "checks/test_checks.py"),
+    "derivations.seed.case_result": ("seed/test_cases.py",),
+    "derivations.seed.check_places": ("report/test_targets.py", "report/test_report.py"),
+    "derivations.seed.contents": ("report/test_report.py",),
+    "derivations.seed.digital_loop": ("seed/test_cases.py",),
+    "derivations.seed.formulation": ("report/test_report.py",),
+    "derivations.seed.hand_equations": ("seed/test_cases.py", "loops/test_translator.py"),
+    "derivations.seed.integration_figures": ("seed/test_algorithmic_delay.py",),
+    "derivations.seed.integration_ledgers": ("seed/test_algorithmic_delay.py", "transforms/test_advanced_z.py"),
+    "derivations.seed.sources": ("program/test_configuration.py", "checks/test_checks.py"),
+    "derivations.seed.table2": ("seed/test_algorithmic_delay.py",),
+    "derivations.seed.integration_tables": ("seed/test_algorithmic_delay.py",),
+    "derivations.seed.translation": ("report/test_translation_report.py",),
+    "derivations.core.numeric": ("transforms/test_z_domain.py", "loops/test_translator_properties.py"),
+    "derivations.program.jsbsim.xmlfile": ("program/jsbsim/test_jsbsim_xml.py",),
+    "derivations.program.jsbsim.rules": ("program/jsbsim/test_jsbsim_rules.py",),
     **dict.fromkeys(("derivations.program.jsbsim.aircraft", "derivations.program.jsbsim.components",
                      "derivations.program.jsbsim.front", "derivations.program.jsbsim.operating",
                      "derivations.program.jsbsim.table", "derivations.program.jsbsim.values"),
-                    ("test_jsbsim_front.py",)),
-    "derivations.program.jsbsim.session": ("test_jsbsim_facts.py",),
+                    ("program/jsbsim/test_jsbsim_front.py",)),
+    "derivations.program.jsbsim.session": ("program/jsbsim/test_jsbsim_facts.py",),
     **dict.fromkeys(("derivations.program.jsbsim.airframe", "derivations.program.jsbsim.analog",
-                     "derivations.program.jsbsim.jacobians"), ("test_jsbsim_airframe.py",)),
-    "derivations.report.jsbsim": ("test_jsbsim_report.py",),
-    "derivations.simulation.jsbsim_run": ("test_jsbsim_proof.py",),
-    "derivations.responses.jsbsim_proof": ("test_jsbsim_proof.py",),
-    "derivations.core.files": ("test_bad_inputs.py", "test_configuration.py"),
-    "derivations.core.srepr": ("test_cache_entry.py",),
-    "derivations.report.cache_codec": ("test_cache_entry.py",),
+                     "derivations.program.jsbsim.jacobians"), ("program/jsbsim/test_jsbsim_airframe.py",)),
+    "derivations.report.jsbsim": ("report/test_jsbsim_report.py",),
+    "derivations.simulation.jsbsim_run": ("responses/test_jsbsim_proof.py",),
+    "derivations.responses.jsbsim_proof": ("responses/test_jsbsim_proof.py",),
+    "derivations.core.files": ("test_bad_inputs.py", "program/test_configuration.py"),
+    "derivations.core.srepr": ("report/test_cache_entry.py",),
+    "derivations.report.cache_codec": ("report/test_cache_entry.py",),
     "derivations.seed.outline": ("test_cli.py",),
-    "derivations.responses.base": ("test_response_interface.py",),
-    "derivations.responses.route": ("test_response_interface.py",),
+    "derivations.responses.base": ("responses/test_response_interface.py",),
+    "derivations.responses.route": ("responses/test_response_interface.py",),
 }
 
 
@@ -164,8 +169,6 @@ def _imports(path: Path, lazy: bool | None = None) -> set[str]:
 
 
 def _source(module: str) -> Path | None:
-    if (TESTS / f"{module}.py").is_file():  # a helper of the tests (translation_cache)
-        return TESTS / f"{module}.py"
     path = ROOT.joinpath(*module.split("."))
     for candidate in (path.with_suffix(".py"), path / "__init__.py"):
         if candidate.is_file():
@@ -174,7 +177,7 @@ def _source(module: str) -> Path | None:
 
 
 def _reaches(path: Path) -> set[str]:
-    """The modules of the repository (derivations, build.py, the tests' helpers) that ``path``
+    """The modules of the repository (derivations, build.py, the tests' helpers, tests.*) that ``path``
     imports, directly or through others."""
     seen, todo = set(), [path]
     while todo:
@@ -275,17 +278,61 @@ def test_the_mapping_names_real_modules():
     assert sorted(set(COVERED_BY) - set(MODULES)) == []
 
 
+def _mirror(module: str) -> Path:
+    """Where the tests of ``module`` sit, relative to tests/: ``derivations.transforms.zoh`` ->
+    ``transforms/test_zoh.py``, ``derivations.cli`` -> ``test_cli.py``."""
+    *package, name = module.split(".")[1:]
+    return Path(*package, f"test_{name}.py")
+
+
 @pytest.mark.parametrize("module", MODULES)
 def test_every_module_has_its_tests(module):
-    own = TESTS / f"test_{module.rsplit('.', 1)[1]}.py"
+    own = TESTS / _mirror(module)
     files = COVERED_BY.get(module, ())
     if not files:
         assert own.is_file() and module in _imports(own), (
-            f"{module}: add tests/{own.name} (importing it), or name the test files that cover it in "
+            f"{module}: add tests/{_mirror(module)} (importing it), or name the test files that cover it in "
             f"tests/test_layout.py COVERED_BY")
     for name in files:
         assert (TESTS / name).is_file(), f"COVERED_BY[{module!r}]: no tests/{name}"
         assert module in _reaches(TESTS / name), f"COVERED_BY[{module!r}]: tests/{name} does not reach {module}"
+
+
+def _misplaced(tests: Path) -> list[str]:
+    """What breaks the mirror under ``tests``: a test module in a directory that mirrors no package
+    of derivations/, or named for modules it imports (``test_<name>.py`` importing a module
+    ``<name>``) and at none of their mirrors.  Test modules named for no module (``test_cases.py``,
+    the whole product's ``test_build.py``) sit in any mirrored directory."""
+    found = []
+    for path in sorted(tests.rglob("test_*.py")):
+        where = path.relative_to(tests)
+        if not PACKAGE.joinpath(*where.parent.parts, "__init__.py").is_file():
+            found.append(f"tests/{where}: tests/{where.parent} mirrors no package of derivations/")
+            continue
+        name = path.stem.removeprefix("test_")
+        named = [m for m in sorted(_imports(path)) if m in MODULES and m.rsplit(".", 1)[1] == name]
+        if named and where not in {_mirror(m) for m in named}:
+            found.append(f"tests/{where} tests {named[0]}: move it to tests/{_mirror(named[0])}")
+    return found
+
+
+def test_the_tests_mirror_the_package():
+    assert _misplaced(TESTS) == []
+
+
+def test_the_mirror_check_can_fail(tmp_path):
+    """A module's test in another subpackage's directory and a directory that mirrors no package are
+    caught; tests at their mirrors (a top-level module's at the top) and one named for no module are not."""
+    for sub in ("program", "transforms", "maths"):
+        (tmp_path / sub).mkdir()
+    (tmp_path / "program" / "test_zoh.py").write_text("from derivations.transforms.zoh import zoh_scipy\n")
+    (tmp_path / "transforms" / "test_residues.py").write_text("from derivations.transforms import residues\n")
+    (tmp_path / "transforms" / "test_cases.py").write_text("from derivations.seed import case1\n")
+    (tmp_path / "maths" / "test_anything.py").write_text("")
+    (tmp_path / "test_cli.py").write_text("from derivations import cli\n")
+    assert _misplaced(tmp_path) == [
+        "tests/maths/test_anything.py: tests/maths mirrors no package of derivations/",
+        "tests/program/test_zoh.py tests derivations.transforms.zoh: move it to tests/transforms/test_zoh.py"]
 
 
 @pytest.mark.parametrize("module", MODULES)

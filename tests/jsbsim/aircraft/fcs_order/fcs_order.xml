@@ -3,8 +3,8 @@
   A test aircraft of delay-analysis (not part of JSBSim): its sections are written in the
   reverse of the order JSBSim runs them (FGFDMExec::LoadModel loads every <system>, then
   <autopilot>, then <flight_control>), each reading the one before it in that order, and
-  the first reading the last back (one frame late).  tests/test_jsbsim_facts.py and
-  tests/test_jsbsim_proof.py check the order against JSBSim itself.
+  the first reading the last back (one frame late).  tests/program/jsbsim/test_jsbsim_facts.py and
+  tests/responses/test_jsbsim_proof.py check the order against JSBSim itself.
 -->
 <fdm_config name="fcs_order" version="2.0" release="ALPHA">
   <metrics>

@@ -2,7 +2,7 @@
 <!--
   A test aircraft of delay-analysis (not part of JSBSim): a point mass with no aerodynamics
   or engines, whose <system> holds one small channel per flight-control component type, each
-  driven by its own input property.  tests/test_jsbsim_proof.py drives them in JSBSim and
+  driven by its own input property.  tests/responses/test_jsbsim_proof.py drives them in JSBSim and
   compares with the toolkit's prediction.  No shipped aircraft uses execrate, a second-order
   filter, or a pure-lag actuator or sensor: these channels do.
 -->
