@@ -329,7 +329,7 @@ class FactoredRational:
 
     def __call__(self, points) -> np.ndarray:
         # the factored form: coefficient form loses digits near z = 1, where poles crowd
-        # (tests/test_hybrid.py: 3e-10 at b = 0.1 rad/s for Case 1); the factors do not
+        # (tests/responses/test_hybrid.py: 3e-10 at b = 0.1 rad/s for Case 1); the factors do not
         x = np.asarray(points, dtype=complex)
         out = np.full(x.shape, self.gain, dtype=complex)
         for q in self.zeros:     # one factor at a time, in place: the cost of Horner's rule

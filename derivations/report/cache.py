@@ -22,7 +22,7 @@ Every read checks the digest, the format, and the unit and key the entry was wri
 entry that fails any of them (corrupt, truncated, foreign, an old pickle) is computed again
 and replaced.  A value that cannot be stored as data is not stored.  A hit builds the same
 objects the cold computation returned, so a warm build writes the same bytes
-(``tests/test_cache.py`` compares every byte).
+(``tests/report/test_cache.py`` compares every byte).
 
 An entry is written to a temporary file and renamed into place (``os.replace``), so a
 killed build leaves either no entry or a whole one.  One entry per unit name is kept

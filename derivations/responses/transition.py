@@ -153,7 +153,7 @@ class TransitionModel(ResponseModel, Sinusoidal, Sampled):
         function of tau: integrated by Gauss-Legendre quadrature on [0, h], its nodes' propagators
         exact (:meth:`~derivations.difference.held_plant.HeldPlant.propagator`) and as many nodes as
         make the rule exact to rounding (:func:`_quadrature`).  Van Loan's block exponential, one per
-        frequency, gives the same to rounding (tests/test_transition.py) at a thousand times the cost.
+        frequency, gives the same to rounding (tests/responses/test_transition.py) at a thousand times the cost.
         """
         shift = np.exp(-1j * ws * start)
         if self.readout[0] == "held":

@@ -6,7 +6,7 @@ notes of its configurations (plain text, as any user's configuration is).  They 
 report's symbols in ASCII (``(GM_0)^T``, ``delta_Tc``, ``d_c``).  :func:`display` shows that
 text to a reader with those symbols typeset, by the fixed list :data:`NOTATION` of the seed's
 own spellings -- a lookup, not a parser: a spelling not in the list stays text, and
-``tests/test_report.py`` scans the built report for any ASCII mathematics left over.
+``tests/report/test_report.py`` scans the built report for any ASCII mathematics left over.
 """
 from __future__ import annotations
 

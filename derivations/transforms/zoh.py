@@ -24,7 +24,7 @@ normalized alike: ``denz`` monic of length M + 1 (M = order of the denominator o
 and :func:`tf_condition` compare such results at points z (values by
 :func:`derivations.core.numeric.tf_eval`).
 
-Precision (measured in tests/test_zoh.py against a 30-digit reference, orders 1..20):
+Precision (measured in tests/transforms/test_zoh.py against a 30-digit reference, orders 1..20):
 the appendix route's coefficients are good to ~1e-14 relative (denominator) and
 1e-16..1e-10 (numerator, limited by the cancellation that forms N_x, see
 :func:`numerator_a10`); scipy's numerator loses up to 1e-5 at order 20 because ss2tf

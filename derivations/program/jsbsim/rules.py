@@ -7,7 +7,7 @@ times the channel's ``execrate``; src/models/flight_control/FGFCSComponent.cpp).
 formulas, as written in the JSBSim source (the git mirror of JSBSim-Team/jsbsim, master
 0b688c80 of 2026-07-13, version 1.3.2.dev1; the installed jsbsim 1.3.3 is later, and has
 pull request 1481's ``simulation/models/NAME/enabled`` properties, which that master lacks;
-``tests/test_jsbsim_proof.py`` confirms every formula against 1.3.3 itself):
+``tests/responses/test_jsbsim_proof.py`` confirms every formula against 1.3.3 itself):
 
 ==================  ==========================================================================
 component           difference equation (x the input, y the output, n the frame)
@@ -254,7 +254,7 @@ def _lagrange_weights(k: int, lo, hi):
 
 def eq9(delta):
     """The seed's Eq. 9 as printed, G(z, Delta) = T[Delta z + (1 - Delta)]/(z - 1): the
-    integrator of Table 1's family (tests/test_jsbsim_rules.py checks it is the seed's)."""
+    integrator of Table 1's family (tests/program/jsbsim/test_jsbsim_rules.py checks it is the seed's)."""
     return T * (delta * z + (1 - delta)) / (z - 1)
 
 
