@@ -63,3 +63,14 @@ def test_the_printed_zeros_are_read_from_the_registry(monkeypatch, tmp_path):
     monkeypatch.setattr(parameters, "REGISTRY_DIR", tmp_path)
     _, rows = infer_T_L()
     assert [r[0] for r in rows] == ["0.95238", "0.95300"] and not rows[1][1] < 1.0 < rows[1][2]
+
+
+def test_the_values_table_prints_the_shortest_decimal_of_each_double():
+    from derivations.checks.registry import load_registry
+    from derivations.seed.contents import _parameters_section
+    from derivations.seed.sources import REGISTRY_DIR
+
+    printed = {v["value"] for v in _parameters_section(load_registry(REGISTRY_DIR / "cases_1_3.toml")).data["values"]}
+    assert "0.05" in printed and "-0.3" in printed          # T and Z_w as a reader writes them
+    assert all(float(p) in {float(v) for v in seed_parameters().values()} for p in printed)
+    assert not any(len(p) > 19 for p in printed)             # no 0.050000000000000003

@@ -120,7 +120,8 @@ def _parameters_section(entries: list) -> Section:
     values = seed_parameters()
     T_L = values[symbols.T_L]
     return Section("parameters", "Parameters of the central example", "Sec. III, Case 1; Fig. 6", {
-        "values": [{"symbol": Math.of(sym), "value": f"{float(val):.17g}"} for sym, val in values.items()],
+        # the shortest decimal that reads back as the same double (0.05, not 0.050000000000000003)
+        "values": [{"symbol": Math.of(sym), "value": repr(float(val))} for sym, val in values.items()],
         "intervals": [{"printed": p, "low": f"{lo:.6f}", "high": f"{hi:.6f}"} for p, lo, hi in rows],
         "K_printed": next(e.printed for e in entries if e.source == "case1.K"),
         "T_L": f"{float(T_L):.1f}",
