@@ -32,7 +32,7 @@ from ..responses.intersample import intersample_model
 from .output import Artifact, figure_with_data
 from .render import Section
 
-__all__ = ["pyplot", "frequency_data", "frequency_plot", "sinusoid_data", "sinusoid_plot", "sinusoid_columns",
+__all__ = ["pole_list", "ORIGIN", "pyplot", "frequency_data", "frequency_plot", "sinusoid_data", "sinusoid_plot", "sinusoid_columns",
            "overlay_data", "overlay_plot", "equivalent_delay_plot", "signal_names", "signal_latex", "mathtext",
            "figure_with_csv", "frequency_grid", "bandwidth", "metrics_data", "system_data", "response_section",
            "HOLD_NOTES", "ALIASES", "PHANTOM_N", "MISMATCH_POINTS"]
@@ -311,6 +311,36 @@ def _pole(p: complex, var: str = "z") -> str:
     return f"{p.real:.6f} {'+' if p.imag >= 0 else '−'} {abs(p.imag):.6f}j (|{var}| = {abs(p):.6f})"
 
 
+#: Poles nearer the origin than this are counted, not listed: to six decimals they all read 0.
+ORIGIN = 5e-7
+
+
+def pole_list(poles, var: str = "z") -> list[str]:
+    """The poles as a reader reads them (Sec. IV.A's stability): a conjugate pair once, as
+    a ± bj; a real pole without its zero imaginary part; those within :data:`ORIGIN` of 0 counted
+    in one entry.  ``poles`` in the order to show (largest magnitude first)."""
+    poles = [complex(q) for q in poles]
+    near = [q for q in poles if abs(q) < ORIGIN]
+    rest = [q for q in poles if abs(q) >= ORIGIN]
+    out, used = [], set()
+    for i, q in enumerate(rest):
+        if i in used:
+            continue
+        used.add(i)
+        if abs(q.imag) <= 1e-12 * abs(q):
+            out.append(f"{q.real:.6f} (|{var}| = {abs(q):.6f})")
+            continue
+        mate = next((j for j, w in enumerate(rest) if j not in used and abs(w - q.conjugate()) <= 1e-9 * abs(q)), None)
+        if mate is None:
+            out.append(_pole(q, var))
+            continue
+        used.add(mate)
+        out.append(f"{q.real:.6f} ± {abs(q.imag):.6f}j (|{var}| = {abs(q):.6f})")
+    if near:
+        out.append(f"{len(near) if len(near) > 1 else 'one'} at the origin (|{var}| < {ORIGIN:.7f})")
+    return out
+
+
 def metrics_data(cfg, model: HybridModel, translation, alias_b, reference=None, reference_label: str = "",
                  band: tuple[float, float] | None = None, simulated: bool = True) -> dict:
     """The Sec. IV.A metrics of one configuration as table rows (strings), and the raw values.
@@ -328,8 +358,8 @@ def metrics_data(cfg, model: HybridModel, translation, alias_b, reference=None, 
         st, margins, var = F.Stability(poles, float(np.max(np.abs(poles)))), [], "p"
     else:
         st, margins, var = F.stability(cfg, translation), F.loop_margins(cfg, translation), "z"
-    out = {"stable": st.stable, "largest": f"{st.largest:.6f}", "poles": [_pole(p, var) for p in st.poles],
-           "outside": [_pole(p, var) for p in st.outside],
+    out = {"stable": st.stable, "largest": f"{st.largest:.6f}", "poles": pole_list(st.poles, var),
+           "outside": pole_list(st.outside, var),
            "margins": [{"loop": q.loop, "gain_margin": _g(q.gain_margin_db), "phase_crossover": _g(q.phase_crossover),
                         "phase_margin": _g(q.phase_margin_deg), "gain_crossover": _g(q.gain_crossover)}
                        for q in margins],

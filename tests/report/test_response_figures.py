@@ -152,3 +152,19 @@ def test_a_configuration_without_a_closed_loop_gets_a_note_not_a_failure(tmp_pat
     sec = RF.response_section(open_only, translation("pi_euler"))
     assert sec.data["systems"] == [] and sec.artifacts == []
     assert len(sec.data["notes"]) == 1 and "no closed loop" in sec.data["notes"][0]
+
+
+def test_the_pole_list_pairs_conjugates_and_counts_the_poles_at_the_origin():
+    from derivations.report.response_figures import ORIGIN, pole_list
+
+    poles = [0.999917, 0.998813 - 0.002167j, 0.998813 + 0.002167j, 0.185 + 0.3j, 0.185 - 0.3j,
+             0.0, -1e-9, 1e-8j, -1e-8j, 0.002275]
+    shown = pole_list(poles, "z")
+    assert shown[:2] == ["0.999917 (|z| = 0.999917)", "0.998813 ± 0.002167j (|z| = 0.998815)"]
+    assert shown[-1] == f"4 at the origin (|z| < {ORIGIN:.7f})"
+    assert len(shown) == 5                                  # 10 poles: two pairs, two real, four at 0
+    # every pole is accounted for: a pair twice, the origin's count, the rest once
+    counted = sum(2 if "±" in q else int(q.split()[0]) if "origin" in q else 1 for q in shown)
+    assert counted == len(poles)
+    # a complex pole without its conjugate (not a real system's) is shown as it is, not paired
+    assert pole_list([0.5 + 0.1j], "p") == ["0.500000 + 0.100000j (|p| = 0.509902)"]
