@@ -1,6 +1,6 @@
 """How much of the report's prose is typed twice: once in an HTML template, again in its LaTeX twin (issue 23).
 
-    python benchmarks/prose_duplication.py [TEMPLATES_DIR]
+    python benchmarks/prose_duplication.py [TEMPLATES_DIR] [--show]
 
 For every pair ``X.html.j2`` / ``X.tex.j2`` under ``templates/`` (the sections, the report's
 frame, the macros) the words of each file are taken outside Jinja's tags (``{{ }}``, ``{% %}``,
@@ -8,7 +8,8 @@ frame, the macros) the words of each file are taken outside Jinja's tags (``{{ }
 tags, entities and the style sheet; LaTeX commands, braces and ``$`` signs).  A word of the HTML template is
 *duplicated* when it lies in a run of at least :data:`RUN` consecutive words that also occurs,
 word for word (case folded), in the LaTeX twin.  The script prints each pair's share of
-duplicated HTML words and the total (duplicated words over all HTML words).
+duplicated HTML words and the total (duplicated words over all HTML words); ``--show`` also
+prints the duplicated runs themselves.
 
 Prose written once (``templates/prose/*.j2``, placed by both twins) is in neither twin and so
 counts as not duplicated; it is the point of the exercise.
@@ -37,8 +38,8 @@ def words(text: str, kind: str) -> list[str]:
     return [w.lower().replace("’", "'") for w in _WORD.findall(text)]
 
 
-def duplicated(html: list[str], tex: list[str], run: int = RUN) -> int:
-    """How many words of ``html`` lie in a run of ``run`` or more consecutive words also in ``tex``.
+def duplicated(html: list[str], tex: list[str], run: int = RUN) -> list[bool]:
+    """Which words of ``html`` lie in a run of ``run`` or more consecutive words also in ``tex``.
 
     A run of length >= ``run`` is covered by its ``run``-word windows, each of which occurs in
     ``tex``; so marking every window of ``html`` found among ``tex``'s windows marks exactly
@@ -49,11 +50,24 @@ def duplicated(html: list[str], tex: list[str], run: int = RUN) -> int:
     for k in range(len(html) - run + 1):
         if tuple(html[k:k + run]) in grams:
             marked[k:k + run] = [True] * run
-    return sum(marked)
+    return marked
+
+
+def _runs(html: list[str], marked: list[bool]) -> list[str]:
+    """The duplicated stretches of ``html``, as text."""
+    out, current = [], []
+    for word, dup in zip(html + [""], marked + [False]):
+        if dup:
+            current.append(word)
+        elif current:
+            out.append(" ".join(current))
+            current = []
+    return out
 
 
 def measure(templates: Path) -> dict:
-    """Per pair (``sections/jsbsim``, ``report``, ...) and in total: HTML words, duplicated words, share."""
+    """Per pair (``sections/jsbsim``, ``report``, ...) and in total: HTML words, duplicated words, share
+    (and per pair the duplicated runs)."""
     templates = Path(templates)
     pairs = {}
     for html_path in sorted(templates.rglob("*.html.j2")):
@@ -63,7 +77,8 @@ def measure(templates: Path) -> dict:
         html = words(html_path.read_text(encoding="utf-8"), "html")
         tex = words(tex_path.read_text(encoding="utf-8"), "tex")
         name = str(html_path.relative_to(templates)).removesuffix(".html.j2")
-        pairs[name] = {"words": len(html), "duplicated": duplicated(html, tex)}
+        marked = duplicated(html, tex)
+        pairs[name] = {"words": len(html), "duplicated": sum(marked), "runs": _runs(html, marked)}
     for row in pairs.values():
         row["share"] = row["duplicated"] / row["words"] if row["words"] else 0.0
     total_words = sum(r["words"] for r in pairs.values())
@@ -73,12 +88,16 @@ def measure(templates: Path) -> dict:
 
 
 def main(argv: list[str]) -> int:
+    show = "--show" in argv
+    argv = [a for a in argv if a != "--show"]
     templates = Path(argv[0]) if argv else Path(__file__).resolve().parents[1] / "templates"
     result = measure(templates)
     rows = sorted(result["pairs"].items(), key=lambda kv: -kv[1]["words"])
     print(f"{'pair':32s} {'HTML words':>10s} {'duplicated':>10s} {'share':>7s}")
     for name, r in rows:
         print(f"{name:32s} {r['words']:10d} {r['duplicated']:10d} {r['share']:7.1%}")
+        for text in r["runs"] if show else []:
+            print(f"    | {text}")
     t = result["total"]
     print(f"{'total':32s} {t['words']:10d} {t['duplicated']:10d} {t['share']:7.1%}")
     return 0

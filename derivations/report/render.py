@@ -125,11 +125,7 @@ def latex_environment() -> jinja2.Environment:
         line_statement_prefix=None, trim_blocks=True, lstrip_blocks=True,
         autoescape=True, finalize=_tex_finalize, undefined=jinja2.StrictUndefined,
         keep_trailing_newline=True)
-    # long identifiers (case1.gm0.partial_fractions, JSBSim's simulation/integrator/rate/rotational)
-    # may break after their dots and slashes
-    env.filters["breakable"] = lambda text: markupsafe.Markup(
-        text.tex if isinstance(text, Transcribed)
-        else escape_latex(text).replace(".", r".\allowbreak{}").replace("/", r"/\allowbreak{}"))
+    env.filters["breakable"] = _tex_breakable
     env.filters["display"] = _tex_display
     # the PDF's metadata are text: a title's formulas as their LaTeX source
     env.filters["plain"] = lambda text: text.plain if isinstance(text, Prose) else str(text)
@@ -138,6 +134,52 @@ def latex_environment() -> jinja2.Environment:
     # a transcribed formula shown as code may break after its braces and operators
     env.filters["breakcode"] = lambda text: markupsafe.Markup(
         re.sub(r"(\\\}|[=+,(*])", r"\1\\allowbreak{}", escape_latex(text)))
+    # in running text a Math value is an inline formula, as in a Prose
+    _shared_prose(env, finalize=lambda value: markupsafe.Markup(f"\\({value.tex}\\)") if isinstance(value, Math)
+                  else _tex_finalize(value),
+                  code=lambda text: markupsafe.Markup(r"\texttt{" + _tex_breakable(text) + "}"),
+                  strong=lambda text: markupsafe.Markup(r"\textbf{" + _tex_finalize(text) + "}"),
+                  em=lambda text: markupsafe.Markup(r"\emph{" + _tex_finalize(text) + "}"))
+    return env
+
+
+def _tex_breakable(text) -> markupsafe.Markup:
+    """Long identifiers (case1.gm0.partial_fractions, JSBSim's simulation/integrator/rate/rotational)
+    may break after their dots and slashes."""
+    return markupsafe.Markup(
+        text.tex if isinstance(text, Transcribed)
+        else escape_latex(text).replace(".", r".\allowbreak{}").replace("/", r"/\allowbreak{}"))
+
+
+@jinja2.pass_context
+def _formulas(context, text: str) -> Prose:
+    """A Prose string written in a prose template.  Bound to the render (``pass_context``), never
+    folded into a constant when the template compiles: a folded constant is escaped as HTML
+    before the LaTeX environment's finalize could print it."""
+    return Prose(text)
+
+
+#: Where the prose typed once lives: ``templates/prose/<name>.j2``, macros in Jinja's own syntax.
+PROSE_DIR = "prose"
+
+
+def _shared_prose(env: jinja2.Environment, finalize=None, **markup) -> jinja2.Environment:
+    """The prose both formats place, typed once (issue 23): ``prose("jsbsim")`` in a template is
+    ``templates/prose/jsbsim.j2``'s macros, rendered in ``env``'s format.
+
+    Those files are written in Jinja's own delimiters, read by an overlay of ``env`` (its escaping
+    and its filters; ``finalize``, if given, in place of ``env``'s), so a value they interpolate is
+    escaped for the format it lands in, and a :class:`Math` value is an inline formula.  Their own
+    text must read the same in both formats (no character LaTeX or HTML treats as markup:
+    tests/test_prose_once.py checks it); formulas arrive as :class:`Math` or :class:`Prose` data,
+    or are written as a :class:`Prose` string (``{{ "$d/d_c$"|formulas }}``), and the only other
+    markup is ``markup``'s filters (``code``, ``strong``, ``em``), one per format.
+    """
+    env.filters.update(markup, formulas=_formulas)
+    shared = env.overlay(block_start_string="{%", block_end_string="%}", variable_start_string="{{",
+                         variable_end_string="}}", comment_start_string="{#", comment_end_string="#}",
+                         **({"finalize": finalize} if finalize else {}))
+    env.globals["prose"] = lambda name: shared.get_template(f"{PROSE_DIR}/{name}.j2").module
     return env
 
 
@@ -209,7 +251,9 @@ def html_environment() -> jinja2.Environment:
         m.mathml.replace('display="inline"', 'display="block"', 1))
     _anchors(env)
     env.filters["plain"] = lambda text: text.plain if isinstance(text, Prose) else str(text)
-    return env
+    return _shared_prose(env, code=lambda text: markupsafe.Markup("<code>%s</code>") % text,
+                         strong=lambda text: markupsafe.Markup("<strong>%s</strong>") % text,
+                         em=lambda text: markupsafe.Markup("<em>%s</em>") % text)
 
 
 def anchor(text) -> str:
