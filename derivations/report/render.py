@@ -134,13 +134,17 @@ def latex_environment() -> jinja2.Environment:
     # a transcribed formula shown as code may break after its braces and operators
     env.filters["breakcode"] = lambda text: markupsafe.Markup(
         re.sub(r"(\\\}|[=+,(*])", r"\1\\allowbreak{}", escape_latex(text)))
-    # in running text a Math value is an inline formula, as in a Prose
-    _shared_prose(env, finalize=lambda value: markupsafe.Markup(f"\\({value.tex}\\)") if isinstance(value, Math)
-                  else _tex_finalize(value),
+    _shared_prose(env, finalize=_tex_inline,
                   code=lambda text: markupsafe.Markup(r"\texttt{" + _tex_breakable(text) + "}"),
-                  strong=lambda text: markupsafe.Markup(r"\textbf{" + _tex_finalize(text) + "}"),
-                  em=lambda text: markupsafe.Markup(r"\emph{" + _tex_finalize(text) + "}"))
+                  strong=lambda text: markupsafe.Markup(r"\textbf{" + _tex_inline(text) + "}"),
+                  em=lambda text: markupsafe.Markup(r"\emph{" + _tex_inline(text) + "}"))
     return env
+
+
+def _tex_inline(value) -> markupsafe.Markup:
+    """A value in running text (the prose templates): a :class:`Math` an inline formula, as in a
+    :class:`Prose`; anything else as :func:`_tex_finalize` prints it."""
+    return markupsafe.Markup(f"\\({value.tex}\\)") if isinstance(value, Math) else _tex_finalize(value)
 
 
 def _tex_breakable(text) -> markupsafe.Markup:
