@@ -101,3 +101,11 @@ def test_formulas_in_prose_are_latex_in_the_pdf():
     html = html_environment().from_string('{% set p = prose("beyond") %}{{ p.slip_path() }}').render()
     assert r"\(z_{r}/x\)" in tex or r"\(z_r/x\)" in tex, tex
     assert "<math" not in tex and "<math" in html
+
+
+@pytest.mark.parametrize("path", sorted(TEMPLATES.rglob("*.tex.j2")), ids=lambda p: p.name)
+def test_a_parenthesis_before_a_latex_variable_is_kept(path):
+    # "((((" opens the LaTeX environment's ((( variable with its own "(" as the expression's:
+    # the parenthesis the HTML shows would vanish from the PDF; "{(}" keeps it
+    for number, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1):
+        assert "((((" not in line, f"{path.name}:{number}: {line.strip()}"
