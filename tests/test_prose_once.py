@@ -15,6 +15,9 @@ _SCRIPT = Path(__file__).resolve().parents[1] / "benchmarks" / "prose_duplicatio
 #: The share of the HTML templates' words typed again in their LaTeX twins, at most: 88.3 % before
 #: issue 23 (1638 of 1854 words), 28.1 % after it (81 of 288; the sections and macros converted below).
 TOTAL_SHARE = 0.32
+#: ... and the duplicated words themselves, at most (1638 before, 81 after): the share alone would let
+#: duplication grow with the words around it.
+TOTAL_WORDS = 110
 #: The pairs whose prose moved into templates/prose/: duplicated words each, at most (what is left
 #: is table headers and unit names such as ``rad s``; a typed-twice sentence is more).
 CONVERTED = ["sections/jsbsim", "sections/translation", "sections/beyond", "sections/case4",
@@ -39,6 +42,8 @@ def _problems(templates: Path) -> list[str]:
     out = []
     if result["total"]["share"] > TOTAL_SHARE:
         out.append(f"total: {result['total']['share']:.1%} of the HTML words typed again (at most {TOTAL_SHARE:.0%})")
+    if result["total"]["duplicated"] > TOTAL_WORDS:
+        out.append(f"total: {result['total']['duplicated']} words typed again (at most {TOTAL_WORDS})")
     for name in CONVERTED:
         row = result["pairs"][name]
         if row["duplicated"] > CONVERTED_WORDS:
