@@ -175,7 +175,7 @@ def _shared_prose(env: jinja2.Environment, finalize=None, **markup) -> jinja2.En
     and its filters; ``finalize``, if given, in place of ``env``'s), so a value they interpolate is
     escaped for the format it lands in, and a :class:`Math` value is an inline formula.  Their own
     text must read the same in both formats (no character LaTeX or HTML treats as markup:
-    tests/test_prose_once.py checks it); formulas arrive as :class:`Math` or :class:`Prose` data,
+    tests/report/test_prose_once.py checks it); formulas arrive as :class:`Math` or :class:`Prose` data,
     or are written as a :class:`Prose` string (``{{ "$d/d_c$"|formulas }}``), and the only other
     markup is ``markup``'s filters (``code``, ``strong``, ``em``), one per format.
     """

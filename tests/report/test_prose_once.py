@@ -10,7 +10,7 @@ import pytest
 from derivations.core.text import settable
 from derivations.report.render import PROSE_DIR, TEMPLATES, html_environment, latex_environment
 
-_SCRIPT = Path(__file__).resolve().parents[1] / "benchmarks" / "prose_duplication.py"
+_SCRIPT = Path(__file__).resolve().parents[2] / "benchmarks" / "prose_duplication.py"
 
 #: The share of the HTML templates' words typed again in their LaTeX twins, at most: 88.3 % before
 #: issue 23 (1638 of 1854 words), 28.1 % after it (81 of 288; the sections and macros converted below).
