@@ -41,6 +41,7 @@ COVERED_BY = {
     "derivations.core.notation": ("core/test_seed_notation.py",),
     "derivations.core.printing": ("report/test_report.py",),
     "derivations.core.symbols": ("program/test_configuration.py", "seed/test_cases.py"),
+    "derivations.seed.symbols": ("seed/test_cases.py", "program/test_configuration.py"),
     "derivations.difference.execution": ("difference/test_difference_equations.py",
                                           "loops/test_translator_properties.py"),
     "derivations.difference.rules": ("difference/test_difference_equations.py",),

@@ -14,9 +14,29 @@ from .symbols import LATEX_NAMES
 __all__ = ["to_latex", "to_mathml", "escape_latex", "Math", "Prose", "Transcribed", "ILLEGIBLE", "configured"]
 
 
+class _SymbolNames(dict):
+    """sympy's ``symbol_names`` setting, read by the symbol's name (:data:`LATEX_NAMES`)."""
+
+    def __contains__(self, q):
+        return getattr(q, "name", None) in LATEX_NAMES
+
+    def __getitem__(self, q):
+        return LATEX_NAMES[q.name]
+
+    def get(self, q, default=None):
+        return LATEX_NAMES.get(getattr(q, "name", None), default)
+
+
+_SYMBOL_NAMES = _SymbolNames()
+
+
 def to_latex(expr, **settings) -> str:
-    """LaTeX for a sympy object, with the report's symbol names."""
-    settings.setdefault("symbol_names", LATEX_NAMES)
+    """LaTeX for a sympy object, with the report's symbol names.
+
+    >>> print(to_latex(sp.Symbol("Z_deltaT", real=True) * sp.Symbol("Delta", positive=True)))
+    \\Delta Z_{\\delta_T}
+    """
+    settings.setdefault("symbol_names", _SYMBOL_NAMES)
     return sp.latex(expr, **settings)
 
 

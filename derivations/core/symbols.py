@@ -1,12 +1,13 @@
-"""The report's symbols, defined once with their assumptions (List of Symbols, p. vii).
+"""The method's symbols, defined once with their assumptions (List of Symbols, p. vii).
 
-Exact work uses these symbols and rationals; floats appear only at the numeric
-boundary (:mod:`derivations.seed.parameters`).
+These are the procedure's own (frame index, time, s, z, frame time, advance ratio, frequency);
+the central example's parameters (a, K, T_L, Z_w, Z_deltaT) are the seed's,
+:mod:`derivations.seed.symbols`.  Exact work uses symbols and rationals; floats appear only at
+the numeric boundary.
 """
 import sympy as sp
 
-__all__ = ["n", "t", "s", "z", "p", "T", "a", "K", "T_L", "Z_w", "Z_dT", "Delta", "omega",
-           "LATEX_NAMES"]
+__all__ = ["n", "t", "s", "z", "p", "T", "Delta", "omega", "LATEX_NAMES"]
 
 #: The frame index n of the difference equations (Sec. II.D rule (a): x_n, x_{n+1}).
 n = sp.Symbol("n", integer=True)
@@ -22,19 +23,11 @@ p = sp.Symbol("p")
 
 #: Frame time (sampling period) T, s.
 T = sp.Symbol("T", positive=True)
-#: Engine response constant a, 1/s.
-a = sp.Symbol("a", positive=True)
-#: Gain in the flight control computer.
-K = sp.Symbol("K", positive=True)
-#: Lead time constant of the controller, drawn only in Fig. 6.
-T_L = sp.Symbol("T_L", positive=True)
-#: Aerodynamic heave damping derivative and throttle control derivative.
-Z_w = sp.Symbol("Z_w", real=True)
-Z_dT = sp.Symbol("Z_deltaT", real=True)
 #: Numerical advance ratio (Eq. 9).
 Delta = sp.Symbol("Delta", real=True)
 #: Frequency, rad/s.
 omega = sp.Symbol("omega", positive=True)
 
-#: How the report writes the symbols whose names sympy cannot spell on its own.
-LATEX_NAMES = {Z_dT: r"Z_{\delta_T}", T_L: r"T_{L}", Delta: r"\Delta"}
+#: How the report writes the symbol names sympy cannot spell on its own, by name: the seed's
+#: Z_deltaT, or a configuration's symbol of that name, is Z_{\delta_T} whatever its assumptions.
+LATEX_NAMES = {"Z_deltaT": r"Z_{\delta_T}", "T_L": r"T_{L}", "Delta": r"\Delta"}

@@ -66,7 +66,7 @@ class _Printer(PrettyPrinter):
     """sympy's pretty printer, a symbol printed as its report name in text, verbatim."""
 
     def _print_Symbol(self, e, bold_name=False):
-        return prettyForm(latex_text(LATEX_NAMES.get(e, e.name)))
+        return prettyForm(latex_text(LATEX_NAMES.get(e.name, e.name)))
 
     _print_Dummy = _print_Symbol
 

@@ -1,8 +1,9 @@
 """A configuration's ``[parameters]``: FORTRAN names, their report symbols and exact values.
 
-A parameter's ``symbol`` is one of the report's (:data:`REPORT_SYMBOLS`) or a new name (created
-real; ``positive = true`` makes it positive); its value a number or a FORTRAN constant
-expression, which may name other parameters (``2*PI*F``; a circle is refused).
+A parameter's ``symbol`` is one of the report's names (:data:`REPORT_NAMES`, given the report's
+assumptions) or a new name (created real; ``positive = true`` makes it positive); its value a
+number or a FORTRAN constant expression, which may name other parameters (``2*PI*F``; a circle
+is refused).
 """
 from __future__ import annotations
 
@@ -14,13 +15,21 @@ from .config_reader import Reader, check_magnitude, exact_value
 from .model import Parameter
 from ..core import symbols as _symbols
 
-__all__ = ["REPORT_SYMBOLS", "read_parameters"]
+__all__ = ["REPORT_NAMES", "REPORT_SYMBOLS", "read_parameters"]
 
 
-#: Report symbols a parameter may name (derivations.core.symbols); others are created real.
-REPORT_SYMBOLS = {"K": _symbols.K, "T_L": _symbols.T_L, "T": _symbols.T, "a": _symbols.a,
-                  "Z_w": _symbols.Z_w, "Z_deltaT": _symbols.Z_dT, "Z_dT": _symbols.Z_dT,
-                  "Delta": _symbols.Delta}
+def _report(name: str, positive: bool) -> sp.Symbol:
+    return sp.Symbol(name, positive=True) if positive else sp.Symbol(name, real=True)
+
+
+#: The central example's names a parameter may take, each with whether the report has it positive
+#: (List of Symbols): the symbols made from them equal :mod:`derivations.seed.symbols`' by name and
+#: assumptions.  With the method's T and Delta (:mod:`derivations.core.symbols`) they are
+#: :data:`REPORT_SYMBOLS`; other names are created real.
+REPORT_NAMES = {"K": True, "T_L": True, "a": True, "Z_w": False, "Z_deltaT": False}
+REPORT_SYMBOLS = {"T": _symbols.T, "Delta": _symbols.Delta,
+                  **{name: _report(name, positive) for name, positive in REPORT_NAMES.items()}}
+REPORT_SYMBOLS["Z_dT"] = REPORT_SYMBOLS["Z_deltaT"]
 _RESERVED = {"s", "z", "n", "p"}
 _SYMBOL_NAME = re.compile(r"^[A-Za-z][A-Za-z0-9]*(_[A-Za-z0-9]+)?$")
 _FORTRAN_NAME = re.compile(r"^[A-Za-z][A-Za-z0-9_]*$")

@@ -19,7 +19,8 @@ from ..core.ledger import Ledger
 from ..loops.algebra import factor_values, frequency_values, sensitivity, unit_circle_points
 from .parameters import numeric, seed_parameters
 from ..core.numeric import coefficients
-from ..core.symbols import T, Z_dT, Z_w, a, s, t, z
+from ..core.symbols import T, s, t, z
+from .symbols import Z_dT, Z_w, a
 
 __all__ = ["derive", "plant_G"]
 

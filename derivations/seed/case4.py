@@ -34,7 +34,8 @@ from sympy.parsing.sympy_parser import parse_expr
 from ..checks.registry import CheckResult, check_formula, misreadings
 from ..core.errors import InputError
 from ..core.ledger import Ledger
-from ..core.symbols import K, T, T_L, Z_dT, Z_w, a, p, s, z
+from ..core.symbols import T, p, s, z
+from .symbols import K, T_L, Z_dT, Z_w, a
 from ..loops.translate import translate
 from ..program.config import load_configuration
 from ..transforms.vector_switch import (

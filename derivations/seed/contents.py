@@ -66,7 +66,7 @@ from ..report.results import results_artifact
 from ..report.targets import link_checks
 from .causes import grouped, likely_cause
 from .check_places import PLACES
-from ..core import symbols
+from .symbols import T_L as T_L_symbol
 from ..core.printing import Math
 from ..report.render import Section
 
@@ -118,7 +118,7 @@ def _case_section(result: CaseResult, title: str, cite: str, checks: list[CheckR
 def _parameters_section(entries: list) -> Section:
     ledger, rows = infer_T_L()  # the printed zeros, from the registry
     values = seed_parameters()
-    T_L = values[symbols.T_L]
+    T_L = values[T_L_symbol]
     return Section("parameters", "Parameters of the central example", "Sec. III, Case 1; Fig. 6", {
         # the shortest decimal that reads back as the same double (0.05, not 0.050000000000000003)
         "values": [{"symbol": Math.of(sym), "value": repr(float(val))} for sym, val in values.items()],

@@ -11,7 +11,8 @@ import sympy as sp
 
 from .hand_equations import controller_G1
 from ..core.ledger import Ledger
-from ..core.symbols import K, T, T_L, n, z
+from ..core.symbols import T, n, z
+from .symbols import K, T_L
 
 __all__ = ["control_ledger", "SIGNALS"]
 

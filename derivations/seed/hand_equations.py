@@ -6,7 +6,9 @@ translator (which derives them from the FORTRAN text) must reproduce them exactl
 """
 import sympy as sp
 
-from ..core.symbols import K, T, T_L, Z_dT, Z_w, a, z
+from ..core.symbols import T, z
+
+from .symbols import K, T_L, Z_dT, Z_w, a
 
 __all__ = ["controller_G1", "engine_case2", "engine_case3", "aero", "adams", "trapezoidal",
            "G_case2", "G_case3"]

@@ -13,7 +13,8 @@ T_L = 1 s, and :func:`infer_T_L` shows that the printed controller zeros require
 
 Examples
 --------
->>> from derivations.core.symbols import K, T
+>>> from derivations.core.symbols import T
+>>> from derivations.seed.symbols import K
 >>> values = seed_parameters()
 >>> values[T], values[K]
 (1/20, 2545584412271571/20000000000000000)
@@ -28,7 +29,8 @@ import sympy as sp
 from ..checks.registry import load_registry
 from ..core.errors import InputError
 from ..core.ledger import Ledger
-from ..core.symbols import K, T, T_L, Z_dT, Z_w, a
+from ..core.symbols import T
+from .symbols import K, T_L, Z_dT, Z_w, a
 from .sources import BUILTIN, REGISTRY_DIR, builtin_configuration
 
 __all__ = ["seed_parameters", "numeric", "infer_T_L", "CONTROLLER_ZEROS", "printed_controller_zeros"]

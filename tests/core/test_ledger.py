@@ -5,7 +5,8 @@ import sympy as sp
 
 from derivations.core.errors import DerivationError
 from derivations.core.ledger import Ledger, identical
-from derivations.core.symbols import T, a, z
+from derivations.core.symbols import T, z
+from derivations.seed.symbols import a
 
 
 def test_exact_step_verifies_and_records_kind():

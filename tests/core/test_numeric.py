@@ -3,7 +3,9 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from derivations.core.symbols import T, a, s, z
+from derivations.core.symbols import T, s, z
+
+from derivations.seed.symbols import a
 from derivations.core.numeric import (coefficients, coefficients_at, evaluate, impulse_coefficients,
                                             product_values, require_numeric, tf_eval)
 

@@ -2,7 +2,7 @@
 import sympy as sp
 
 from derivations.core.printing import Prose
-from derivations.core.symbols import Z_dT
+from derivations.seed.symbols import Z_dT
 from derivations.core.terminal import latex_text, pretty, prose_text
 
 

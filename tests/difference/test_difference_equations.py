@@ -7,7 +7,8 @@ import sympy as sp
 from derivations.program.config import load_configuration
 from derivations.core.errors import InputError
 from derivations.difference.signals import n
-from derivations.core.symbols import K, T, T_L, Z_dT, Z_w, a
+from derivations.core.symbols import T
+from derivations.seed.symbols import K, T_L, Z_dT, Z_w, a
 from derivations.loops.translate import translate
 from tests.translation_cache import translated
 

@@ -3,7 +3,8 @@ import pytest
 import sympy as sp
 
 from derivations.seed import hand_equations as hand
-from derivations.core.symbols import T, Z_dT, Z_w, a, s, z
+from derivations.core.symbols import T, s, z
+from derivations.seed.symbols import Z_dT, Z_w, a
 from derivations.transforms.zoh import zoh_residues
 from tests.translation_cache import translated
 

@@ -6,6 +6,7 @@ import pytest
 import sympy as sp
 
 from derivations.core import symbols as S
+from derivations.seed import symbols as C
 from derivations.program.config import load_configuration
 from derivations.seed.sources import BUILTIN, builtin_configuration
 from derivations.core.errors import InputError
@@ -57,7 +58,7 @@ def write(tmp_path, config=BASE, control=CONTROL, plant=PLANT, name="system.toml
 @pytest.mark.parametrize("name", BUILTIN)
 def test_builtin_configurations_load(name):
     cfg = builtin_configuration(name)
-    assert cfg.parameters["RK"].symbol is S.K and cfg.parameters["ZDT"].symbol is S.Z_dT
+    assert cfg.parameters["RK"].symbol is C.K and cfg.parameters["ZDT"].symbol is C.Z_dT
     assert cfg.timing.frame_time is S.T and cfg.timing.synchronous
     assert cfg.parameters["RK"].value == sp.Rational(9, 100) * sp.sqrt(2)
     assert cfg.names["DELTC"] == r"\delta_{T_c}"
@@ -75,7 +76,7 @@ def test_case3_timing_is_read_as_declared():
 
 def test_a_small_two_computer_configuration_translates(tmp_path):
     tr = translate(load_configuration(write(tmp_path)))
-    z, K, T = S.z, S.K, S.T
+    z, K, T = S.z, C.K, S.T
     # e = (d_c - d)/z, delta_Tc = K e, d = T delta_Tc/(z - 1): one frame of delay per computer
     G = K * T / (z * (z - 1))
     assert sp.cancel(tr.transfer_functions["closed"] - G / (1 + G)) == 0
@@ -118,7 +119,7 @@ def test_algebraic_loop_across_computers(tmp_path):
 def test_one_same_frame_read_is_no_loop(tmp_path):
     config = BASE.replace('reads = { DELTC = "FCC" }', 'reads = { DELTC = { from = "FCC", frame = "same" } }')
     tr = translate(load_configuration(write(tmp_path, config)))
-    z, K, T = S.z, S.K, S.T
+    z, K, T = S.z, C.K, S.T
     G = K * T / (z - 1)   # SIM waits for FCC within the frame: one delay fewer
     assert sp.cancel(tr.transfer_functions["closed"] - G / (1 + G)) == 0
 
@@ -267,3 +268,13 @@ def test_a_title_carries_its_formulas_between_dollars_checked_when_read(tmp_path
     with pytest.raises(InputError, match=r"^system\.toml: title: LaTeX command \\input not allowed in a name$"):
         load_configuration(write(tmp_path, BASE.replace('title = "two computers"',
                                                         'title = "x $\\\\input{secret}$"')))
+
+
+def test_every_seed_symbol_is_the_symbol_its_name_gives_a_configuration():
+    # the reader does not import the seed (a lower layer): it makes the same symbols from the names
+    from derivations.program.config_parameters import REPORT_SYMBOLS
+
+    for name in C.__all__:
+        seed = getattr(C, name)
+        assert REPORT_SYMBOLS[seed.name] is seed, name
+    assert REPORT_SYMBOLS["Z_dT"] is C.Z_dT

@@ -4,6 +4,7 @@ from pathlib import Path
 import sympy as sp
 
 from derivations.core import symbols as S
+from derivations.seed import symbols as C
 from derivations.program.fortran import FortranName
 from derivations.program.model import Computer, Cut
 from derivations.seed.sources import builtin_configuration
@@ -30,8 +31,8 @@ def test_derived_fields_of_case3_as_its_file_declares():
     assert cfg.writer("D").name == "SIM" and cfg.writer("E") is None
     assert cfg.subroutine_owner("AERO").name == "SIM" and cfg.subroutine_owner("NONE") is None
     assert [p.name for p in cfg.programs] == ["control.f", "engine.f", "aero.f", "smart.f"]
-    assert cfg.symbols[FortranName("RK")] is S.K and cfg.symbols[FortranName("DT")] is S.T
-    assert cfg.values[S.K] == sp.Rational(9, 100) * sp.sqrt(2)
+    assert cfg.symbols[FortranName("RK")] is C.K and cfg.symbols[FortranName("DT")] is S.T
+    assert cfg.values[C.K] == sp.Rational(9, 100) * sp.sqrt(2)
 
 
 def test_cut_describes_its_reader():

@@ -5,7 +5,8 @@ import pytest
 import sympy as sp
 
 from derivations.core.errors import InputError
-from derivations.core.symbols import T, Z_dT, Z_w, a, p, s, z
+from derivations.core.symbols import T, p, s, z
+from derivations.seed.symbols import Z_dT, Z_w, a
 from derivations.seed import case4
 from derivations.seed.case4 import a0, a1, b1, b2, z2, z3
 from derivations.seed.hand_equations import adams, controller_G1, engine_case3, trapezoidal

@@ -18,7 +18,8 @@ from derivations.seed.parameters import numeric, seed_parameters
 from derivations.core.agreement import MARGIN
 from derivations.core.numeric import coefficients
 from derivations.core.errors import DerivationError
-from derivations.core.symbols import K, T, T_L, Z_dT, Z_w, a, s
+from derivations.core.symbols import T, s
+from derivations.seed.symbols import K, T_L, Z_dT, Z_w, a
 
 
 @pytest.fixture(scope="module")

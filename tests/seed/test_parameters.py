@@ -5,7 +5,8 @@ import pytest
 import sympy as sp
 
 from derivations.seed.parameters import infer_T_L, seed_parameters
-from derivations.core.symbols import K, T, T_L
+from derivations.core.symbols import T
+from derivations.seed.symbols import K, T_L
 
 
 def test_K_is_the_unrounded_value():

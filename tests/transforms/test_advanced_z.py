@@ -14,7 +14,8 @@ from derivations.transforms.advanced_z import (advanced_z, inverse_laplace, lite
                                     step_transform, t, z_sum, z_values)
 from derivations.responses.integration import from_recursion, integration_recursion, n, recursion, y
 from derivations.seed.integration_ledgers import eq9_printed, eq10_printed
-from derivations.core.symbols import Delta, T, a, s, z
+from derivations.core.symbols import Delta, T, s, z
+from derivations.seed.symbols import a
 from derivations.core.numeric import evaluate, impulse_coefficients
 from derivations.transforms.zoh import zoh_residues
 

@@ -2,7 +2,9 @@
 import pytest
 import sympy as sp
 
-from derivations.core.symbols import T, a, s, z
+from derivations.core.symbols import T, s, z
+
+from derivations.seed.symbols import a
 from derivations.transforms.residues import expansion, poles, rational_parts, step_expansion
 
 

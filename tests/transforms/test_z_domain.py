@@ -6,7 +6,8 @@ import sympy as sp
 from derivations.core.errors import NoUniqueSolution
 from derivations.core.ledger import Ledger
 from derivations.difference.signals import n
-from derivations.core.symbols import K, T, T_L, Z_dT, Z_w, a, z
+from derivations.core.symbols import T, z
+from derivations.seed.symbols import K, T_L, Z_dT, Z_w, a
 from derivations.core.algebra import presented
 from derivations.loops.solve import solve_linear
 from derivations.core.numeric import impulse_coefficients

@@ -32,7 +32,8 @@ import scipy.signal
 import sympy as sp
 
 from derivations.core.ledger import Ledger
-from derivations.core.symbols import T, Z_dT, Z_w, a, s, z
+from derivations.core.symbols import T, s, z
+from derivations.seed.symbols import Z_dT, Z_w, a
 from derivations.core.numeric import tf_eval
 from derivations.transforms.zoh import (numerator_a10, state_form_a4, taylor_phi_gamma, tf_coeffs,
                                         tf_condition, tf_mismatch, zoh_appendix,
