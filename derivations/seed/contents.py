@@ -34,41 +34,21 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import TYPE_CHECKING, Callable
 
-from typing import Callable
-
-from . import algorithmic_delay
-from . import beyond
-from . import case1
-from . import case2
-from . import case3
-from . import case4
-from . import case4_section
-from . import frame_slip
-from . import responses
-from . import studies
-from . import translation as seed_translation
-from .case_result import CaseResult
-from .display import NOTATION, displayed
 from .outline import SECTION_KEYS
-from .table2 import transcribed
 from .sources import BUILTIN, REGISTRY_DIR, SEED_SOURCES
-from ..checks.registry import CheckResult, check_all, load_registry
-from ..checks.status import Status, count_statuses
-from .formulation import control_ledger
 from ..report.cache import OFF, Cache
-from ..report.output import Artifact
-from .parameters import infer_T_L, seed_parameters
-from ..report.response_figures import mathtext
-from ..report.pole_zero import pole_zero_artifacts
-from ..report.checks_file import checks_artifact, section_verifications
-from ..report.results import results_artifact
-from ..report.targets import link_checks
-from .causes import grouped, likely_cause
-from .check_places import PLACES
-from .symbols import T_L as T_L_symbol
-from ..core.printing import Math
-from ..report.render import Section
+
+if TYPE_CHECKING:
+    from .case_result import CaseResult
+    from ..checks.registry import CheckResult
+    from ..report.output import Artifact
+    from ..report.render import Section
+
+# The section modules (and scipy, sympy's printers, matplotlib under them) are imported inside the
+# functions that derive: a build whose contents are all in the cache (a template edited, nothing
+# changed) reads them back without importing one (issue 22, item 2).
 
 __all__ = ["seed_sections", "seed_checks", "META", "SECTION_KEYS", "SEED_SOURCES"]
 
@@ -92,6 +72,12 @@ META = {
 
 def _case_section(result: CaseResult, title: str, cite: str, checks: list[CheckResult], intro: str,
                   entries: list, cache: Cache = OFF) -> Section:
+    from .display import NOTATION
+    from ..core.printing import Math
+    from ..report.pole_zero import pole_zero_artifacts
+    from ..report.render import Section
+    from ..report.response_figures import mathtext
+
     rows = [c for c in checks if c.id.startswith(result.key + ".")]
     name, label = result.closed_loop  # named where the case derives it
 
@@ -116,6 +102,11 @@ def _case_section(result: CaseResult, title: str, cite: str, checks: list[CheckR
 
 
 def _parameters_section(entries: list) -> Section:
+    from .parameters import infer_T_L, seed_parameters
+    from .symbols import T_L as T_L_symbol
+    from ..core.printing import Math
+    from ..report.render import Section
+
     ledger, rows = infer_T_L()  # the printed zeros, from the registry
     values = seed_parameters()
     T_L = values[T_L_symbol]
@@ -133,6 +124,9 @@ def _parameters_section(entries: list) -> Section:
 def _row(check: CheckResult) -> dict:
     """A check row for the templates: formulas typeset, numbers as printed (damaged OCR cells
     as the reader should see them); :func:`seed_sections` adds its ``target``."""
+    from .table2 import transcribed
+    from ..core.printing import Math
+
     row = check.to_json()
     for key in ("published", "note"):  # damaged OCR cells as a reader should see them
         shown = transcribed(row[key])
@@ -143,12 +137,16 @@ def _row(check: CheckResult) -> dict:
 
 
 def _summary(checks: list[CheckResult]) -> dict:
+    from ..checks.status import count_statuses
+
     counts = count_statuses(c.status for c in checks)
     return {"counts": counts, "total": len(checks)}
 
 
 def _errata_counts(checks: list[CheckResult]) -> dict:
     """The abstract's sentence and the errata's lead, counted from the checks."""
+    from ..checks.status import count_statuses
+
     counts = count_statuses(c.status for c in checks)
     formulas = sum(1 for c in checks if c.formulas)
     off = counts["transcription"] + counts["disagrees"]
@@ -162,6 +160,9 @@ def _errata_counts(checks: list[CheckResult]) -> dict:
 
 def _checks(computed: dict, formula_checks: list[CheckResult], delay_checks: list[CheckResult] | None = None,
             claim_checks: list[CheckResult] | None = None, case4_checks: list[CheckResult] | None = None):
+    from . import algorithmic_delay, beyond, case4, frame_slip, responses
+    from ..checks.registry import check_all, load_registry
+
     entries = [e for name in ("cases_1_3.toml", "table2.toml", "multirate.toml")
                for e in load_registry(REGISTRY_DIR / name)]
     computed = {**computed, **frame_slip.computed_values(), **beyond.computed_values()}
@@ -176,6 +177,8 @@ def _checks(computed: dict, formula_checks: list[CheckResult], delay_checks: lis
 
 def seed_checks(results: list[CaseResult]) -> list[CheckResult]:
     """Every check of ``checks.json``, from the three cases' ``results`` and Sec. II.A.3."""
+    from . import algorithmic_delay
+
     computed = dict(algorithmic_delay.computed_values())
     for result in results:
         computed.update(result.computed)
@@ -183,6 +186,9 @@ def seed_checks(results: list[CaseResult]) -> list[CheckResult]:
 
 
 def _formulation_section() -> Section:
+    from .formulation import control_ledger
+    from ..report.render import Section
+
     ledger = control_ledger()
     # the result first: the controller as the report prints it (the ledger's last step)
     return Section("formulation", "II.D Formulation of analysis cases", "Table 6; Fig. 10; rules (a)-(d)",
@@ -190,6 +196,8 @@ def _formulation_section() -> Section:
 
 
 def _algorithmic_delay():
+    from . import algorithmic_delay
+
     return algorithmic_delay.section(), algorithmic_delay.computed_values(), algorithmic_delay.extra_checks()
 
 
@@ -205,10 +213,29 @@ def seed_sections(progress: Callable[[str], None] = lambda m: None,
                   cache: Cache = OFF) -> tuple[list[Section], list[Artifact]]:
     """All sections of the regenerated seed report, and ``checks.json``.
 
-    Each unit is ``cache.memo(name, function, inputs, code=modules)``: a new section is cached by
-    wrapping its function the same way, with the seed files it reads (beyond the code) as ``inputs``
-    and the modules that compute it as ``code`` (the unit is keyed by them and what they import).
+    The whole contents are one cache unit, keyed by this module's import closure (every module
+    that derives a section) and the seed's files, over the units each section is (a changed
+    program recomputes only the units that read it).  Each unit is ``cache.memo(name, function,
+    inputs, code=modules)``: a new section is cached by wrapping its function the same way, with
+    the seed files it reads (beyond the code) as ``inputs`` and the modules that compute it as
+    ``code`` (the unit is keyed by them and what they import).
     """
+    return cache.memo("contents", lambda: _derived(progress, cache), _sources(), code=(__name__,))
+
+
+def _derived(progress: Callable[[str], None], cache: Cache) -> tuple[list[Section], list[Artifact]]:
+    from . import beyond, case1, case2, case3, case4, case4_section, responses, studies
+    from . import translation as seed_translation
+    from .causes import grouped, likely_cause
+    from .check_places import PLACES
+    from .display import displayed
+    from ..checks.registry import load_registry
+    from ..checks.status import Status
+    from ..report.checks_file import checks_artifact, section_verifications
+    from ..report.render import Section
+    from ..report.results import results_artifact
+    from ..report.targets import link_checks
+
     sections: list[Section] = []
     computed: dict = {}
     extra_checks: list[CheckResult] = []
