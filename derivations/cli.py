@@ -219,9 +219,21 @@ def _user_unit(args) -> tuple[str, list[Path], bytes]:
     from .program.config import load_configuration
 
     configuration = load_configuration(args.config, allow_outside=args.allow_outside, multirate=True)
+    return "configuration", [Path(args.config)], _configuration_key(args.config, configuration, args.allow_outside)
+
+
+def _configuration_key(path: Path, configuration, *options) -> bytes:
+    """What a configuration's unit depends on beyond its file: its path (a report names it), the
+    programs it names (as read) and the command's ``options``."""
     programs = "\0".join(f"{p.name}\0{p.text}" for p in configuration.programs)
-    where = f"{Path(args.config).resolve()}\0{args.allow_outside}\0{programs}"
-    return "configuration", [Path(args.config)], where.encode("utf-8")
+    return "\0".join([str(Path(path).resolve()), *map(str, options), programs]).encode("utf-8")
+
+
+def _seed_files() -> list[Path]:
+    """The seed's programs, configurations and studies: the inputs of a unit that reads them."""
+    from .seed.sources import SEED_SOURCES
+
+    return sorted(p for d in SEED_SOURCES for p in d.iterdir() if p.is_file())
 
 
 def _known_section(key: str | None, keys) -> None:
@@ -233,31 +245,50 @@ def _known_section(key: str | None, keys) -> None:
 
 # --- audit -------------------------------------------------------------------------------
 
-def _audit_ledgers(target: str, allow_outside: bool = False, candidate: str | None = None):
-    """The configuration and the ledgers of its translation (a built-in case adds the comparison
-    with the seed's hand derivation)."""
+def _audit_ledgers(target: str, allow_outside: bool = False, candidate: str | None = None, cache=None):
+    """The audit's data (:func:`_audit_data`): the ledgers of the configuration's translation (a
+    built-in case adds the comparison with the seed's hand derivation); each target's is a unit of
+    ``cache`` (a study's candidate is computed every time)."""
     from .core.errors import InputError
-    from .loops.translate import translate
-    from .program.config import load_configuration
-    from .seed.sources import BUILTIN, builtin_configuration
-    from .seed.translation import seed_comparison
+    from .report.cache import OFF
+    from .seed.sources import BUILTIN
 
+    cache = cache or OFF
     if target in BUILTIN and candidate is None:
-        configuration = builtin_configuration(target)
-        translation = translate(configuration)
-        return configuration, translation.ledgers + [seed_comparison(target, translation)]
+        return cache.memo(f"audit.{target}", lambda: _audit_data(*_builtin_ledgers(target)), _seed_files() + _HERE,
+                          code=("derivations.seed.translation", "derivations.loops.translate"))
     if target == "case4" and candidate is None:
         # two rates: vector switch decomposition's ledgers, not the single-rate translator's
         from .seed.case4_section import audit_ledgers
 
-        return audit_ledgers()
+        return cache.memo("audit.case4", lambda: _audit_data(*audit_ledgers()), _seed_files() + _HERE,
+                          code=("derivations.seed.case4_section",))
     path = Path(target)
     if not path.is_file():
         raise InputError(target, f"neither a built-in case ({', '.join(BUILTIN)}, case4) nor a configuration file")
     if candidate is not None:
-        return _candidate_ledgers(path, candidate, allow_outside)
-    configuration = load_configuration(path, allow_outside=allow_outside)
-    return configuration, translate(configuration).ledgers
+        return _audit_data(*_candidate_ledgers(path, candidate, allow_outside))
+    from .loops.translate import translate
+    from .program.config import load_configuration
+
+    configuration = load_configuration(path, allow_outside=allow_outside)   # a bad input fails as without the cache
+    return cache.memo("audit.configuration", lambda: _audit_data(configuration, translate(configuration).ledgers),
+                      [path, *_HERE], _configuration_key(path, configuration, allow_outside),
+                      code=("derivations.loops.translate",))
+
+
+def _builtin_ledgers(target: str):
+    from .loops.translate import translate
+    from .seed.sources import builtin_configuration
+    from .seed.translation import seed_comparison
+
+    configuration = builtin_configuration(target)
+    translation = translate(configuration)
+    return configuration, translation.ledgers + [seed_comparison(target, translation)]
+
+
+#: This module's file: the units whose functions it defines (:func:`_audit_data`) are keyed by it too.
+_HERE = [Path(__file__)]
 
 
 def _candidate_ledgers(path: Path, name: str, allow_outside: bool):
@@ -302,38 +333,51 @@ def _counts(ledgers) -> dict[str, int]:
     return dict(sorted(counts.items()))
 
 
-def _audit_json(configuration, ledgers) -> dict:
+def _audit_data(configuration, ledgers) -> dict:
+    """What the audit prints, as data (the cached unit): the configuration's title and file, and
+    each step with its results as sympy text, as TeX and laid out in Unicode text (``pretty``, the
+    text view's; the JSON view is the rest)."""
+    from .core.ledger import _shown
+    from .core.terminal import pretty
+
     def step(q):
+        items = q.result if isinstance(q.result, (list, tuple)) else [q.result]
         return {"index": q.index, "action": q.action, "cite": q.cite, "check": q.check,
-                "evidence": q.evidence, "result": _shown_text(q), "tex": [m.tex for m in q.math()]}
+                "evidence": q.evidence, "result": _shown_text(q), "tex": [m.tex for m in q.math()],
+                "pretty": [pretty(_shown(item)) for item in items]}
     return {"configuration": configuration.title, "file": str(configuration.path or ""),
             "verified": _counts(ledgers),
             "ledgers": [{"title": L.title, "cite": L.cite, "steps": [step(q) for q in L.steps]}
                         for L in ledgers]}
 
 
+def _audit_json(data: dict) -> dict:
+    return dict(data, ledgers=[dict(L, steps=[{k: v for k, v in q.items() if k != "pretty"} for q in L["steps"]])
+                               for L in data["ledgers"]])
+
+
 def _audit(args) -> int:
     def run() -> int:
-        configuration, ledgers = _audit_ledgers(args.target, args.allow_outside, args.candidate)
+        data = _audit_ledgers(args.target, args.allow_outside, args.candidate, _cache(args))
         if args.json:
-            print(json.dumps(_audit_json(configuration, ledgers), indent=1, ensure_ascii=False, allow_nan=False))
+            print(json.dumps(_audit_json(data), indent=1, ensure_ascii=False, allow_nan=False))
             return 0
-        from .core.ledger import _shown
-        from .core.terminal import pretty, prose_text
+        from .core.terminal import prose_text
 
         def indented(text: str, by: str) -> str:
             return "\n".join(by + line.rstrip() for line in text.split("\n"))
 
-        print(f"{prose_text(configuration.title)} ({configuration.path or args.target})")
+        ledgers = data["ledgers"]
+        print(f"{prose_text(data['configuration'])} ({data['file'] or args.target})")
         for number, ledger in enumerate(ledgers, 1):
-            print(f"\nLedger {number}/{len(ledgers)}: {prose_text(ledger.title)}"
-                  + (f"  [{ledger.cite}]" if ledger.cite else ""))
-            for q in ledger.steps:
-                print(f"  {q.index:>2}. {prose_text(q.action)}" + (f"  [{q.cite}]" if q.cite else ""))
-                for item in (q.result if isinstance(q.result, (list, tuple)) else [q.result]):
-                    print(indented(pretty(_shown(item)), "        "))
-                print(f"      {q.check}: {prose_text(q.evidence)}")
-        counts = _counts(ledgers)
+            print(f"\nLedger {number}/{len(ledgers)}: {prose_text(ledger['title'])}"
+                  + (f"  [{ledger['cite']}]" if ledger["cite"] else ""))
+            for q in ledger["steps"]:
+                print(f"  {q['index']:>2}. {prose_text(q['action'])}" + (f"  [{q['cite']}]" if q["cite"] else ""))
+                for text in q["pretty"]:
+                    print(indented(text, "        "))
+                print(f"      {q['check']}: {prose_text(q['evidence'])}")
+        counts = data["verified"]
         print(f"\n{sum(counts.values())} steps in {len(ledgers)} ledgers, each verified when recorded: "
               + ", ".join(f"{n} {kind}" for kind, n in counts.items()))
         return 0
@@ -478,16 +522,13 @@ def _response(args) -> int:
             from .seed.case4_response import model as case4_model
             model = case4_model()
         elif args.case is not None:
-            from .seed.sources import SEED_SOURCES
-            sources = sorted(p for d in SEED_SOURCES for p in d.iterdir() if p.is_file())
             model = cache.memo(f"response.case{args.case}", lambda: analyse(builtin_configuration(
-                f"case{args.case}")).model, sources, code=code)
+                f"case{args.case}")).model, _seed_files(), code=code)
         else:
             cfg = load(args.config, allow_outside=args.allow_outside)
             if uses_translator(cfg):
-                programs = "\0".join(f"{p.name}\0{p.text}" for p in cfg.programs)
                 model = cache.memo("response.configuration", lambda: analyse(cfg).model, [Path(args.config)],
-                                   f"{Path(args.config).resolve()}\0{programs}".encode(), code=code)
+                                   _configuration_key(args.config, cfg), code=code)
             else:  # the transition matrix over the common period: not cached (no FactoredRational data)
                 model = analyse(cfg).model
         try:
@@ -659,6 +700,9 @@ def _parser() -> argparse.ArgumentParser:
                             "against Table 1's family, then its translation)")
     audit.add_argument("--allow-outside", action="store_true",
                        help="let the configuration name program files outside its own directory")
+    audit.add_argument("--no-cache", action="store_true", help="derive the ledgers cold and store nothing")
+    audit.add_argument("--cache-dir", type=Path, metavar="DIR",
+                       help="cache directory (default .cache/, or $DERIVATIONS_CACHE), shared with build")
     audit.set_defaults(run=_audit)
 
     check = sub.add_parser(

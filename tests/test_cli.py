@@ -400,6 +400,46 @@ def test_audit_of_a_seed_case_reads_as_text(case, capsys):
         assert "δ_T_c[n + 1]" in text and "ė̂[n + 1]" in text
 
 
+def test_audit_shares_the_build_cache(tmp_path, capsys, monkeypatch):
+    """A warm audit (text and JSON) computes nothing and prints what the cold one printed; a changed
+    program is a new key; --no-cache stores nothing."""
+    from derivations.loops import translate as translate_module
+
+    config = tmp_path / "case" / "system.toml"
+    shutil.copytree(EXAMPLE.parent, config.parent)
+    cache = ["--cache-dir", str(tmp_path / "cache")]
+    cold = [call(capsys, "audit", str(config), *view, "--no-cache") for view in ((), ("--json",))]
+    assert not (tmp_path / "cache").exists(), "--no-cache stores nothing"
+    first = [call(capsys, "audit", str(config), *view, *cache) for view in ((), ("--json",))]
+    assert [p.name.split("--")[0] for p in (tmp_path / "cache").glob("*.entry")] == ["audit.configuration"]
+    calls = []
+    real = translate_module.translate
+    monkeypatch.setattr(translate_module, "translate", lambda *a, **k: calls.append(1) or real(*a, **k))
+    warm = [call(capsys, "audit", str(config), *view, *cache) for view in ((), ("--json",))]
+    assert calls == [], "the warm audit translated again"
+    assert all(r.returncode == 0 and r.stderr == "" for r in cold + first + warm)
+    assert [r.stdout for r in warm] == [r.stdout for r in first] == [r.stdout for r in cold]
+    program = config.parent / "pi.f"
+    program.write_text(program.read_text().replace("U=GP*ERR+GI*XI", "U=GI*XI+GP*ERR"))
+    assert call(capsys, "audit", str(config), *cache).returncode == 0 and calls == [1]
+
+
+@pytest.mark.slow   # one cold derivation of the seed's sections
+def test_check_shares_the_build_cache(tmp_path, capsys, monkeypatch):
+    """``check`` and ``build`` read one cache: after a cold check, a second check and a build compute no
+    unit (the seed's contents are not derived again) and the check prints the same lines."""
+    from derivations.seed import contents
+
+    cache = ["--cache-dir", str(tmp_path / "cache")]
+    cold = call(capsys, "check", "--quiet", *cache)
+    assert cold.returncode == 0
+    monkeypatch.setattr(contents, "_derived", lambda *a: pytest.fail("a warm run derived the seed's contents"))
+    warm = call(capsys, "check", "--quiet", *cache)
+    assert warm.returncode == 0 and warm.stdout == cold.stdout and warm.stderr == cold.stderr
+    built = call(capsys, "build", "--quiet", "--format", "html", "--out", str(tmp_path / "r"), *cache)
+    assert built.returncode == 0 and json.loads((tmp_path / "r" / "checks.json").read_text())["published"]
+
+
 def test_audit_into_a_closed_pipe_stops_quietly():
     read, write = os.pipe()
     os.close(read)                                  # `build.py audit ... | head` after head exits
