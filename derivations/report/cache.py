@@ -36,7 +36,6 @@ others can read: whoever can write the entries decides what the report says.
 from __future__ import annotations
 
 import ast
-import functools
 import hashlib
 import json
 import os
@@ -97,15 +96,26 @@ def _module_file(name: str) -> Path | None:
     return None
 
 
-@functools.lru_cache(maxsize=None)
-def _imported(path: Path, stamp: tuple) -> tuple[str, ...]:
+#: ``module path\0sha256 of its source`` -> the modules it imports: parsed once per process, and kept
+#: in the cache directory between processes (:data:`_INDEX`), so that computing a key reads and
+#: hashes the sources but parses only the files that changed (issue 22, item 2).
+_IMPORTS: dict[str, tuple[str, ...]] = {}
+#: The imports index's entry (``imports--<key>.entry``) and how many files it keeps.
+_INDEX, _INDEX_SIZE = "imports", 4096
+
+
+def _imported(path: Path) -> tuple[str, ...]:
     """Every module ``path`` imports (function bodies included), as dotted names; ``from p import
-    n`` gives ``p`` and ``p.n``.  ``stamp`` (size, mtime) renews the entry when the file changes."""
+    n`` gives ``p`` and ``p.n``.  Looked up by the source's bytes in :data:`_IMPORTS`."""
     module = ".".join(path.relative_to(PACKAGE.parent).with_suffix("").parts)
+    source = path.read_bytes()
+    known = f"{module}\0{hashlib.sha256(source).hexdigest()}"
+    if known in _IMPORTS:
+        return _IMPORTS[known]
     package = module if path.name == "__init__.py" else module.rsplit(".", 1)[0]
     package = package.removesuffix(".__init__")
     out = set()
-    for node in ast.walk(ast.parse(path.read_bytes(), str(path))):
+    for node in ast.walk(ast.parse(source, str(path))):
         if isinstance(node, ast.Import):
             out |= {a.name for a in node.names}
         elif isinstance(node, ast.ImportFrom):
@@ -116,7 +126,8 @@ def _imported(path: Path, stamp: tuple) -> tuple[str, ...]:
                 name = node.module
             out.add(name)
             out |= {f"{name}.{a.name}" for a in node.names}
-    return tuple(sorted(out))
+    _IMPORTS[known] = tuple(sorted(out))
+    return _IMPORTS[known]
 
 
 def module_closure(modules: Iterable[str]) -> list[Path]:
@@ -136,8 +147,7 @@ def module_closure(modules: Iterable[str]) -> list[Path]:
         if path is None:
             continue
         files.add(path)
-        stat_ = path.stat()
-        todo.extend(_imported(path, (stat_.st_size, stat_.st_mtime_ns)))
+        todo.extend(_imported(path))
     return sorted(files)
 
 
@@ -155,7 +165,8 @@ def code_digest(per_unit: Iterable[Path] = (), modules: Iterable[str] | None = N
     """The hash of the code that computes a cached value (see the module docstring): ``modules``
     and what they import, with their packages' data files; every file of the package if ``None``;
     only the library versions if empty."""
-    every = _package_files(per_unit)
+    modules = None if modules is None else list(modules)
+    every = _package_files(per_unit) if modules != [] else []
     if modules is None:
         files = every
     else:
@@ -198,6 +209,7 @@ class Cache:
             check_directory(self.directory, where)
         self._per_unit = tuple(per_unit)
         self._code: dict[tuple | None, str] = {}
+        self._index_read = False
         self.computed: list[str] = []
         self.reused: list[str] = []
         if self.directory is not None:
@@ -210,7 +222,11 @@ class Cache:
     def key(self, name: str, inputs: Iterable[Path] = (), extra: bytes = b"", code: Iterable[str] | None = None) -> str:
         modules = None if code is None else tuple(sorted(code))
         if modules not in self._code:
+            self._read_index()
+            parsed = len(_IMPORTS)
             self._code[modules] = code_digest(self._per_unit, modules)
+            if len(_IMPORTS) > parsed:
+                self._write_index()
         digest = hashlib.sha256(f"{self._code[modules]}\0{name}\0".encode())
         _hash_files(digest, sorted(Path(p) for p in inputs))
         digest.update(extra)
@@ -256,6 +272,33 @@ class Cache:
             digest.update(art.data)
         digest.update(_tex_versions().encode())
         return self.memo("report.pdf", lambda: compile_pdf(tex, artifacts), extra=digest.digest(), code=())
+
+    def _index_path(self) -> tuple[Path, str]:
+        key = hashlib.sha256(f"{_INDEX}\0{platform.python_version()}".encode()).hexdigest()
+        return self.directory / f"{_INDEX}--{key}{SUFFIX}", key
+
+    def _read_index(self) -> None:
+        """The imports of the sources earlier processes parsed (:data:`_IMPORTS`), once per cache;
+        an unreadable index only means parsing them again."""
+        if self.directory is None or self._index_read:
+            return
+        self._index_read = True
+        path, key = self._index_path()
+        try:
+            index = _load(path, _INDEX, key)
+        except Exception:  # noqa: BLE001 - absent, corrupt or foreign: the sources are parsed
+            return
+        if type(index) is dict:
+            for known, names in index.items():
+                if type(names) is list and all(type(n) is str for n in names):
+                    _IMPORTS.setdefault(known, tuple(names))
+
+    def _write_index(self) -> None:
+        if self.directory is None:
+            return
+        path, key = self._index_path()
+        kept = list(_IMPORTS.items())[-_INDEX_SIZE:]   # the newest: the sources as they are now
+        self._store(_INDEX, path, _dump({k: list(v) for k, v in kept}, _INDEX, key))
 
     def _store(self, name: str, path: Path, data: bytes) -> None:
         temporary = None
