@@ -124,6 +124,26 @@ def test_the_static_closure_holds_every_module_a_unit_loads():
         assert loaded and loaded <= closure, (module, sorted(loaded - closure))
 
 
+def test_the_imports_index_spares_a_second_process_the_parsing(tmp_path, monkeypatch):
+    """A key computed in a new process (``_IMPORTS`` emptied) reads the imports of unchanged sources from
+    the cache directory's index and parses none; the key is the same; a corrupt index is parsed again."""
+    import ast
+
+    unit = ("derivations.seed.formulation",)
+    monkeypatch.setattr(cache_module, "_IMPORTS", {})
+    key = Cache(tmp_path / "c").key("formulation", code=unit)
+    index = list((tmp_path / "c").glob(f"{cache_module._INDEX}--*{cache_module.SUFFIX}"))
+    assert len(index) == 1 and len(cache_module._IMPORTS) == len(module_closure(unit))
+    monkeypatch.setattr(cache_module, "_IMPORTS", {})
+    real = ast.parse
+    parsed = []
+    monkeypatch.setattr(ast, "parse", lambda *a, **k: parsed.append(a[1]) or real(*a, **k))
+    assert Cache(tmp_path / "c").key("formulation", code=unit) == key and parsed == []
+    index[0].write_bytes(index[0].read_bytes()[:-9] + b"corrupted")
+    monkeypatch.setattr(cache_module, "_IMPORTS", {})
+    assert Cache(tmp_path / "c").key("formulation", code=unit) == key and len(parsed) == len(module_closure(unit))
+
+
 def test_templates_are_in_no_units_key(monkeypatch, tmp_path):
     from derivations.report import render
 
