@@ -571,7 +571,7 @@ def _compare(args) -> int:
         from .core.files import check_input
 
         check_input(args.study, str(args.study), "study")   # a FIFO or /dev/zero: before any import
-        from .report.study import study_csv, study_json, study_results, study_section
+        from .report.study import StudyResults, study_csv, study_json, study_results, study_section
         from .study.file import load_study
 
         say = _progress(not args.quiet and (args.progress or sys.stderr.isatty()))
@@ -583,8 +583,18 @@ def _compare(args) -> int:
         own = args.study.resolve().is_relative_to(SEED_DIR.resolve())
         study = load_study(args.study, allow_outside=args.allow_outside or own)
         say(f"{study.title}: {len(study.candidates)} candidates, {len(study.corrections)} corrections")
-        results = study_results(study, workers=args.workers, scheduler=args.scheduler, progress=say,
-                                corrections=not args.no_correction, yes=args.yes)
+        cache = _cache(args)
+
+        def measured():
+            found = study_results(study, workers=args.workers, scheduler=args.scheduler, progress=say,
+                                  corrections=not args.no_correction, yes=args.yes)
+            return found.rows, found.corrections
+        # the ranking and the corrections are data, keyed by every file the study read (where they
+        # were measured, on how many workers, does not change a number)
+        rows, corrections = cache.memo("compare", measured, _study_files(args.study, study),
+                                       f"{args.study.resolve()}\0{not args.no_correction}".encode(),
+                                       code=("derivations.report.study",))
+        results = StudyResults(study, rows, corrections)
         if args.format == "json":
             sys.stdout.write(study_json(results))
         elif args.format == "csv":
@@ -605,11 +615,23 @@ def _compare(args) -> int:
                     "author": f"delay-analysis, from the study {args.study.name}", "subject": study.title,
                     "keywords": ["simulator", "time delay", "fidelity", args.study.stem], "full": False}
             # without latexmk the HTML is written and one line says the PDF is not (as build does)
-            build_report([section], meta, normalize(args.out), [], progress=say, warn=_error)
+            build_report([section], meta, normalize(args.out), [], progress=say, warn=_error, cache=cache)
             say(f"wrote the study's report to {args.out}")
         return 0
 
     return _guard(run, "compare", state)
+
+
+def _study_files(path: Path, study) -> list[Path]:
+    """The files a study read: itself, and the configurations and programs of its reference,
+    candidates and corrections."""
+    variants = [study.reference.variant] + [c.base for c in study.candidates] + [c.base for c in study.corrections]
+    files = {Path(path).resolve()}
+    for variant in filter(None, variants):
+        files |= {Path(p) for p in variant.sources}
+        if (variant.base / variant.label).is_file():   # a configuration file (not a study's own table)
+            files.add((variant.base / variant.label).resolve())
+    return sorted(files)
 
 
 def _compare_text(results) -> str:
@@ -778,6 +800,9 @@ def _parser() -> argparse.ArgumentParser:
                               "hour is refused; the estimate times its first candidates)")
     compare.add_argument("--allow-outside", action="store_true",
                          help="let the study name configurations (and their programs) outside their directories")
+    compare.add_argument("--no-cache", action="store_true", help="measure every candidate cold and store nothing")
+    compare.add_argument("--cache-dir", type=Path, metavar="DIR",
+                         help="cache directory (default .cache/, or $DERIVATIONS_CACHE), shared with build")
     compare.add_argument("--quiet", "-q", action="store_true", help="no progress lines")
     compare.add_argument("--progress", action="store_true", help="progress lines even when stderr is not a terminal")
     compare.set_defaults(run=_compare)

@@ -22,6 +22,7 @@ from ..study.ranking import rank
 from ..study.sweep import run
 from ..study.variation import spaced
 from ..core.printing import Prose
+from .cache_codec import register
 from .output import Artifact
 from .render import Section
 from .response_figures import figure_with_csv, pyplot
@@ -47,6 +48,9 @@ class StudyResults:
     study: Study
     rows: list          # ranked (derivations.study.ranking.rank)
     corrections: list   # Corrected
+
+
+register(Corrected)   # cached as data by ``compare`` (the study package knows nothing of the cache)
 
 
 def study_results(study: Study, *, workers: int | None = 1, scheduler=None, progress=lambda s: None,

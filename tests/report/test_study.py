@@ -99,6 +99,28 @@ def test_compare_cli_json(folder, capsys):
     assert doc["criterion"] == "fidelity" and len(doc["rows"]) == 2
 
 
+def test_compare_shares_the_build_cache(folder, capsys, monkeypatch):
+    """A warm ``compare`` measures nothing and prints the cold bytes; a program the study's
+    configurations read is part of the key; --no-cache stores nothing."""
+    from derivations.report import study as study_module
+
+    path = _study(folder, GOOD)
+    common = ["compare", str(path), "--workers", "1", "--format", "json", "--quiet"]
+    cache = ["--cache-dir", str(folder / "cache")]
+    assert cli.main([*common, "--no-cache"]) == 0
+    cold = capsys.readouterr().out
+    assert not (folder / "cache").exists()
+    assert cli.main([*common, *cache]) == 0 and capsys.readouterr().out == cold
+    calls = []
+    real = study_module.study_results
+    monkeypatch.setattr(study_module, "study_results", lambda *a, **k: calls.append(1) or real(*a, **k))
+    assert cli.main([*common, *cache]) == 0 and capsys.readouterr().out == cold
+    assert calls == [], "the warm compare measured the candidates again"
+    engine = folder / "engine.f"
+    engine.write_text("C     a comment\n" + engine.read_text())
+    assert cli.main([*common, *cache]) == 0 and calls == [1]
+
+
 @pytest.mark.slow
 def test_users_study_and_its_report(tmp_path, capsys):
     """The shipped user's study (examples/pi_euler/study.toml): every candidate measured, the
