@@ -94,7 +94,7 @@ def _entry_speed(repo: Path, cache: Path) -> str:
     sys.path.insert(0, str(repo))
     import pickle
 
-    import derivations.seed.contents  # noqa: F401 - registers the seed's classes with the codec
+    import derivations.seed.case_result  # noqa: F401 - registers the seed's classes with the codec
     from derivations.report import cache as cache_module
 
     read = write = pickled_read = pickled_write = 0.0

@@ -411,7 +411,8 @@ def test_audit_shares_the_build_cache(tmp_path, capsys, monkeypatch):
     cold = [call(capsys, "audit", str(config), *view, "--no-cache") for view in ((), ("--json",))]
     assert not (tmp_path / "cache").exists(), "--no-cache stores nothing"
     first = [call(capsys, "audit", str(config), *view, *cache) for view in ((), ("--json",))]
-    assert [p.name.split("--")[0] for p in (tmp_path / "cache").glob("*.entry")] == ["audit.configuration"]
+    from derivations.report.cache import SUFFIX
+    assert {p.name.split("--")[0] for p in (tmp_path / "cache").glob(f"*{SUFFIX}")} == {"audit.configuration", "imports"}
     calls = []
     real = translate_module.translate
     monkeypatch.setattr(translate_module, "translate", lambda *a, **k: calls.append(1) or real(*a, **k))
