@@ -590,10 +590,13 @@ def _compare(args) -> int:
                                   corrections=not args.no_correction, yes=args.yes)
             return found.rows, found.corrections
         # the ranking and the corrections are data, keyed by every file the study read (where they
-        # were measured, on how many workers, does not change a number)
+        # were measured, on how many workers, does not change a number); a failed candidate or
+        # correction is not kept: its failure may be the machine's (a lost worker), not the study's
         rows, corrections = cache.memo("compare", measured, _study_files(args.study, study),
                                        f"{args.study.resolve()}\0{not args.no_correction}".encode(),
-                                       code=("derivations.report.study",))
+                                       code=("derivations.report.study",), keep=lambda found: not any(
+                                           r["status"] == "failed" for r in found[0]) and not any(
+                                           c.status == "failed" for c in found[1]))
         results = StudyResults(study, rows, corrections)
         if args.format == "json":
             sys.stdout.write(study_json(results))

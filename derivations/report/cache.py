@@ -233,12 +233,14 @@ class Cache:
         return digest.hexdigest()
 
     def memo(self, name: str, compute: Callable[[], T], inputs: Iterable[Path] = (), extra: bytes = b"",
-             code: Iterable[str] | None = None) -> T:
+             code: Iterable[str] | None = None, keep: Callable[[T], bool] = lambda value: True) -> T:
         """``compute()``, or its stored value when the code, ``name``, the ``inputs`` files'
         bytes and ``extra`` are the same as when it was stored.
 
         ``code``: the modules (dotted names) that compute the value; the unit is keyed by them and
         what they import (:func:`module_closure`), every file of the package when ``None``.
+        ``keep(value)`` false: the value is returned and not stored (a result that may be the
+        machine's rather than the inputs', such as a failed worker's, is computed again next time).
         """
         if not self.enabled:
             return compute()
@@ -255,6 +257,8 @@ class Cache:
             return value
         value = compute()
         self.computed.append(name)
+        if not keep(value):
+            return value
         try:
             data = _dump(value, name, key)
         except (cache_codec.Unencodable, ValueError, RecursionError):

@@ -31,6 +31,14 @@ def test_a_value_is_computed_once_and_reused(tmp_path):
     assert again.reused == ["unit"] and again.computed == []
 
 
+def test_a_value_not_kept_is_computed_again(tmp_path):
+    compute, calls = _counter()
+    cache = Cache(tmp_path / "c")
+    assert cache.memo("unit", compute, keep=lambda v: v["value"] > 1) == {"value": 1}
+    assert cache.memo("unit", compute, keep=lambda v: v["value"] > 1) == {"value": 2}   # not stored: again
+    assert cache.memo("unit", compute) == {"value": 2} and len(calls) == 2             # kept: reused
+
+
 def test_an_input_file_is_part_of_the_key(tmp_path):
     source = tmp_path / "engine.f"
     source.write_text("      X=Y\n")
