@@ -38,17 +38,20 @@ from typing import TYPE_CHECKING, Callable
 
 from .outline import SECTION_KEYS
 from .sources import BUILTIN, REGISTRY_DIR, SEED_SOURCES
+from ..checks.registry import CheckResult, check_all, load_registry
+from ..checks.status import Status, count_statuses
+from ..core.printing import Math
 from ..report.cache import OFF, Cache
+from ..report.output import Artifact
+from ..report.render import Section
 
 if TYPE_CHECKING:
     from .case_result import CaseResult
-    from ..checks.registry import CheckResult
-    from ..report.output import Artifact
-    from ..report.render import Section
 
 # The section modules (and scipy, sympy's printers, matplotlib under them) are imported inside the
-# functions that derive: a build whose contents are all in the cache (a template edited, nothing
-# changed) reads them back without importing one (issue 22, item 2).
+# functions that derive; the modules above are the ones reading the cache and rendering import
+# anyway.  A build whose contents are all in the cache (a template edited, nothing changed) reads
+# them back without importing a section module (issue 22, item 2).
 
 __all__ = ["seed_sections", "seed_checks", "META", "SECTION_KEYS", "SEED_SOURCES"]
 
@@ -73,9 +76,7 @@ META = {
 def _case_section(result: CaseResult, title: str, cite: str, checks: list[CheckResult], intro: str,
                   entries: list, cache: Cache = OFF) -> Section:
     from .display import NOTATION
-    from ..core.printing import Math
     from ..report.pole_zero import pole_zero_artifacts
-    from ..report.render import Section
     from ..report.response_figures import mathtext
 
     rows = [c for c in checks if c.id.startswith(result.key + ".")]
@@ -104,8 +105,6 @@ def _case_section(result: CaseResult, title: str, cite: str, checks: list[CheckR
 def _parameters_section(entries: list) -> Section:
     from .parameters import infer_T_L, seed_parameters
     from .symbols import T_L as T_L_symbol
-    from ..core.printing import Math
-    from ..report.render import Section
 
     ledger, rows = infer_T_L()  # the printed zeros, from the registry
     values = seed_parameters()
@@ -125,7 +124,6 @@ def _row(check: CheckResult) -> dict:
     """A check row for the templates: formulas typeset, numbers as printed (damaged OCR cells
     as the reader should see them); :func:`seed_sections` adds its ``target``."""
     from .table2 import transcribed
-    from ..core.printing import Math
 
     row = check.to_json()
     for key in ("published", "note"):  # damaged OCR cells as a reader should see them
@@ -137,16 +135,12 @@ def _row(check: CheckResult) -> dict:
 
 
 def _summary(checks: list[CheckResult]) -> dict:
-    from ..checks.status import count_statuses
-
     counts = count_statuses(c.status for c in checks)
     return {"counts": counts, "total": len(checks)}
 
 
 def _errata_counts(checks: list[CheckResult]) -> dict:
     """The abstract's sentence and the errata's lead, counted from the checks."""
-    from ..checks.status import count_statuses
-
     counts = count_statuses(c.status for c in checks)
     formulas = sum(1 for c in checks if c.formulas)
     off = counts["transcription"] + counts["disagrees"]
@@ -161,7 +155,6 @@ def _errata_counts(checks: list[CheckResult]) -> dict:
 def _checks(computed: dict, formula_checks: list[CheckResult], delay_checks: list[CheckResult] | None = None,
             claim_checks: list[CheckResult] | None = None, case4_checks: list[CheckResult] | None = None):
     from . import algorithmic_delay, beyond, case4, frame_slip, responses
-    from ..checks.registry import check_all, load_registry
 
     entries = [e for name in ("cases_1_3.toml", "table2.toml", "multirate.toml")
                for e in load_registry(REGISTRY_DIR / name)]
@@ -187,7 +180,6 @@ def seed_checks(results: list[CaseResult]) -> list[CheckResult]:
 
 def _formulation_section() -> Section:
     from .formulation import control_ledger
-    from ..report.render import Section
 
     ledger = control_ledger()
     # the result first: the controller as the report prints it (the ledger's last step)
@@ -229,10 +221,7 @@ def _derived(progress: Callable[[str], None], cache: Cache) -> tuple[list[Sectio
     from .causes import grouped, likely_cause
     from .check_places import PLACES
     from .display import displayed
-    from ..checks.registry import load_registry
-    from ..checks.status import Status
     from ..report.checks_file import checks_artifact, section_verifications
-    from ..report.render import Section
     from ..report.results import results_artifact
     from ..report.targets import link_checks
 
