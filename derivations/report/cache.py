@@ -7,7 +7,9 @@ A value is stored under the SHA-256 of everything that determines it:
   included), with the data files of their packages, except the directories named ``per_unit``
   (the seed's programs and configurations, which enter the key only of the units that read
   them); a unit that names no modules is keyed by every file of the package.  Templates are in
-  no unit's key: they only render the data, so an edited template costs a render and latexmk;
+  no unit's key: they only render the data, so an edited template costs a render and latexmk.
+  What each source imports is parsed once and kept in the directory by the source's digest (the
+  ``imports`` entry), so a rebuild hashes the sources but parses only the changed ones;
 - the versions of Python and of the libraries that shape the output (sympy's printing,
   latex2mathml's MathML, ...);
 - the unit's name and the path and bytes of each of its own input files, and ``extra`` (the
