@@ -106,4 +106,5 @@ def test_the_compiled_response_is_cached_as_the_build_is(capsys, tmp_path, monke
     cold = _run(capsys, *args[:-2], "--no-cache")
     assert first[0] == 0 and first == again == cold
     assert len(calls) == 2        # the first run and the --no-cache run; the second read the cache
-    assert [p.name.split("--")[0] for p in (tmp_path / "cache").glob("*.entry")] == ["response.case3"]
+    # beside the unit, the index of the sources' imports its key read (report/cache.py)
+    assert {p.name.split("--")[0] for p in (tmp_path / "cache").glob("*.entry")} == {"response.case3", "imports"}
