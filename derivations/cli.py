@@ -219,9 +219,21 @@ def _user_unit(args) -> tuple[str, list[Path], bytes]:
     from .program.config import load_configuration
 
     configuration = load_configuration(args.config, allow_outside=args.allow_outside, multirate=True)
+    return "configuration", [Path(args.config)], _configuration_key(args.config, configuration, args.allow_outside)
+
+
+def _configuration_key(path: Path, configuration, *options) -> bytes:
+    """What a configuration's unit depends on beyond its file: its path (a report names it), the
+    programs it names (as read) and the command's ``options``."""
     programs = "\0".join(f"{p.name}\0{p.text}" for p in configuration.programs)
-    where = f"{Path(args.config).resolve()}\0{args.allow_outside}\0{programs}"
-    return "configuration", [Path(args.config)], where.encode("utf-8")
+    return "\0".join([str(Path(path).resolve()), *map(str, options), programs]).encode("utf-8")
+
+
+def _seed_files() -> list[Path]:
+    """The seed's programs, configurations and studies: the inputs of a unit that reads them."""
+    from .seed.sources import SEED_SOURCES
+
+    return sorted(p for d in SEED_SOURCES for p in d.iterdir() if p.is_file())
 
 
 def _known_section(key: str | None, keys) -> None:
@@ -233,31 +245,50 @@ def _known_section(key: str | None, keys) -> None:
 
 # --- audit -------------------------------------------------------------------------------
 
-def _audit_ledgers(target: str, allow_outside: bool = False, candidate: str | None = None):
-    """The configuration and the ledgers of its translation (a built-in case adds the comparison
-    with the seed's hand derivation)."""
+def _audit_ledgers(target: str, allow_outside: bool = False, candidate: str | None = None, cache=None):
+    """The audit's data (:func:`_audit_data`): the ledgers of the configuration's translation (a
+    built-in case adds the comparison with the seed's hand derivation); each target's is a unit of
+    ``cache`` (a study's candidate is computed every time)."""
     from .core.errors import InputError
-    from .loops.translate import translate
-    from .program.config import load_configuration
-    from .seed.sources import BUILTIN, builtin_configuration
-    from .seed.translation import seed_comparison
+    from .report.cache import OFF
+    from .seed.sources import BUILTIN
 
+    cache = cache or OFF
     if target in BUILTIN and candidate is None:
-        configuration = builtin_configuration(target)
-        translation = translate(configuration)
-        return configuration, translation.ledgers + [seed_comparison(target, translation)]
+        return cache.memo(f"audit.{target}", lambda: _audit_data(*_builtin_ledgers(target)), _seed_files() + _HERE,
+                          code=("derivations.seed.translation", "derivations.loops.translate"))
     if target == "case4" and candidate is None:
         # two rates: vector switch decomposition's ledgers, not the single-rate translator's
         from .seed.case4_section import audit_ledgers
 
-        return audit_ledgers()
+        return cache.memo("audit.case4", lambda: _audit_data(*audit_ledgers()), _seed_files() + _HERE,
+                          code=("derivations.seed.case4_section",))
     path = Path(target)
     if not path.is_file():
         raise InputError(target, f"neither a built-in case ({', '.join(BUILTIN)}, case4) nor a configuration file")
     if candidate is not None:
-        return _candidate_ledgers(path, candidate, allow_outside)
-    configuration = load_configuration(path, allow_outside=allow_outside)
-    return configuration, translate(configuration).ledgers
+        return _audit_data(*_candidate_ledgers(path, candidate, allow_outside))
+    from .loops.translate import translate
+    from .program.config import load_configuration
+
+    configuration = load_configuration(path, allow_outside=allow_outside)   # a bad input fails as without the cache
+    return cache.memo("audit.configuration", lambda: _audit_data(configuration, translate(configuration).ledgers),
+                      [path, *_HERE], _configuration_key(path, configuration, allow_outside),
+                      code=("derivations.loops.translate",))
+
+
+def _builtin_ledgers(target: str):
+    from .loops.translate import translate
+    from .seed.sources import builtin_configuration
+    from .seed.translation import seed_comparison
+
+    configuration = builtin_configuration(target)
+    translation = translate(configuration)
+    return configuration, translation.ledgers + [seed_comparison(target, translation)]
+
+
+#: This module's file: the units whose functions it defines (:func:`_audit_data`) are keyed by it too.
+_HERE = [Path(__file__)]
 
 
 def _candidate_ledgers(path: Path, name: str, allow_outside: bool):
@@ -302,38 +333,51 @@ def _counts(ledgers) -> dict[str, int]:
     return dict(sorted(counts.items()))
 
 
-def _audit_json(configuration, ledgers) -> dict:
+def _audit_data(configuration, ledgers) -> dict:
+    """What the audit prints, as data (the cached unit): the configuration's title and file, and
+    each step with its results as sympy text, as TeX and laid out in Unicode text (``pretty``, the
+    text view's; the JSON view is the rest)."""
+    from .core.ledger import _shown
+    from .core.terminal import pretty
+
     def step(q):
+        items = q.result if isinstance(q.result, (list, tuple)) else [q.result]
         return {"index": q.index, "action": q.action, "cite": q.cite, "check": q.check,
-                "evidence": q.evidence, "result": _shown_text(q), "tex": [m.tex for m in q.math()]}
+                "evidence": q.evidence, "result": _shown_text(q), "tex": [m.tex for m in q.math()],
+                "pretty": [pretty(_shown(item)) for item in items]}
     return {"configuration": configuration.title, "file": str(configuration.path or ""),
             "verified": _counts(ledgers),
             "ledgers": [{"title": L.title, "cite": L.cite, "steps": [step(q) for q in L.steps]}
                         for L in ledgers]}
 
 
+def _audit_json(data: dict) -> dict:
+    return dict(data, ledgers=[dict(L, steps=[{k: v for k, v in q.items() if k != "pretty"} for q in L["steps"]])
+                               for L in data["ledgers"]])
+
+
 def _audit(args) -> int:
     def run() -> int:
-        configuration, ledgers = _audit_ledgers(args.target, args.allow_outside, args.candidate)
+        data = _audit_ledgers(args.target, args.allow_outside, args.candidate, _cache(args))
         if args.json:
-            print(json.dumps(_audit_json(configuration, ledgers), indent=1, ensure_ascii=False, allow_nan=False))
+            print(json.dumps(_audit_json(data), indent=1, ensure_ascii=False, allow_nan=False))
             return 0
-        from .core.ledger import _shown
-        from .core.terminal import pretty, prose_text
+        from .core.terminal import prose_text
 
         def indented(text: str, by: str) -> str:
             return "\n".join(by + line.rstrip() for line in text.split("\n"))
 
-        print(f"{prose_text(configuration.title)} ({configuration.path or args.target})")
+        ledgers = data["ledgers"]
+        print(f"{prose_text(data['configuration'])} ({data['file'] or args.target})")
         for number, ledger in enumerate(ledgers, 1):
-            print(f"\nLedger {number}/{len(ledgers)}: {prose_text(ledger.title)}"
-                  + (f"  [{ledger.cite}]" if ledger.cite else ""))
-            for q in ledger.steps:
-                print(f"  {q.index:>2}. {prose_text(q.action)}" + (f"  [{q.cite}]" if q.cite else ""))
-                for item in (q.result if isinstance(q.result, (list, tuple)) else [q.result]):
-                    print(indented(pretty(_shown(item)), "        "))
-                print(f"      {q.check}: {prose_text(q.evidence)}")
-        counts = _counts(ledgers)
+            print(f"\nLedger {number}/{len(ledgers)}: {prose_text(ledger['title'])}"
+                  + (f"  [{ledger['cite']}]" if ledger["cite"] else ""))
+            for q in ledger["steps"]:
+                print(f"  {q['index']:>2}. {prose_text(q['action'])}" + (f"  [{q['cite']}]" if q["cite"] else ""))
+                for text in q["pretty"]:
+                    print(indented(text, "        "))
+                print(f"      {q['check']}: {prose_text(q['evidence'])}")
+        counts = data["verified"]
         print(f"\n{sum(counts.values())} steps in {len(ledgers)} ledgers, each verified when recorded: "
               + ", ".join(f"{n} {kind}" for kind, n in counts.items()))
         return 0
@@ -478,16 +522,13 @@ def _response(args) -> int:
             from .seed.case4_response import model as case4_model
             model = case4_model()
         elif args.case is not None:
-            from .seed.sources import SEED_SOURCES
-            sources = sorted(p for d in SEED_SOURCES for p in d.iterdir() if p.is_file())
             model = cache.memo(f"response.case{args.case}", lambda: analyse(builtin_configuration(
-                f"case{args.case}")).model, sources, code=code)
+                f"case{args.case}")).model, _seed_files(), code=code)
         else:
             cfg = load(args.config, allow_outside=args.allow_outside)
             if uses_translator(cfg):
-                programs = "\0".join(f"{p.name}\0{p.text}" for p in cfg.programs)
                 model = cache.memo("response.configuration", lambda: analyse(cfg).model, [Path(args.config)],
-                                   f"{Path(args.config).resolve()}\0{programs}".encode(), code=code)
+                                   _configuration_key(args.config, cfg), code=code)
             else:  # the transition matrix over the common period: not cached (no FactoredRational data)
                 model = analyse(cfg).model
         try:
@@ -530,7 +571,7 @@ def _compare(args) -> int:
         from .core.files import check_input
 
         check_input(args.study, str(args.study), "study")   # a FIFO or /dev/zero: before any import
-        from .report.study import study_csv, study_json, study_results, study_section
+        from .report.study import StudyResults, study_csv, study_json, study_results, study_section
         from .study.file import load_study
 
         say = _progress(not args.quiet and (args.progress or sys.stderr.isatty()))
@@ -542,8 +583,21 @@ def _compare(args) -> int:
         own = args.study.resolve().is_relative_to(SEED_DIR.resolve())
         study = load_study(args.study, allow_outside=args.allow_outside or own)
         say(f"{study.title}: {len(study.candidates)} candidates, {len(study.corrections)} corrections")
-        results = study_results(study, workers=args.workers, scheduler=args.scheduler, progress=say,
-                                corrections=not args.no_correction, yes=args.yes)
+        cache = _cache(args)
+
+        def measured():
+            found = study_results(study, workers=args.workers, scheduler=args.scheduler, progress=say,
+                                  corrections=not args.no_correction, yes=args.yes)
+            return found.rows, found.corrections
+        # the ranking and the corrections are data, keyed by every file the study read (where they
+        # were measured, on how many workers, does not change a number); a failed candidate or
+        # correction is not kept: its failure may be the machine's (a lost worker), not the study's
+        rows, corrections = cache.memo("compare", measured, _study_files(args.study, study),
+                                       f"{args.study.resolve()}\0{not args.no_correction}".encode(),
+                                       code=("derivations.report.study",), keep=lambda found: not any(
+                                           r["status"] == "failed" for r in found[0]) and not any(
+                                           c.status == "failed" for c in found[1]))
+        results = StudyResults(study, rows, corrections)
         if args.format == "json":
             sys.stdout.write(study_json(results))
         elif args.format == "csv":
@@ -564,11 +618,23 @@ def _compare(args) -> int:
                     "author": f"delay-analysis, from the study {args.study.name}", "subject": study.title,
                     "keywords": ["simulator", "time delay", "fidelity", args.study.stem], "full": False}
             # without latexmk the HTML is written and one line says the PDF is not (as build does)
-            build_report([section], meta, normalize(args.out), [], progress=say, warn=_error)
+            build_report([section], meta, normalize(args.out), [], progress=say, warn=_error, cache=cache)
             say(f"wrote the study's report to {args.out}")
         return 0
 
     return _guard(run, "compare", state)
+
+
+def _study_files(path: Path, study) -> list[Path]:
+    """The files a study read: itself, and the configurations and programs of its reference,
+    candidates and corrections."""
+    variants = [study.reference.variant] + [c.base for c in study.candidates] + [c.base for c in study.corrections]
+    files = {Path(path).resolve()}
+    for variant in filter(None, variants):
+        files |= {Path(p) for p in variant.sources}
+        if (variant.base / variant.label).is_file():   # a configuration file (not a study's own table)
+            files.add((variant.base / variant.label).resolve())
+    return sorted(files)
 
 
 def _compare_text(results) -> str:
@@ -659,6 +725,9 @@ def _parser() -> argparse.ArgumentParser:
                             "against Table 1's family, then its translation)")
     audit.add_argument("--allow-outside", action="store_true",
                        help="let the configuration name program files outside its own directory")
+    audit.add_argument("--no-cache", action="store_true", help="derive the ledgers cold and store nothing")
+    audit.add_argument("--cache-dir", type=Path, metavar="DIR",
+                       help="cache directory (default .cache/, or $DERIVATIONS_CACHE), shared with build")
     audit.set_defaults(run=_audit)
 
     check = sub.add_parser(
@@ -734,6 +803,9 @@ def _parser() -> argparse.ArgumentParser:
                               "hour is refused; the estimate times its first candidates)")
     compare.add_argument("--allow-outside", action="store_true",
                          help="let the study name configurations (and their programs) outside their directories")
+    compare.add_argument("--no-cache", action="store_true", help="measure every candidate cold and store nothing")
+    compare.add_argument("--cache-dir", type=Path, metavar="DIR",
+                         help="cache directory (default .cache/, or $DERIVATIONS_CACHE), shared with build")
     compare.add_argument("--quiet", "-q", action="store_true", help="no progress lines")
     compare.add_argument("--progress", action="store_true", help="progress lines even when stderr is not a terminal")
     compare.set_defaults(run=_compare)
