@@ -11,7 +11,7 @@ import functools
 
 import sympy as sp
 
-__all__ = ["generic_atoms", "canonical", "factored", "vanishes", "presented", "LONG"]
+__all__ = ["generic_atoms", "canonical", "factored", "vanishes", "presented", "tree_size", "EXACT_LIMIT", "LONG"]
 
 
 def generic_atoms(exprs):
@@ -50,6 +50,30 @@ def generic_atoms(exprs):
         else:
             forward[atom] = dummy(atom)
     return forward, backward
+
+
+#: The size (nodes of the expression tree, :func:`tree_size`) up to which an exact reduction is
+#: attempted: a ledger's exact check (:mod:`derivations.core.ledger`), a joined loop's cancel in
+#: the symbols (:func:`derivations.loops.interconnection.joined`), a symbolic fraction's cancel
+#: before its evaluation (:func:`derivations.core.numeric.fraction_at`).  Beyond it the cost of
+#: ``cancel`` grows with the product of the polynomials' terms over the generic atoms: the
+#: (GM_0)^T of a fourth-order plant with two symbolic damping ratios has 38,393 nodes over twelve
+#: exponentials of omega sqrt(zeta - 1) sqrt(zeta + 1), and its exact comparison with its partial
+#: fractions (38,909 nodes) did not finish in ten minutes (issue 22, item 0), where the largest
+#: such expression of the seed and the examples has fewer than 3,000.  A node count rather than a
+#: time limit, so that the same inputs give the same ledger, the same report.
+EXACT_LIMIT = 20_000
+
+
+def tree_size(expr, limit: int = EXACT_LIMIT) -> int:
+    """The nodes of ``expr``'s expression tree, counted up to ``limit + 1`` (enough to say that it
+    is larger than ``limit``): a deterministic measure of what an exact reduction would face."""
+    count = 0
+    for _ in sp.preorder_traversal(sp.sympify(expr)):
+        count += 1
+        if count > limit:
+            break
+    return count
 
 
 class _NotRational(Exception):

@@ -8,7 +8,9 @@ A step is verified the moment it is recorded:
     ``result - expected`` reduces to zero (``expand``, ``cancel``, then ``simplify``).
 ``numeric``
     exactness out of reach: the difference is evaluated at seeded random points with
-    50-digit arithmetic and must vanish to 1e-30 relative.
+    50-digit arithmetic and must vanish to 1e-30 relative.  The exact reductions are not
+    attempted at all on a difference larger than :data:`EXACT_LIMIT` (nodes of its expression
+    tree, a deterministic bound): the evidence says so and gives the size.
 ``cross-check``
     a numeric route (e.g. scipy) agrees with the symbolic result: the whole result compared
     normwise, to a tolerance from the one table (:mod:`derivations.core.agreement`).
@@ -28,15 +30,17 @@ import zlib
 from dataclasses import dataclass, field
 from typing import Any
 
+import mpmath
 import numpy as np
 import sympy as sp
 
 from .agreement import TOLERANCES, Tolerance, normwise
-from .algebra import vanishes
+from .algebra import EXACT_LIMIT, tree_size, vanishes
 from .errors import DerivationError
 from .printing import Math, Prose, to_latex
 
-__all__ = ["Ledger", "Step", "identical"]
+__all__ = ["Ledger", "Step", "identical", "EXACT_LIMIT"]
+
 
 _POINTS = 6
 _DIGITS = 50
@@ -127,15 +131,25 @@ def _sample(sym: sp.Symbol, rng: random.Random):
     return sp.Rational(rng.randint(-1500, 1500), 1000) + sp.I * sp.Rational(rng.randint(-1500, 1500), 1000)
 
 
-def _numerically_zero(diff: sp.Expr, scale: sp.Expr, seed: str) -> tuple[bool, str, float]:
+def _numerically_zero(diff: sp.Expr, scale: sp.Expr, seed: str, compiled: bool = False) -> tuple[bool, str, float]:
+    """Whether ``diff`` vanishes, relative to ``scale``, at seeded random points (50 digits).
+
+    ``compiled``: each side evaluated by a function that :func:`sympy.lambdify` writes once for
+    mpmath at 50 digits, rather than by ``subs`` and ``N`` per point, whose walk of the tree at each
+    point is what costs on a difference beyond :data:`EXACT_LIMIT` (a minute at six points).
+    """
     rng = random.Random(zlib.crc32(seed.encode()))
     symbols = sorted(diff.free_symbols | scale.free_symbols, key=lambda q: q.name)
+    if compiled:
+        at = [_at_points(e, symbols) for e in (diff, scale)]
+    else:
+        at = [lambda point, e=e: sp.N(e.subs(point), _DIGITS) for e in (diff, scale)]
     worst = sp.Float(0)
     for _ in range(_POINTS):
         point = {q: _sample(q, rng) for q in symbols}
-        d = abs(sp.N(diff.subs(point), _DIGITS))
+        d = abs(at[0](point))
         # an equation's label side (G(s)) has no value; it scales nothing
-        scaled = abs(sp.N(scale.subs(point), _DIGITS))
+        scaled = abs(at[1](point))
         m = max(scaled, sp.Float(1)) if scaled.is_number else sp.Float(1)
         if not d.is_number:
             return False, "not a number at a sample point", float("nan")
@@ -144,6 +158,20 @@ def _numerically_zero(diff: sp.Expr, scale: sp.Expr, seed: str) -> tuple[bool, s
         worst = max(worst, d / m)
     return (bool(worst <= _RTOL), f"max rel. difference {float(worst):.1e} at {_POINTS} seeded random points",
             float(worst))
+
+
+def _at_points(expr: sp.Expr, symbols: list):
+    """``point -> expr`` at the point (50-digit mpmath, as a sympy number), compiled once; an
+    expression with an undefined function (a label side, G(s)) by ``subs``."""
+    if expr.atoms(sp.core.function.AppliedUndef) or any(not q.is_Symbol for q in expr.free_symbols):
+        return lambda point: sp.N(expr.subs(point), _DIGITS)
+    fn = sp.lambdify(symbols, expr, "mpmath")
+
+    def at(point):
+        with mpmath.workdps(_DIGITS):
+            args = [mpmath.mpmathify(sp.N(point[q], _DIGITS)) for q in symbols]
+            return sp.sympify(fn(*args))
+    return at
 
 
 def identical(result, expected, seed: str = "identical") -> tuple[str, str] | None:
@@ -158,17 +186,21 @@ def _verdict(result, expected, seed: str) -> tuple[str, str, float, float] | Non
     if len(got) != len(want):
         return None
     diffs = [sp.sympify(g) - sp.sympify(w) for g, w in zip(got, want)]
-    if all(_exactly_zero(d) for d in diffs):
+    bounded = all(tree_size(d, EXACT_LIMIT) <= EXACT_LIMIT for d in diffs)
+    if bounded and all(_exactly_zero(d) for d in diffs):
         return "exact", "result - expected reduces to 0", 0.0, 0.0
     evidence, worst = [], 0.0
     for k, (d, w) in enumerate(zip(diffs, want)):
-        ok, text, measured = _numerically_zero(d, sp.sympify(w), f"{seed}/{k}")
+        ok, text, measured = _numerically_zero(d, sp.sympify(w), f"{seed}/{k}", compiled=not bounded)
         if not ok:
             return None
         evidence.append(text)
         worst = max(worst, measured)
-    return ("numeric", evidence[0] if len(evidence) == 1 else "; ".join(sorted(set(evidence))), worst,
-            float(_RTOL))
+    text = evidence[0] if len(evidence) == 1 else "; ".join(sorted(set(evidence)))
+    if not bounded:
+        text = (f"exact reduction not attempted, the difference having more than {EXACT_LIMIT:,} nodes "
+                f"(the ledger's bound); {text}")
+    return "numeric", text, worst, float(_RTOL)
 
 
 @dataclass

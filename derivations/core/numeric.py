@@ -30,10 +30,10 @@ import mpmath
 import numpy as np
 import sympy as sp
 
-from .algebra import generic_atoms
+from .algebra import EXACT_LIMIT, canonical, generic_atoms, tree_size
 from .symbols import z
 
-__all__ = ["require_numeric", "number", "FactoredRational", "factored", "coefficients", "coefficients_at", "fraction_at",
+__all__ = ["require_numeric", "number", "FactoredRational", "factored", "coefficients", "coefficients_at", "fraction_at", "sides_at",
            "compiled", "evaluate", "tf_eval",
            "product_values", "impulse_coefficients", "merged_poles"]
 
@@ -132,23 +132,28 @@ def fraction_at(expr, values: dict, var=z, *, dps: int = 30) -> tuple[list, list
     when two roots coincide (:data:`_COMMON_ROOT`), the exact cancel at the values is the fallback.
     An identically zero function gives ``([], [1])``.
     """
-    from .algebra import canonical
-
-    expr = canonical(expr)
+    # beyond the exact bound the fraction is taken as written (one fraction, no gcd): the check for
+    # roots common to N and D at the values below is what the cancel would have removed
+    expr = canonical(expr) if tree_size(expr, EXACT_LIMIT) <= EXACT_LIMIT else sp.together(expr)
     with mpmath.workdps(dps):
-        sides = _sides_at(expr, values, var, dps)
+        sides = sides_at(expr, values, var, dps)
         if sides is not None and not _common_roots(*sides):
             return sides
         at_values = canonical(sp.sympify(expr).subs(values))   # the exact fallback
-        return _sides_at(at_values, {}, var, dps) or ([], [mpmath.mpf(1)])
+        return sides_at(at_values, {}, var, dps) or ([], [mpmath.mpf(1)])
 
 
-def _sides_at(expr, values: dict, var, dps: int):
-    """(N, D) coefficients of the fraction ``expr`` at ``values`` (mpmath, D monic, real where the
-    imaginary parts are rounding); ``([], [1])`` when N vanishes there."""
+def sides_at(expr, values: dict, var=z, dps: int = 30):
+    """(N, D) coefficients of the fraction ``expr`` at ``values`` as it is written, not cancelled
+    (mpmath, D monic, real where the imaginary parts are rounding); ``([], [1])`` when N vanishes
+    there, ``None`` when D's leading coefficient does (an exact cancel must decide).  The
+    arithmetic is mpmath's current precision: call it within ``mpmath.workdps(dps)``."""
     num, den = sp.fraction(sp.sympify(expr))
     sides = []
     for side in (num, den):
+        if tree_size(side, EXACT_LIMIT) > EXACT_LIMIT:
+            sides.append(_coefficients_by_terms(side, values, var, dps))
+            continue
         coeffs = [require_numeric(sp.sympify(c).subs(values), var, "a coefficient at the parameter values")
                   for c in sp.Poly(side, var).all_coeffs()]
         sides.append([_mp(c, dps) for c in coeffs])
@@ -167,6 +172,46 @@ def _sides_at(expr, values: dict, var, dps: int):
             raise ValueError("the transfer function has complex coefficients at the parameter values")
         cn, cd = [mpmath.re(q) for q in cn], [mpmath.re(q) for q in cd]
     return cn, cd
+
+
+def _coefficients_by_terms(side, values: dict, var, dps: int) -> list:
+    """The coefficients of the polynomial ``side`` in ``var`` at ``values`` (mpmath, highest power
+    first), summed term by term: its atoms (e^{x}, e^{-x}, square roots) held as symbols
+    (:func:`~derivations.core.algebra.generic_atoms`, e^{-x} as a symbol of its own), the
+    polynomial expanded over the rationals, each monomial evaluated from the atoms' values.
+
+    For a side beyond :data:`~derivations.core.algebra.EXACT_LIMIT`, where ``Poly(side, var)``
+    with symbolic coefficients and ``subs`` per coefficient took seconds per side (a
+    fourth-order plant with two lightly damped modes: 5.5 s against 0.6 s).  The sum is taken
+    with twice ``dps`` digits, so that the cancellation among the terms costs no digit of the
+    ``dps`` returned.
+    """
+    forward, backward = generic_atoms([side])
+    e = side.xreplace(forward)
+    inverse: dict = {}
+
+    def invert(power):
+        if power.base not in inverse:
+            inverse[power.base] = sp.Dummy(f"{power.base.name}_inv")
+            backward[inverse[power.base]] = 1 / backward[power.base]
+        return inverse[power.base] ** (-power.exp)
+
+    e = e.replace(lambda q: q.is_Pow and q.base in backward and q.exp.is_negative, invert)
+    gens = [var] + sorted(e.free_symbols - {var}, key=sp.default_sort_key)
+    poly = sp.Poly(e, *gens, domain=sp.QQ)
+    with mpmath.workdps(2 * dps):
+        at = [_mp(require_numeric(sp.sympify(backward.get(g, g)).subs(values), var,
+                                  "a coefficient at the parameter values"), 2 * dps) for g in gens[1:]]
+        degree = poly.degree(var)
+        out = [mpmath.mpf(0)] * (degree + 1)
+        for monomial, c in poly.terms():
+            term = mpmath.mpf(c.p) / c.q
+            for x, k in zip(at, monomial[1:]):
+                if k:
+                    term *= x ** k
+            out[degree - monomial[0]] += term
+    with mpmath.workdps(dps):
+        return [+q for q in out]
 
 
 def _common_roots(cn: list, cd: list) -> bool:

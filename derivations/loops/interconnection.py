@@ -20,11 +20,12 @@ from ..core.ledger import Ledger
 from .algebra import frequency_values, unit_circle_points
 from ..difference.signals import SignalTable
 from ..core.symbols import s, z
-from ..core.algebra import canonical, factored, presented
+from ..core.algebra import EXACT_LIMIT, canonical, factored, presented, tree_size
 from ..transforms.z_domain import ZEquation
 from .solve import linear_part, solve_linear
 
-__all__ = ["processor_relations", "plant_symbol", "plant_discrete", "connect", "ratio", "HOLD_SAMPLED"]
+__all__ = ["processor_relations", "plant_symbol", "plant_discrete", "plant_at_values", "joined", "connect",
+           "ratio", "HOLD_SAMPLED"]
 
 #: The symbol printed for a hold sampled at its own instants.
 HOLD_SAMPLED = sp.Symbol("(M_0)^T")
@@ -94,6 +95,46 @@ def plant_discrete(ledger: Ledger, path: PlantPath, T: sp.Symbol, values: dict, 
                        tf_eval(numz, denz, points), evaluation_tolerance(numz, denz, points),
                        "scipy.signal.cont2discrete (zoh)")
     return H
+
+
+def plant_at_values(H: sp.Expr, values: dict) -> sp.Expr:
+    """(GM_0)^T of :func:`plant_discrete` at the parameter ``values``: N/D in z as the residue
+    route writes it (coprime, so not cancelled), each coefficient evaluated with 30 digits
+    (:func:`~derivations.core.numeric.sides_at`, D monic) and taken as the exact rational of that
+    value, so that a loop joined with it is cancelled over the rationals, in milliseconds.
+    """
+    import mpmath
+
+    from ..core.numeric import sides_at
+
+    with mpmath.workdps(30):
+        num, den = sides_at(H, values, z, 30)
+    return (sp.Poly([sp.Rational(sp.Float(c, 30)) for c in num] or [0], z).as_expr()
+            / sp.Poly([sp.Rational(sp.Float(c, 30)) for c in den], z).as_expr())
+
+
+def joined(compact: sp.Expr, plants: dict, values: dict) -> tuple[sp.Expr, bool]:
+    """A ratio of the loop algebra with each plant's (GM_0)^T written out in z, and whether it is
+    taken at the parameter values.
+
+    ``compact`` is the ratio in the symbols (GM_0)^T (:func:`ratio`), ``plants`` maps them to
+    their expressions (:func:`plant_discrete`).  In the symbols when the joined expression has at
+    most :data:`~derivations.core.algebra.EXACT_LIMIT` nodes: one cancelled fraction
+    (:func:`~derivations.core.algebra.canonical`).  Beyond it (a PID on a fourth-order plant with two
+    symbolic damping ratios: the plant alone has 38,393 nodes over twelve exponentials, and the
+    closed loop's cancel did not finish in ten minutes, issue 22 item 0) the ratio is joined at the
+    parameter values: ``compact`` (exact in the symbols, and so in the ledger) with the values
+    substituted and each plant at its 30-digit values (:func:`plant_at_values`), cancelled over the
+    rationals.  A figure, a table, a frequency response need the numbers; the symbolic fraction
+    would be one no one reads.  The translator verifies either form against the programs executed
+    frame by frame, and its step says which form it holds.
+    """
+    if not plants:
+        return compact, False
+    written = compact.xreplace(plants)
+    if tree_size(written, EXACT_LIMIT) <= EXACT_LIMIT:
+        return canonical(written), False
+    return canonical(compact.subs(values).xreplace({P: plant_at_values(H, values) for P, H in plants.items()})), True
 
 
 def connect(ledger: Ledger, computers: Mapping[str, Computer], plant: tuple[PlantPath, ...], signals: SignalTable,

@@ -28,7 +28,8 @@ from ..program.model import Computer, Configuration, Cut
 from ..difference.rules import ComputerEquations, difference_equations, iterate
 from ..core.errors import InputError, NoUniqueSolution
 from ..difference.execution import execute, execute_computer, parameter_floats
-from .interconnection import connect, processor_relations, ratio
+from .interconnection import connect, joined, processor_relations, ratio
+from ..core.algebra import EXACT_LIMIT
 from ..core.ledger import Ledger
 from ..difference.signals import SignalTable
 from ..core.algebra import canonical, presented
@@ -195,7 +196,8 @@ def _cut_equations(cfg, signals, ledger, base: ComputerTranslation, cut: Cut,
     return ce, zs
 
 
-def _check_against_execution(cfg, ledger, wanted, H, explicit, signals, cite, floats, frame_time):
+def _check_against_execution(cfg, ledger, wanted, H, explicit, signals, cite, floats, frame_time,
+                             at_values: bool = False):
     impulse = np.zeros(FRAMES)
     impulse[0] = 1.0
     rest = np.zeros(FRAMES)
@@ -212,7 +214,10 @@ def _check_against_execution(cfg, ledger, wanted, H, explicit, signals, cite, fl
     value = impulse_coefficients(explicit.subs(cfg.values), FRAMES)
     # rounding in the executed programs scales with their largest signal, not with the output's
     largest = max([1.0] + [float(np.max(np.abs(q - base[k]))) for k, q in run.items()])
-    ledger.cross_check(f"{wanted.name}: impulse response at the parameter values", cite, presented(sp.Symbol("{%s}" % wanted.latex), H),
+    held = (f" (its $(GM_0)^T$ written out at the parameter values: in the symbols the joined ratio has more "
+            f"than {EXACT_LIMIT:,} nodes, the ledger's bound for an exact reduction)") if at_values else ""
+    ledger.cross_check(f"{wanted.name}: impulse response at the parameter values{held}", cite,
+                       presented(sp.Symbol("{%s}" % wanted.latex), H),
                        value, reference, "series", f"the programs executed frame by frame under the timing ({FRAMES} frames"
                        f"{', the plant by its matrix exponential' if cfg.plant else ''}; less the response to no input; "
                        "relative to the largest signal, at least 1)", floor=largest)
@@ -318,8 +323,9 @@ def translate(cfg: Configuration) -> "Translation":
         H = {}
         for w in wanted:
             H[w.name] = ratio(ledger, w, solution, signals, cite)
-            explicit = canonical(H[w.name].xreplace(plants)) if plants else H[w.name]
-            _check_against_execution(cfg, ledger, w, H[w.name], explicit, signals, cite, floats, frame_time)
+            explicit, at_values = joined(H[w.name], plants, cfg.values)
+            _check_against_execution(cfg, ledger, w, H[w.name], explicit, signals, cite, floats, frame_time,
+                                     at_values)
             tfs[w.name], compact[w.name] = explicit, H[w.name]
         all_plants.update(plants)
         data[cut] = {"ledger": ledger, "solution": solution, "H": H}

@@ -45,6 +45,7 @@ from ..core.algebra import canonical
 from ..core.errors import InputError
 from ..core.numeric import FactoredRational, factored
 from ..core.symbols import s as _s, z as _z
+from ..loops.interconnection import joined
 from ..program.model import Configuration, Wanted
 # the shared result types live with the interface (base.py); named here too for older callers
 from .base import HybridResponse, ResponseModel, UnstableLoopError, closed_loop_wanted
@@ -165,7 +166,7 @@ def _transfer_function(work: Configuration, name: str, translation) -> sp.Expr:
         out = translation.signals.output(w.output).symbol
         if loop is not None and out in loop.solution:
             H = canonical(sp.diff(loop.solution[out], translation.signals.outside(w.input).symbol))
-            return canonical(H.xreplace(translation.plant_symbols)) if translation.plant_symbols else H
+            return joined(H, translation.plant_symbols, work.values)[0]
     from ..loops.translate import translate  # the expensive step: only when the translation lacks it
 
     return translate(work).transfer_functions[name]
