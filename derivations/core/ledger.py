@@ -33,6 +33,7 @@ from typing import Any
 import mpmath
 import numpy as np
 import sympy as sp
+from sympy.printing.pycode import MpmathPrinter
 
 from .agreement import TOLERANCES, Tolerance, normwise
 from .algebra import EXACT_LIMIT, tree_size, vanishes
@@ -160,12 +161,23 @@ def _numerically_zero(diff: sp.Expr, scale: sp.Expr, seed: str, compiled: bool =
             float(worst))
 
 
+class _FlatPrinter(MpmathPrinter):
+    """mpmath code with each sum and product one call on a list (``fsum``, ``fprod``): a sum of
+    thousands of terms printed as ``a + b + ...`` is a nesting too deep for Python's compiler."""
+
+    def _print_Add(self, expr, order=None):
+        return f"{self._module_format('mpmath.fsum')}([{', '.join(self._print(q) for q in expr.args)}])"
+
+    def _print_Mul(self, expr):
+        return f"{self._module_format('mpmath.fprod')}([{', '.join(self._print(q) for q in expr.args)}])"
+
+
 def _at_points(expr: sp.Expr, symbols: list):
     """``point -> expr`` at the point (50-digit mpmath, as a sympy number), compiled once; an
     expression with an undefined function (a label side, G(s)) by ``subs``."""
     if expr.atoms(sp.core.function.AppliedUndef) or any(not q.is_Symbol for q in expr.free_symbols):
         return lambda point: sp.N(expr.subs(point), _DIGITS)
-    fn = sp.lambdify(symbols, expr, "mpmath")
+    fn = sp.lambdify(symbols, expr, [{"mpmath": mpmath}, "mpmath"], printer=_FlatPrinter)
 
     def at(point):
         with mpmath.workdps(_DIGITS):

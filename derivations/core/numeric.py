@@ -177,7 +177,7 @@ def sides_at(expr, values: dict, var=z, dps: int = 30):
 def _coefficients_by_terms(side, values: dict, var, dps: int) -> list:
     """The coefficients of the polynomial ``side`` in ``var`` at ``values`` (mpmath, highest power
     first), summed term by term: its atoms (e^{x}, e^{-x}, square roots) held as symbols
-    (:func:`~derivations.core.algebra.generic_atoms`, e^{-x} as a symbol of its own), the
+    (:func:`~derivations.core.algebra.generic_atoms`, e^{-x} and 1/x as symbols of their own), the
     polynomial expanded over the rationals, each monomial evaluated from the atoms' values.
 
     For a side beyond :data:`~derivations.core.algebra.EXACT_LIMIT`, where ``Poly(side, var)``
@@ -193,10 +193,11 @@ def _coefficients_by_terms(side, values: dict, var, dps: int) -> list:
     def invert(power):
         if power.base not in inverse:
             inverse[power.base] = sp.Dummy(f"{power.base.name}_inv")
-            backward[inverse[power.base]] = 1 / backward[power.base]
+            backward[inverse[power.base]] = 1 / backward.get(power.base, power.base)
         return inverse[power.base] ** (-power.exp)
 
-    e = e.replace(lambda q: q.is_Pow and q.base in backward and q.exp.is_negative, invert)
+    # a negative power of an atom or a symbol (e^{-x}, 1/omega) is a generator of its own
+    e = e.replace(lambda q: q.is_Pow and q.base.is_Symbol and q.exp.is_Integer and q.exp < 0, invert)
     gens = [var] + sorted(e.free_symbols - {var}, key=sp.default_sort_key)
     poly = sp.Poly(e, *gens, domain=sp.QQ)
     with mpmath.workdps(2 * dps):

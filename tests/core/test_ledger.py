@@ -100,3 +100,27 @@ def test_a_mark_names_the_latest_step_for_the_report_links():
     ledger.step("square", "algebra", z**2, z * z)
     ledger.mark("case.x", "case.y")
     assert ledger.to_data()["marks"] == {"case.x": 2, "case.y": 2}
+
+
+def test_a_difference_beyond_the_exact_bound_is_verified_numerically_and_says_so():
+    """Issue 22 item 0: the exact reductions are not attempted beyond core.algebra.EXACT_LIMIT (a node
+    count, the same for the same inputs); the step is still verified, at seeded points in 50 digits,
+    and a wrong one still refused.  Here an exact check would succeed: the bound is what stops it."""
+    from derivations.core.algebra import EXACT_LIMIT, tree_size
+
+    def product(n):
+        return sp.Mul(sp.Add(*[a ** k * z ** (k % 7) / (k + 1) for k in range(n)]), 1 + z)
+
+    big = product(1500)
+    assert tree_size(sp.expand(big) - big) > EXACT_LIMIT
+    ledger = Ledger("t")
+    ledger.step("expand", "algebra", sp.expand(big), big)
+    step = ledger.steps[-1]
+    assert step.check == "numeric" and step.evidence.startswith("exact reduction not attempted")
+    assert f"more than {EXACT_LIMIT:,} nodes" in step.evidence and "6 seeded random points" in step.evidence
+    assert step.measured <= 1e-2 * step.tolerance
+    with pytest.raises(DerivationError, match="does not verify"):
+        ledger.step("expand", "algebra", sp.expand(big) * (1 + sp.Rational(1, 10 ** 25)), big)
+    # below the bound the same kind of step is exact
+    ledger.step("expand", "algebra", sp.expand(product(50)), product(50))
+    assert ledger.steps[-1].check == "exact"

@@ -69,3 +69,25 @@ def test_fraction_at_values_without_a_gcd_there_and_the_exact_fallback():
     assert [float(q) for q in num] == [2.0] and [float(q) for q in den] == [1.0, -0.5]
     # vanishing at the values
     assert fraction_at(a * H, {a: 0, b: sp.Rational(3, 10)}) == ([], [1])
+
+
+def test_a_large_side_is_summed_term_by_term_to_the_same_digits(monkeypatch):
+    """Issue 22 item 0: beyond core.algebra.EXACT_LIMIT, sides_at expands a side over its atoms held
+    as symbols (e^{x} and e^{-x} apart, square roots) and sums the monomials' values; it gives the
+    coefficients that Poly(side, z) and subs give, to 30 digits."""
+    import mpmath
+
+    import derivations.core.numeric as numeric
+
+    w, zeta, T = sp.symbols("omega zeta T", positive=True)
+    d = sp.sqrt(zeta - 1) * sp.sqrt(zeta + 1)
+    H = ((z - 1) * sp.exp(-zeta * w * T) * sp.cosh(d * w * T).rewrite(sp.exp) + sp.sqrt(2) * z ** 2 / w) \
+        / (z ** 3 - sp.exp(-2 * zeta * w * T) * z + sp.exp(zeta * w * T) / 3)
+    values = {w: 3, zeta: sp.Rational(3, 10), T: sp.Rational(1, 20)}
+    with mpmath.workdps(30):
+        small = numeric.sides_at(H, values)
+        monkeypatch.setattr(numeric, "EXACT_LIMIT", 5)
+        large = numeric.sides_at(H, values)
+    for a, b in zip(small, large):
+        assert len(a) == len(b) and len(a) > 1
+        assert all(abs(p - q) <= mpmath.mpf("1e-28") * max(1, abs(p)) for p, q in zip(a, b))

@@ -61,3 +61,28 @@ def test_a_pair_and_a_lag_at_the_values_without_an_exact_gcd():
     num, den = sp.fraction(shown)
     assert not shown.has(sp.I) and sp.degree(num, z) == 2 and sp.degree(den, z) == 3
     assert float(sp.Poly(den, z).all_coeffs()[0]) == 1.0 and H.has(T)
+
+
+def test_a_loop_joined_beyond_the_exact_bound_is_taken_at_the_values(monkeypatch):
+    """Issue 22 item 0: beyond core.algebra.EXACT_LIMIT a ratio with the plant written out is the
+    compact ratio at the values with the plant's 30-digit (GM_0)^T, cancelled over the rationals;
+    it is the symbolic one at the values, and says which it is."""
+    import derivations.loops.interconnection as ic
+    from derivations.loops.interconnection import joined
+    from derivations.transforms.zoh import zoh_residues
+
+    w, zeta, k, T = sp.symbols("omega_n zeta K T", positive=True)
+    s, P = sp.Symbol("s"), sp.Symbol("P")
+    H = zoh_residues(w ** 2 / (s ** 2 + 2 * zeta * w * s + w ** 2), s, z, T)
+    compact = k * P / (1 + k * P)
+    values = {w: 3, zeta: sp.Rational(3, 10), k: sp.Rational(3, 2), T: sp.Rational(1, 20)}
+    symbolic, at_values = joined(compact, {P: H}, values)
+    assert not at_values and symbolic.has(T)
+    monkeypatch.setattr(ic, "EXACT_LIMIT", 10)
+    numeric, at_values = joined(compact, {P: H}, values)
+    assert at_values and numeric.free_symbols == {z}
+    num, den = sp.fraction(numeric)
+    assert sp.degree(num, z) == 1 and sp.degree(den, z) == 2 and all(c.is_Rational for c in sp.Poly(den, z).all_coeffs())
+    for q in (sp.exp(sp.I * sp.Rational(7, 10)), sp.Rational(-1, 3), 2 * sp.I):
+        exact = complex(sp.N(symbolic.subs(values).subs(z, q), 30))
+        assert abs(complex(sp.N(numeric.subs(z, q), 30)) - exact) <= 1e-25 * abs(exact)

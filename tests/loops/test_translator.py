@@ -70,3 +70,64 @@ def test_translation_api():
     assert set(tr.sources) == {"control.f", "engine.f", "aero.f", "smart.f"}
     assert set(tr.transfer_functions) == {"G", "G1", "G2", "closed"}
     assert all(H.free_symbols <= {z, *tr.configuration.values} for H in tr.transfer_functions.values())
+
+
+_FOURTH = '''title = "A PID on a fourth-order plant"
+[parameters]
+GP = { symbol = "K_P", value = "0.8" }
+GI = { symbol = "K_I", value = "0.2" }
+GD = { symbol = "K_D", value = "0.05" }
+DT = { symbol = "T", value = "0.05" }
+W1 = { symbol = "omega_1", value = "2", positive = true }
+Z1 = { symbol = "zeta_1", value = "0.2", positive = true }
+W2 = { symbol = "omega_2", value = "8", positive = true }
+Z2 = { symbol = "zeta_2", value = "0.1", positive = true }
+[computer.CPU]
+frame_time = "DT"
+programs = ["pid.f"]
+calls = ["PID"]
+reads = { YC = "outside", Y = "plant" }
+writes = ["U"]
+[[plant]]
+title = "two lightly damped modes"
+input = "U"
+output = "Y"
+numerator = ["W1*W1*W2*W2"]
+denominator = [[1, "2*Z1*W1", "W1*W1"], [1, "2*Z2*W2", "W2*W2"]]
+[transfer.closed]
+output = "Y"
+input = "YC"
+'''
+
+
+@pytest.mark.slow
+def test_a_pid_on_two_lightly_damped_modes_is_translated_within_the_exact_bound(tmp_path):
+    """Issue 22 item 0 (benchmarks/translator.py's fourth-order plant): with zeta_1, zeta_2 symbolic
+    the plant's (GM_0)^T has twelve exponentials of omega sqrt(zeta - 1) sqrt(zeta + 1), its exact
+    check against the partial fractions and the closed loop's exact cancel did not finish in ten
+    minutes.  Both are beyond core.algebra.EXACT_LIMIT now: the first step verified numerically and
+    saying so, the closed loop taken at the parameter values, checked against the executed program."""
+    import shutil
+    from pathlib import Path
+
+    import numpy as np
+
+    from derivations.core.numeric import fraction_at
+    from derivations.loops.translate import translate
+    from derivations.program.config import load_configuration
+
+    shutil.copy(Path(__file__).parents[2] / "examples" / "pid_tustin" / "pid.f", tmp_path / "pid.f")
+    (tmp_path / "system.toml").write_text(_FOURTH)
+    cfg = load_configuration(tmp_path / "system.toml")
+    tr = translate(cfg)
+    steps = tr.loops[0].ledger.steps
+    plant = next(q for q in steps if q.action.startswith("zero-order hold and sampler"))
+    assert plant.check == "numeric" and plant.evidence.startswith("exact reduction not attempted")
+    assert plant.measured <= 1e-2 * plant.tolerance
+    execution = next(q for q in steps if q.action.startswith("closed: impulse response"))
+    assert "written out at the parameter values" in execution.action and execution.check == "cross-check"
+    assert execution.measured <= 1e-2 * execution.tolerance
+    assert tr.compact["closed"].has(sp.Symbol("{(GM_0)^T}")) and tr.transfer_functions["closed"].free_symbols == {z}
+    num, den = fraction_at(tr.transfer_functions["closed"], cfg.values)
+    # order 7: the plant's four poles, the PID's two (z = 1, z = 0) and the frame's delay (u written at frame end)
+    assert len(den) == 8 and max(abs(complex(p)) for p in np.roots([float(c) for c in den])) < 1
