@@ -10,7 +10,8 @@ A step is verified the moment it is recorded:
     exactness out of reach: the difference is evaluated at seeded random points with
     50-digit arithmetic and must vanish to 1e-30 relative.  The exact reductions are not
     attempted at all on a difference larger than :data:`EXACT_LIMIT` (nodes of its expression
-    tree, a deterministic bound): the evidence says so and gives the size.
+    tree, a deterministic bound): the evidence says so, and the points are evaluated by one
+    compiled function.
 ``cross-check``
     a numeric route (e.g. scipy) agrees with the symbolic result: the whole result compared
     normwise, to a tolerance from the one table (:mod:`derivations.core.agreement`).
@@ -41,7 +42,6 @@ from .errors import DerivationError
 from .printing import Math, Prose, to_latex
 
 __all__ = ["Ledger", "Step", "identical", "EXACT_LIMIT"]
-
 
 _POINTS = 6
 _DIGITS = 50
@@ -137,7 +137,8 @@ def _numerically_zero(diff: sp.Expr, scale: sp.Expr, seed: str, compiled: bool =
 
     ``compiled``: each side evaluated by a function that :func:`sympy.lambdify` writes once for
     mpmath at 50 digits, rather than by ``subs`` and ``N`` per point, whose walk of the tree at each
-    point is what costs on a difference beyond :data:`EXACT_LIMIT` (a minute at six points).
+    point is what costs on a difference beyond :data:`EXACT_LIMIT` (the fourth-order plant's step
+    was still evaluating after a minute; compiled, the whole step takes 1.8 s).
     """
     rng = random.Random(zlib.crc32(seed.encode()))
     symbols = sorted(diff.free_symbols | scale.free_symbols, key=lambda q: q.name)

@@ -33,8 +33,8 @@ import sympy as sp
 from .algebra import EXACT_LIMIT, canonical, generic_atoms, tree_size
 from .symbols import z
 
-__all__ = ["require_numeric", "number", "FactoredRational", "factored", "coefficients", "coefficients_at", "fraction_at", "sides_at",
-           "compiled", "evaluate", "tf_eval",
+__all__ = ["require_numeric", "number", "FactoredRational", "factored", "coefficients", "coefficients_at", "fraction_at",
+           "sides_at", "compiled", "evaluate", "tf_eval",
            "product_values", "impulse_coefficients", "merged_poles"]
 
 
@@ -130,10 +130,11 @@ def fraction_at(expr, values: dict, var=z, *, dps: int = 30) -> tuple[list, list
     Gaussian integers (minutes for a PID on a second-order plant, issue 22).  A factor common to N
     and D only at these values (a zero placed on a pole) is what the exact cancel would remove:
     when two roots coincide (:data:`_COMMON_ROOT`), the exact cancel at the values is the fallback.
-    An identically zero function gives ``([], [1])``.
+    An identically zero function gives ``([], [1])``.  Beyond
+    :data:`~derivations.core.algebra.EXACT_LIMIT` ``expr`` is brought to one fraction without a gcd
+    (``together``) and a large side's coefficients are summed term by term (:func:`sides_at`): the
+    common-root test is then what stands for the symbolic cancel.
     """
-    # beyond the exact bound the fraction is taken as written (one fraction, no gcd): the check for
-    # roots common to N and D at the values below is what the cancel would have removed
     expr = canonical(expr) if tree_size(expr, EXACT_LIMIT) <= EXACT_LIMIT else sp.together(expr)
     with mpmath.workdps(dps):
         sides = sides_at(expr, values, var, dps)

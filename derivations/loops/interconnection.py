@@ -127,7 +127,9 @@ def joined(compact: sp.Expr, plants: dict, values: dict) -> tuple[sp.Expr, bool]
     substituted and each plant at its 30-digit values (:func:`plant_at_values`), cancelled over the
     rationals.  A figure, a table, a frequency response need the numbers; the symbolic fraction
     would be one no one reads.  The translator verifies either form against the programs executed
-    frame by frame, and its step says which form it holds.
+    frame by frame, and its step says which form it holds; its transfer function is then this
+    fraction in z alone (``results.json``'s ``symbolic`` shows it so), the compact ratio the
+    symbolic one.
     """
     if not plants:
         return compact, False

@@ -29,10 +29,9 @@ from ..difference.rules import ComputerEquations, difference_equations, iterate
 from ..core.errors import InputError, NoUniqueSolution
 from ..difference.execution import execute, execute_computer, parameter_floats
 from .interconnection import connect, joined, processor_relations, ratio
-from ..core.algebra import EXACT_LIMIT
 from ..core.ledger import Ledger
 from ..difference.signals import SignalTable
-from ..core.algebra import canonical, presented
+from ..core.algebra import EXACT_LIMIT, canonical, presented
 from ..core.symbols import z
 from ..core.numeric import impulse_coefficients
 from ..transforms.z_domain import ZEquation, z_equations
