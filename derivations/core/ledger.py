@@ -176,7 +176,7 @@ class _FlatPrinter(MpmathPrinter):
 def _at_points(expr: sp.Expr, symbols: list):
     """``point -> expr`` at the point (50-digit mpmath, as a sympy number), compiled once; an
     expression with an undefined function (a label side, G(s)) by ``subs``."""
-    if expr.atoms(sp.core.function.AppliedUndef) or any(not q.is_Symbol for q in expr.free_symbols):
+    if expr.atoms(sp.core.function.AppliedUndef):
         return lambda point: sp.N(expr.subs(point), _DIGITS)
     fn = sp.lambdify(symbols, expr, [{"mpmath": mpmath}, "mpmath"], printer=_FlatPrinter)
 
