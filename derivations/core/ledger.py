@@ -178,7 +178,7 @@ def _at_points(expr: sp.Expr, symbols: list):
     expression with an undefined function (a label side, G(s)) by ``subs``."""
     if expr.atoms(sp.core.function.AppliedUndef):
         return lambda point: sp.N(expr.subs(point), _DIGITS)
-    fn = sp.lambdify(symbols, expr, [{"mpmath": mpmath}, "mpmath"], printer=_FlatPrinter)
+    fn = sp.lambdify(symbols, expr, [{"mpmath": mpmath}, "mpmath"], printer=_FlatPrinter, dummify=True)
 
     def at(point):
         with mpmath.workdps(_DIGITS):
