@@ -367,6 +367,13 @@ def parse_program(text: str, name: str, free: bool = False) -> ProgramFile:
     InputError
         A syntax error or a statement outside the supported subset, at ``name:line``.
     """
+    # a study parses the same few texts for every candidate it rewrites and measures: the parse
+    # is memoized by its inputs (the result is frozen; an error is raised again, never stored)
+    return _parse_program(text, name, bool(free))
+
+
+@functools.lru_cache(maxsize=64)
+def _parse_program(text: str, name: str, free: bool) -> ProgramFile:
     from fparser.two import Fortran2003 as F
     from fparser.two.utils import FparserException
 

@@ -101,11 +101,28 @@ def _reference(reference):
     return continuous_reference(num, den)
 
 
-def _ratio(model: HybridModel, reference):
+def _ratio(model: HybridModel, reference, own=None):
+    """omega -> the fundamental of d/d_c, over the reference's response if there is one (``own``:
+    the fundamental's function, if the caller already has one)."""
+    own = own or (lambda w: model.response(w).fundamental)
     ref = _reference(reference)
     if ref is None:
-        return lambda w: model.response(w).fundamental
-    return lambda w: model.response(w).fundamental / ref(w)
+        return own
+    return lambda w: own(w) / ref(w)
+
+
+def _on_grids(f):
+    """``f`` (a function of an omega array) remembering its values per grid: :func:`effective_delay`
+    asks for the fundamental on the same dense grid twice (alone and over the reference)."""
+    values: dict[bytes, np.ndarray] = {}
+
+    def g(w):
+        w = np.asarray(w, dtype=float)
+        key = w.tobytes() + str(w.shape).encode()
+        if key not in values:
+            values[key] = f(w)
+        return values[key].copy()
+    return g
 
 
 @dataclass(frozen=True)
@@ -155,8 +172,8 @@ def effective_delay(model: HybridModel, reference=None, *, points: int = 200) ->
     difference).  Without a reference tau_e includes the closed loop's own lag (its
     dynamics); against the system simulated (a reference) it is the simulator's excess delay.
     """
-    own = lambda w: model.response(w).fundamental  # noqa: E731
-    F = _ratio(model, reference)
+    own = _on_grids(lambda w: model.response(w).fundamental)
+    F = _ratio(model, reference, own)
     w180, _, _ = _first_180(own, model.T)
     end = w180 if w180 is not None else np.pi / model.T
     grid, phase = None, None

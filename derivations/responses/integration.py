@@ -8,6 +8,7 @@ names are the seed's (:mod:`derivations.seed.integration_tables`).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import sympy as sp
 
@@ -69,9 +70,16 @@ def integration_recursion(delta) -> Recursion:
     Substituting after the reading keeps float advance ratios (an optimizer's Δ) from
     spoiling the exact cancellation of G(z, Δ)'s common factors.
     """
-    rec = recursion(integrator_z(Delta))
+    rec = _symbolic_recursion()
     value = sp.sympify(delta)
     return Recursion(tuple(c.subs(Delta, value) for c in rec.a), tuple(c.subs(Delta, value) for c in rec.b))
+
+
+@lru_cache(maxsize=1)
+def _symbolic_recursion() -> Recursion:
+    """Eq. 10 read from G(z, Δ) with Δ a symbol: the same for every advance ratio, so read once
+    (a correction's optimizer asks for dozens of ratios; sympy expressions are immutable)."""
+    return recursion(integrator_z(Delta))
 
 
 def from_recursion(rec: Recursion) -> sp.Expr:

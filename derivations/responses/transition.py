@@ -104,12 +104,39 @@ class TransitionModel(ResponseModel, Sinusoidal, Sampled):
             return
         raise UnstableLoopError(self.where, self.poles)
 
+    @functools.cached_property
+    def _schur(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(U, Z, Phi): Phi = Z U Z^H, U upper triangular (the complex Schur form), and Phi as
+        complex, computed once per model."""
+        U, Z = scipy.linalg.schur(self.Phi, output="complex")
+        return U, Z, self.Phi.astype(complex)
+
     def _steady(self, omega: np.ndarray) -> np.ndarray:
-        """S_0 for d_c = e^{jbt}, one row per b of ``omega``: (pI - Phi) S_0 = sum_j Gamma_j e^{jb tau_j}."""
+        """S_0 for d_c = e^{jbt}, one row per b of ``omega``: (pI - Phi) S_0 = sum_j Gamma_j e^{jb tau_j}.
+
+        Solved on Phi's Schur form: (pI - U) y = Z^H r is triangular for every p at once, so a
+        test frequency costs back substitutions (n^2) rather than a factorization of its own (n^3).
+        Z is unitary and one step of refinement on the residual follows, so the normwise backward
+        error is the LU solve's (or smaller) on every shipped configuration.  Every product is an
+        elementwise sum in a fixed order, so a frequency's value does not depend on the others
+        evaluated with it: a root finder refining a grid's bracket one point at a time sees the
+        grid's values (a BLAS product's rounding changes with the batch's size and threads).
+        """
         p = np.exp(1j * omega * self.T)
-        lhs = p[:, None, None] * np.eye(len(self.Phi))[None] - self.Phi[None]
-        rhs = np.exp(1j * np.outer(omega, self.taus)) @ self.Gamma.T
-        return np.linalg.solve(lhs, rhs[..., None])[..., 0]
+        rhs = (np.exp(1j * np.outer(omega, self.taus)) @ self.Gamma.T).T
+        U, Z, Phi = self._schur
+        S = self._triangular(p, rhs)
+        residual = rhs - (p * S - _product(Phi, S))
+        return (S + self._triangular(p, residual)).T
+
+    def _triangular(self, p: np.ndarray, rhs: np.ndarray) -> np.ndarray:
+        """(pI - Phi)^{-1} r for each column r of ``rhs`` and its p, by the Schur form's back substitution."""
+        U, Z, _ = self._schur
+        y = _product(Z.conj().T, rhs)           # Z^H r, one column per p
+        for j in range(len(U) - 1, -1, -1):     # by columns of U: y_j, then its share of the rows above
+            y[j] /= p - U[j, j]
+            y[:j] += U[:j, j, None] * y[j]
+        return _product(Z, y)
 
     def _segments(self, omega: np.ndarray):
         """(start, h, states) for each segment of the period, for d_c = e^{jbt} at every b of ``omega``
@@ -206,6 +233,15 @@ class TransitionModel(ResponseModel, Sinusoidal, Sampled):
                 g = plant.C[0] @ (Phi @ S[list(xs)] + Gamma[:, 0] * S[u])
             out[n] = np.imag(g * np.exp(1j * omega * kk * self.T))
         return out
+
+
+def _product(A: np.ndarray, X: np.ndarray) -> np.ndarray:
+    """A X, column by column of A in order: each entry a sum in a fixed order, whatever the number of
+    columns of X (:meth:`TransitionModel._steady`: a frequency's value independent of the batch)."""
+    out = np.zeros((A.shape[0], X.shape[1]), dtype=complex)
+    for j in range(A.shape[1]):
+        out += A[:, j, None] * X[j]
+    return out
 
 
 def _norm(plant: HeldPlant) -> float:

@@ -185,3 +185,30 @@ def test_the_plant_readout_by_quadrature_agrees_with_van_loans_exponential(path)
     below = omega <= np.pi / model.T
     fundamental, expected = values[below, 4], reference[below, 4]
     assert np.max(np.abs(fundamental - expected) / np.abs(expected)) < 1e-12
+
+
+@pytest.mark.parametrize("name", ["case2", "jsbsim_global5000_altitude_hold"])
+def test_the_steady_state_is_the_lu_solves_and_independent_of_the_batch(name):
+    # the Schur route's normwise backward error is no worse than LU's (within 4x), and a frequency
+    # evaluated alone gives the same bits as on a grid: first_limit and effective_delay bracket a
+    # root on a grid and refine it one point at a time
+    cfg = builtin_configuration(name) if name in BUILTIN else load_configuration(EXAMPLES / name / "system.toml")
+    m = transition_model(cfg)
+    omega = np.linspace(0.01, np.pi / m.T, 2001)
+    p = np.exp(1j * omega * m.T)
+    lhs = p[:, None, None] * np.eye(len(m.Phi))[None] - m.Phi[None]
+    rhs = np.exp(1j * np.outer(omega, m.taus)) @ m.Gamma.T
+    norms = np.linalg.norm(lhs, ord=2, axis=(1, 2))
+
+    def backward(S):
+        return np.max(np.linalg.norm(np.einsum("fij,fj->fi", lhs, S) - rhs, axis=1)
+                      / (norms * np.linalg.norm(S, axis=1) + np.linalg.norm(rhs, axis=1)))
+
+    ours, lu = m._steady(omega), np.linalg.solve(lhs, rhs[..., None])[..., 0]
+    assert backward(ours) <= 4 * backward(lu) + 1e-18
+    assert normwise(ours, lu) < 1e-11
+    picked = [0, 1, 1000, 2000]
+    alone = np.vstack([m._steady(omega[k:k + 1]) for k in picked])
+    assert np.array_equal(alone, ours[picked])
+    assert np.array_equal(np.array([m.response(omega[k:k + 1]).fundamental[0] for k in picked]),
+                          m.response(omega).fundamental[picked])
