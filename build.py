@@ -8,9 +8,17 @@ The command line is :mod:`derivations.cli` (``python build.py --help``)::
     python build.py audit case1           # a derivation's ledgers, step by step
     python build.py check                 # every check against the pinned statuses
 """
+import os
 import sys
 
-from derivations.cli import main
+# BLAS on one thread, set before numpy loads (issue 22 item 1): the build's matrices are small
+# (at most a few dozen states), so BLAS threads add only their spinning, about a seventh of a cold
+# build's CPU on two cores, and a thread count's rounding changes figure data's last digits from
+# machine to machine.  A caller's own setting wins.
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
+
+from derivations.cli import main  # noqa: E402
 
 if __name__ == "__main__":
     sys.exit(main())
