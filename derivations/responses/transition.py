@@ -19,9 +19,9 @@ sum_j Gamma_j e^{jb tau_j}, p = e^{jbT}, and walking one period from it gives th
 d(kT + tau) = p^k g(tau), whose Fourier coefficients are the A_i + jB_i of Eq. 16 at
 omega_i = b + 2 pi i/T:  (1/T) int_0^T g(tau) e^{-j omega_i tau} d tau, piece by piece (a held
 register: constant, in closed form; a plant output C x: Gauss-Legendre quadrature of its exact
-held-input trajectory, exact to rounding).  Every test frequency is walked at once (one batched
-solve, one matrix product per event), so the cost is linear in the events per period and nearly
-flat in the number of frequencies.
+held-input trajectory, exact to rounding).  Every test frequency is walked at once (back substitutions
+on Phi's Schur form, made once per model, then one matrix product per event), so the cost is linear
+in the events per period and nearly flat in the number of frequencies.
 
 It shares nothing with the residue route (translator, z-domain, vector switch) but the
 FORTRAN parser, the configuration model and the one held-input plant
@@ -124,9 +124,8 @@ class TransitionModel(ResponseModel, Sinusoidal, Sampled):
         """
         p = np.exp(1j * omega * self.T)
         rhs = (np.exp(1j * np.outer(omega, self.taus)) @ self.Gamma.T).T
-        U, Z, Phi = self._schur
         S = self._triangular(p, rhs)
-        residual = rhs - (p * S - _product(Phi, S))
+        residual = rhs - (p * S - _product(self._schur[2], S))
         return (S + self._triangular(p, residual)).T
 
     def _triangular(self, p: np.ndarray, rhs: np.ndarray) -> np.ndarray:
