@@ -136,3 +136,15 @@ def test_latin1_and_declared_symbols_in_comments_are_accepted():
 def test_a_control_character_is_refused():
     with pytest.raises(InputError, match=r"^cc\.f:2: control character U\+0007"):
         parse_program(_program("C     bell \x07", "      X=Y"), "cc.f")
+
+
+def test_a_parse_is_memoized_and_an_error_is_raised_again():
+    # a study parses the same texts for every candidate: one parse per process, its result frozen;
+    # a refused text is refused every time (an error is never what the memo holds)
+    text = "      SUBROUTINE A\n      X = Y + 1\n      END\n"
+    assert parse_program(text, "a.f") is parse_program(text, "a.f")
+    assert parse_program(text, "b.f") is not parse_program(text, "a.f")   # errors name their file
+    bad = "      SUBROUTINE A\n      X = Y +\n      END\n"
+    for _ in range(2):
+        with pytest.raises(InputError, match=r"a\.f:2"):
+            parse_program(bad, "a.f")
