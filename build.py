@@ -13,8 +13,8 @@ import sys
 
 # BLAS on one thread, set before numpy loads (issue 22 item 1): the build's matrices are small
 # (at most a few dozen states), so BLAS threads add only their spinning, about a seventh of a cold
-# build's CPU on two cores, and a thread count's rounding changes figure data's last digits from
-# machine to machine.  A caller's own setting wins.
+# build's CPU on two shared cores.  The outputs are the same bytes either way.  A caller's own
+# setting wins.
 for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_var, "1")
 
