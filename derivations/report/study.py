@@ -31,11 +31,11 @@ __all__ = ["StudyResults", "study_results", "study_section", "study_json", "stud
            "COLUMNS", "MARGIN_COLUMNS", "OVERLAY_MAX", "LEDGER_MAX", "columns"]
 
 #: The table's columns: (row key, heading, format).
-COLUMNS = (("amplitude_db", "amplitude (dB)", "{:+.3f}"), ("phase_deg", "phase (deg)", "{:+.2f}"),
-           ("excess_delay_s", "excess delay (ms)", "ms"), ("alias_db", "first alias (dB down)", "{:.1f}"),
-           ("band_wT", "Table 2 band (ωT)", "{:.3f}"), ("max_pole", "largest |p|", "{:.5f}"))
+COLUMNS = (("amplitude_db", "amplitude (dB)", "{:+z.3f}"), ("phase_deg", "phase (deg)", "{:+z.2f}"),
+           ("excess_delay_s", "excess delay (ms)", "ms"), ("alias_db", "first alias (dB down)", "{:z.1f}"),
+           ("band_wT", "Table 2 band (ωT)", "{:z.3f}"), ("max_pole", "largest |p|", "{:z.5f}"))
 #: With ``margins = true``, also these columns.
-MARGIN_COLUMNS = (("gain_margin_db", "gain margin (dB)", "{:.2f}"), ("phase_margin_deg", "phase margin (deg)", "{:.1f}"))
+MARGIN_COLUMNS = (("gain_margin_db", "gain margin (dB)", "{:z.2f}"), ("phase_margin_deg", "phase margin (deg)", "{:z.1f}"))
 #: Curves on the overlay figure at most: the best ones, and the worst for contrast.
 OVERLAY_MAX = 6
 #: A study with more candidates carries no rewrite ledgers in its section (``audit STUDY
@@ -67,7 +67,7 @@ def _fmt(value, how: str) -> str:
     if value is None or (isinstance(value, float) and math.isnan(value)):
         return "—"
     if how == "ms":
-        return f"{value * 1000:+.2f}"
+        return f"{value * 1000:+z.2f}"
     return how.format(value)
 
 
@@ -102,7 +102,7 @@ def conclusion(results: StudyResults) -> str:
         if c.status != "ok":
             parts.append(f"The correction of {c.name} failed.")
             continue
-        moved = "; ".join(f"{q['target']} {q['offset']:+.2f}: {c.shown(q['value'])}" for q in c.sensitivity)
+        moved = "; ".join(f"{q['target']} {q['offset']:+z.2f}: {c.shown(q['value'])}" for q in c.sensitivity)
         bound = (" It lies on a bound of the search: the criterion may improve beyond it." if c.at_bound else "")
         parts.append(f"Correction ({c.name}): Δ = {', '.join(f'{d:.6f}' for d in c.deltas)} for "
                      f"{', '.join(c.targets)} gives {c.shown(c.value)} ({moved}); the statement to use: "
@@ -212,7 +212,7 @@ def study_section(results: StudyResults, key: str = "study", stem: str | None = 
 def _correction_row(c: Corrected) -> dict:
     return {"name": Prose(c.name), "targets": ", ".join(c.targets), "deltas": ", ".join(f"{d:.6f}" for d in c.deltas),
             "value": c.shown(c.value), "statements": list(c.statements), "evaluations": c.evaluations,
-            "sensitivity": "; ".join(f"{q['target']} {q['offset']:+.2f}: {c.shown(q['value'])}" for q in c.sensitivity),
+            "sensitivity": "; ".join(f"{q['target']} {q['offset']:+z.2f}: {c.shown(q['value'])}" for q in c.sensitivity),
             "at_bound": c.at_bound}
 
 

@@ -100,17 +100,17 @@ def _four(results: StudyResults) -> str:
     same = abs(rewritten["fidelity"] - four["fidelity"])
     rate = four["fidelity"] - three["fidelity"]
     both = slow["fidelity"] - four["fidelity"]
-    return (f"Case 4's two-rate loop mismatches Case 1 by {four['amplitude_db']:+.2f} dB and {four['phase_deg']:+.2f} deg "
-            f"(fidelity {four['fidelity']:.4f}), against Case 3's {three['amplitude_db']:+.2f} dB and "
-            f"{three['phase_deg']:+.2f} deg ({three['fidelity']:.4f}). Case 3 with its simulation computer alone "
+    return (f"Case 4's two-rate loop mismatches Case 1 by {four['amplitude_db']:+z.2f} dB and {four['phase_deg']:+z.2f} deg "
+            f"(fidelity {four['fidelity']:.4f}), against Case 3's {three['amplitude_db']:+z.2f} dB and "
+            f"{three['phase_deg']:+z.2f} deg ({three['fidelity']:.4f}). Case 3 with its simulation computer alone "
             f"rewritten to 75 ms, Case 4's rates, gives {rewritten['fidelity']:.4f} "
             + (f"({'the same as Case 4' if same == 0 else f'within {same:.1e} of Case 4'}: the rewrite is Case 4, "
                "whose elements sit on the computers as Case 3's "
                f"do), so the {'loss' if rate > 0 else 'gain'} of {abs(rate):.4f} from Case 3 to Case 4 is the slower "
                "simulation frame alone. " if same < 1e-6 else
                f"({same:.4f} from Case 4: the rewrite does not reproduce Case 4's loop). ")
-            + f"With both computers at 75 ms the fidelity is {slow['fidelity']:.4f} ({slow['amplitude_db']:+.2f} dB, "
-            f"{slow['phase_deg']:+.2f} deg), {'more' if both < 0 else 'less'} faithful than Case 4 by {abs(both):.4f}: "
+            + f"With both computers at 75 ms the fidelity is {slow['fidelity']:.4f} ({slow['amplitude_db']:+z.2f} dB, "
+            f"{slow['phase_deg']:+z.2f} deg), {'more' if both < 0 else 'less'} faithful than Case 4 by {abs(both):.4f}: "
             + ("slowing the flight control computer too, which changes its control law's own discretisation, "
                "offsets part of the slower simulation's mismatch, so a slower synchronous loop can "
                "imitate Case 1 better than the two-rate one." if both < 0 else

@@ -10,7 +10,8 @@ import pytest
 
 from derivations import cli
 from derivations.core.errors import InputError
-from derivations.report.study import study_csv, study_json, study_results, study_section
+from derivations.report.study import (COLUMNS, MARGIN_COLUMNS, _fmt, study_csv, study_json, study_results,
+                                      study_section)
 from derivations.seed.sources import CONFIGS_DIR, PROGRAMS_DIR
 from derivations.study.file import load_study
 
@@ -145,3 +146,13 @@ def test_margins_of_the_declared_open_loop(folder):
     assert row["gain_margin_db"] == pytest.approx(m.gain_margin_db, rel=1e-9)
     assert row["phase_margin_deg"] == pytest.approx(m.phase_margin_deg, rel=1e-9)
     assert "gain margin (dB)" in study_section(results).data["columns"]
+
+
+@pytest.mark.parametrize("column", COLUMNS + MARGIN_COLUMNS, ids=lambda c: c[0])
+def test_a_zero_to_rounding_prints_one_way(column):
+    """A value zero to rounding (rectangular + rectangular's phase mismatch, about 1e-13 deg) prints
+    the same whichever side of zero a processor's last bit puts it: never "-0.00" on one machine
+    and "+0.00" on another."""
+    key, _, how = column
+    assert _fmt(-1e-13, how) == _fmt(1e-13, how), key
+    assert "-" not in _fmt(-1e-13, how), key
