@@ -132,6 +132,31 @@ def _shown(label, expr) -> list:
     return shown
 
 
+def _partial_fractions_shown(label, terms: list) -> list:
+    """``label = `` the sum of the partial fractions (GM_0)^T of Sec. II.D's plant, or, where a
+    term is a fraction too wide for the line, ``label = R_1 + ... + R_k`` and each term R_i on a
+    line of its own: one line holding them all was shrunk to a hairline (a fourth-order plant's
+    four terms, 2,400 LaTeX characters), and a term alone is shrunk, if at all, to a readable size."""
+    whole = sp.Eq(label, sp.Add(*terms, evaluate=False), evaluate=False)
+    if len(terms) < 2 or widest_fraction(to_latex(whole)) <= FRACTION_CHARS:
+        return [whole]
+    names = [sp.Symbol(f"R_{{{k}}}") for k in range(1, len(terms) + 1)]
+    return [sp.Eq(label, sp.Add(*names, evaluate=False), evaluate=False)] + [
+        sp.Eq(name, term, evaluate=False) for name, term in zip(names, terms)]
+
+
+#: A fraction whose side is longer (printed characters, :func:`~.render.widest_fraction`) is shrunk
+#: to under half its size to fit the PDF's line: too small to read.
+LEGIBLE_CHARS = 2 * FRACTION_CHARS
+
+
+def _partial_fractions_data(label, terms: list) -> dict:
+    """``GM0``: the partial fractions' lines (:func:`_partial_fractions_shown`); ``GM0_legible``:
+    whether the PDF can print them at a readable size (the HTML scrolls a wide formula instead)."""
+    lines = [Math.of(q) for q in _partial_fractions_shown(label, terms)]
+    return {"GM0": lines, "GM0_legible": all(widest_fraction(q.tex) <= LEGIBLE_CHARS for q in lines)}
+
+
 #: a rational with a larger denominator was written as a decimal (0.0125, 12.566370614359172):
 #: it is shown as one, not as 125/10000 or a sixteen-digit fraction
 _DECIMAL_DENOMINATOR = 1000
@@ -224,8 +249,7 @@ def case_data(tr: Translation, key: str | None = None, figures: bool = False) ->
         P = plant_symbol(k, len(cfg.plant))
         plant.append({"title": configured(p.title), "input": p.input, "output": p.output,
                       "G": Math.of(sp.Eq(sp.Symbol("G(s)"), _decimals(sp.factor(p.G)), evaluate=False)),
-                      "GM0": Math.of(sp.Eq(P, sp.Add(*zoh_partial_fractions(p.G, s, z, cfg.timing.frame_time),
-                                                     evaluate=False), evaluate=False)),
+                      **_partial_fractions_data(P, zoh_partial_fractions(p.G, s, z, cfg.timing.frame_time)),
                       "numeric": _numeric(tr.plant_symbols[P], cfg, p.key) if P in tr.plant_symbols else None})
     tfs = []
     causes = None

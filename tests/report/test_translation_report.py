@@ -195,3 +195,32 @@ def test_parameter_values_written_as_decimals_print_as_decimals():
 
     assert _decimals(sp.Rational(6283185307179586, 500000000000000)) == sp.Float("12.566370614359172", 17)
     assert _decimals(sp.Rational(1, 20)) == sp.Rational(1, 20) and _decimals(sp.Rational(1, 3)) == sp.Rational(1, 3)
+
+
+def test_wide_partial_fractions_are_shown_one_term_a_line():
+    """A plant whose partial fractions are each wider than a line (two lightly damped modes with
+    symbolic damping ratios) is shown as (GM_0)^T = R_1 + ... + R_k and each R_i on its own line,
+    not as one hairline; the terms shown are the terms; a short sum stays on one line."""
+    import sympy as sp
+    from derivations.core.symbols import T, s, z
+    from derivations.report.render import FRACTION_CHARS, widest_fraction
+    from derivations.report.translation import _partial_fractions_shown
+    from derivations.core.printing import to_latex
+    from derivations.transforms.zoh import zoh_partial_fractions
+
+    label = sp.Symbol("{(GM_0)^T}")
+    w1, w2, z1, z2 = sp.symbols("omega_1 omega_2 zeta_1 zeta_2", positive=True)
+    G = w1**2 * w2**2 / ((s**2 + 2 * z1 * w1 * s + w1**2) * (s**2 + 2 * z2 * w2 * s + w2**2))
+    terms = zoh_partial_fractions(G, s, z, T)
+    shown = _partial_fractions_shown(label, terms)
+    assert len(shown) == len(terms) + 1
+    assert shown[0].rhs == sp.Add(*[q.lhs for q in shown[1:]])
+    assert [q.rhs for q in shown[1:]] == terms
+    whole = len(to_latex(sp.Eq(label, sp.Add(*terms, evaluate=False), evaluate=False)))
+    assert max(len(to_latex(q)) for q in shown) < whole / 2    # a line holds one term, not four
+    short = zoh_partial_fractions(1 / (s + 1), s, z, T)
+    (one,) = _partial_fractions_shown(label, short)
+    assert widest_fraction(to_latex(one)) <= FRACTION_CHARS
+    from derivations.report.translation import _partial_fractions_data
+    assert _partial_fractions_data(label, short)["GM0_legible"]
+    assert not _partial_fractions_data(label, terms)["GM0_legible"]    # the PDF says so; the HTML scrolls
