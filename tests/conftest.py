@@ -16,3 +16,23 @@ def _close_figures():
     import matplotlib.pyplot as plt
 
     plt.close("all")
+
+
+def pytest_collection_modifyitems(config, items):
+    """Under ``pytest -n 2 --dist loadgroup`` (the README's developer command), keep the tests
+    that share a module- or session-scoped fixture of this suite on one xdist worker, so that
+    the fixture is set up once, not once per worker (a module's derived section, its published
+    build, its Dask cluster).  Other tests are balanced one by one; serially this does nothing."""
+    if not getattr(config.option, "loadgroup", False):
+        return
+    for item in items:
+        if item.get_closest_marker("xdist_group"):
+            continue
+        info = getattr(item, "_fixtureinfo", None)
+        shared = sorted({(d.scope, d.baseid, d.argname) for defs in (info.name2fixturedefs.values() if info else ())
+                         for d in defs[-1:] if d.scope != "function" and d.baseid.startswith("tests")})
+        if shared:
+            # a module's fixture lives per module, wherever it is defined; a session's per worker
+            scope, baseid, name = shared[0]
+            item.add_marker(pytest.mark.xdist_group(item.nodeid.split("::")[0] if scope == "module"
+                                                    else f"{baseid}::{name}"))

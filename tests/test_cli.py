@@ -78,11 +78,22 @@ def snapshot(base: Path) -> dict:
 
 @pytest.fixture(scope="module")
 def built(tmp_path_factory):
-    """A published pi_euler report (HTML only, fast): ``base/report``."""
+    """A published pi_euler report (HTML only, fast): ``base/report``; a cold build, which stores
+    pi_euler's sections (and no PDF) in ``base/cache``."""
     base = tmp_path_factory.mktemp("built")
-    result = run("--quiet", "--config", str(EXAMPLE), "--format", "html", "--out", str(base / "report"))
+    result = run("--quiet", "--config", str(EXAMPLE), "--format", "html", "--out", str(base / "report"),
+                 "--cache-dir", str(base / "cache"))
     assert result.returncode == 0 and result.stderr == "", result.stderr
     return base
+
+
+@pytest.fixture
+def warm(built, tmp_path) -> list[str]:
+    """``--cache-dir`` of a private copy of ``built``'s cache: the builds that test what a process
+    does while latexmk runs (a signal, a kill) do not derive pi_euler's sections again first.
+    It holds no PDF, so latexmk runs (the tests of the cache itself are tests/report/test_cache.py)."""
+    shutil.copytree(built / "cache", tmp_path / "cache")
+    return ["--cache-dir", str(tmp_path / "cache")]
 
 
 @pytest.fixture
@@ -99,7 +110,7 @@ def changed(tmp_path):
 def report(built, tmp_path):
     """A private copy of the published report: (out, snapshot of its directory)."""
     base = tmp_path / "base"
-    shutil.copytree(built, base, symlinks=True)
+    shutil.copytree(built, base, symlinks=True, ignore=lambda where, names: ["cache"] if Path(where) == built else [])
     return base / "report", snapshot(base)
 
 
@@ -329,11 +340,12 @@ def _processes_in(directory: Path) -> list[int]:
 
 @pytest.mark.skipif(not HAS_LATEXMK, reason="latexmk not installed")
 @pytest.mark.parametrize("signum, status, name", [(signal.SIGTERM, 143, "SIGTERM"), (signal.SIGINT, 130, "SIGINT")])
-def test_a_signal_during_latexmk_is_one_line_and_cleans_up(report, tmp_path, signum, status, name):
+def test_a_signal_during_latexmk_is_one_line_and_cleans_up(report, warm, tmp_path, signum, status, name):
     out, before = report
     scratch_root = tmp_path / "tmp"
     scratch_root.mkdir()
-    process = subprocess.Popen([sys.executable, str(BUILD), "--quiet", "--config", str(EXAMPLE), "--out", str(out)],
+    process = subprocess.Popen([sys.executable, str(BUILD), "--quiet", "--config", str(EXAMPLE), "--out", str(out),
+                                *warm],
                                stderr=subprocess.PIPE, text=True, cwd=ROOT,
                                env=dict(os.environ, TMPDIR=str(scratch_root)))
     scratch = _wait_for_scratch(scratch_root, process.pid)
@@ -347,13 +359,13 @@ def test_a_signal_during_latexmk_is_one_line_and_cleans_up(report, tmp_path, sig
 
 
 @pytest.mark.skipif(not HAS_LATEXMK, reason="latexmk not installed")
-def test_a_killed_build_leaves_scratch_that_the_next_build_removes(report, tmp_path):
+def test_a_killed_build_leaves_scratch_that_the_next_build_removes(report, warm, tmp_path):
     out, before = report
     scratch_root = tmp_path / "tmp"
     scratch_root.mkdir()
     env = dict(os.environ, TMPDIR=str(scratch_root))
-    process = subprocess.Popen([sys.executable, str(BUILD), "--quiet", "--config", str(EXAMPLE), "--out", str(out)],
-                               cwd=ROOT, env=env)
+    process = subprocess.Popen([sys.executable, str(BUILD), "--quiet", "--config", str(EXAMPLE), "--out", str(out),
+                                *warm], cwd=ROOT, env=env)
     scratch = _wait_for_scratch(scratch_root, process.pid)
     process.kill()
     process.wait()
@@ -361,7 +373,7 @@ def test_a_killed_build_leaves_scratch_that_the_next_build_removes(report, tmp_p
     while _processes_in(scratch) and time.monotonic() < deadline:   # the orphaned latexmk finishes
         time.sleep(0.1)
     assert scratch.exists() and snapshot(out.parent) == before
-    result = run("--quiet", "--config", str(EXAMPLE), "--out", str(out), tmp=scratch_root)
+    result = run("--quiet", "--config", str(EXAMPLE), "--out", str(out), *warm, tmp=scratch_root)
     assert result.returncode == 0 and not scratch.exists()
     assert list(scratch_root.glob("delay-report-*")) == []
 

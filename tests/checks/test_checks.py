@@ -7,14 +7,14 @@ from decimal import Decimal
 
 import pytest
 
-from derivations.seed import case1
-from derivations.seed import case2
-from derivations.seed import case3
 from derivations.seed.sources import REGISTRY_DIR
 from derivations.checks.registry import (Published, check, check_all, load_registry,
                                 misreadings, parse_printed)
 from derivations.core.errors import InputError
 from derivations.seed.pinned import load_pinned
+from tests import seed_cases
+
+pytestmark = seed_cases.GROUP
 
 # the pinned statuses (their reasons are comments in the file): a status that moves fails here
 PINNED = {key: status for key, status in load_pinned().items()
@@ -24,8 +24,7 @@ PINNED = {key: status for key, status in load_pinned().items()
 @pytest.fixture(scope="module")
 def results():
     computed, formulas = {}, []
-    for module in (case1, case2, case3):
-        r = module.derive()
+    for r in seed_cases.derived().values():
         computed.update(r.computed)
         formulas += r.formula_checks
     return check_all(load_registry(REGISTRY_DIR / "cases_1_3.toml"), computed) + formulas

@@ -145,23 +145,24 @@ def test_a_warm_build_writes_the_cold_build_bytes(tmp_path, monkeypatch):
     config = tmp_path / "case" / "system.toml"
     shutil.copytree(EXAMPLE, config.parent)
     formats = "all" if latexmk_available() else "html"
-    common = ["--config", str(config), "--quiet", "--format", formats, "--cache-dir", str(tmp_path / "cache")]
-    assert cli.main([*common, "--out", str(tmp_path / "cold"), "--no-cache"]) == 0
+    common = ["--config", str(config), "--quiet", "--cache-dir", str(tmp_path / "cache")]
+    assert cli.main([*common, "--format", formats, "--out", str(tmp_path / "cold"), "--no-cache"]) == 0
     assert not (tmp_path / "cache").exists(), "--no-cache stores nothing"
-    assert cli.main([*common, "--out", str(tmp_path / "first")]) == 0
+    assert cli.main([*common, "--format", formats, "--out", str(tmp_path / "first")]) == 0
     calls = []
     real = user.user_sections
     monkeypatch.setattr(user, "user_sections", lambda *a, **k: calls.append(1) or real(*a, **k))
-    assert cli.main([*common, "--out", str(tmp_path / "warm")]) == 0
+    assert cli.main([*common, "--format", formats, "--out", str(tmp_path / "warm")]) == 0
     assert calls == [], "the warm build recomputed the configuration's sections"
     cold = _files(tmp_path / "cold")
     assert _files(tmp_path / "first") == cold and _files(tmp_path / "warm") == cold
     if formats == "all":
         assert "report.pdf" in cold
-    # a changed program is a different key: recomputed, and the output follows it
+    # a changed program is a different key: recomputed (the sections are the same for every
+    # format, so HTML alone shows it without a fourth latexmk), and the output follows it
     program = config.parent / "pi.f"
     program.write_text(program.read_text().replace("U=GP*ERR+GI*XI", "U=GI*XI+GP*ERR"))
-    assert cli.main([*common, "--out", str(tmp_path / "changed")]) == 0
+    assert cli.main([*common, "--format", "html", "--out", str(tmp_path / "changed")]) == 0
     assert calls == [1]
 
 

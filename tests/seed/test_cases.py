@@ -20,11 +20,14 @@ from derivations.core.numeric import coefficients
 from derivations.core.errors import DerivationError
 from derivations.core.symbols import T, s
 from derivations.seed.symbols import K, T_L, Z_dT, Z_w, a
+from tests import seed_cases
+
+pytestmark = seed_cases.GROUP
 
 
-@pytest.fixture(scope="module")
+@pytest.fixture
 def results():
-    return {m.__name__.split(".")[-1]: m.derive() for m in (case1, case2, case3)}
+    return seed_cases.derived()
 
 
 def _values():

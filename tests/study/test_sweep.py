@@ -32,6 +32,9 @@ CONFIGS = ROOT / "derivations" / "seed" / "configs"
 # 40 points and the mismatch alone: the fast tests measure in about a second a candidate
 FAST = Comparison("D", "DC", (0.01, 3.0), points=40)
 EXPECTED = ["ok", "ok", "unstable", "failed", "ok"]
+# the bound on the cluster's first answers, for the tests that are not about it: on a loaded
+# 2-core machine the workers' first answer has taken more than the default 10 s
+PATIENT = 120.0
 
 
 def _candidates():
@@ -96,7 +99,8 @@ def test_a_process_pool_gives_the_same_rows(in_process, study):
 def test_a_dask_cluster_gives_the_same_rows(in_process, study, client):
     candidates, reference = study
     said = []
-    rows = sweep.run(candidates, reference, FAST, scheduler=client, only="fidelity", progress=said.append)
+    rows = sweep.run(candidates, reference, FAST, scheduler=client, only="fidelity", progress=said.append,
+                     connect_timeout=PATIENT)
     assert _bytes(rows) == _bytes(in_process)
     assert said[-1] == "measured 5/5 candidates"
     # the caller's client stays open, and the sweep's tasks are released
@@ -105,7 +109,8 @@ def test_a_dask_cluster_gives_the_same_rows(in_process, study, client):
 
 def test_a_dask_scheduler_given_by_address(in_process, study, client):
     candidates, reference = study
-    rows = sweep.run(candidates[2:4], reference, FAST, scheduler=client.scheduler.address, only="fidelity")
+    rows = sweep.run(candidates[2:4], reference, FAST, scheduler=client.scheduler.address, only="fidelity",
+                     connect_timeout=PATIENT)
     assert _bytes(rows) == _bytes(in_process[2:4])
 
 
@@ -154,7 +159,7 @@ def test_a_dask_worker_that_dies_fails_its_row_and_the_sweep_goes_on(in_process,
     with dask.config.set({"distributed.scheduler.allowed-failures": 0}), \
             distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0",
                                      silence_logs=logging.CRITICAL) as cluster, distributed.Client(cluster) as c:
-        rows = sweep.run(_with_a_crash(study), study[1], FAST, scheduler=c, only="fidelity")
+        rows = sweep.run(_with_a_crash(study), study[1], FAST, scheduler=c, only="fidelity", connect_timeout=PATIENT)
     _check_crash_rows(rows, in_process, "Dask worker")
 
 
@@ -314,13 +319,14 @@ def test_a_sweep_beyond_the_bound_is_refused_unless_yes(monkeypatch):
     monkeypatch.setattr(sweep, "measure", _fake_measure(0.01))
     monkeypatch.setattr(sweep, "MAX_ESTIMATE_S", 0.1)
     candidates = list(range(100))
-    with pytest.raises(InputError, match=r"^study\.toml: 100 candidates, about \d s at 0\.01 s each \(the fastest "
+    # sleep(0.01) measures 0.01 s, or 0.011-0.019 s on a loaded machine (two significant digits)
+    with pytest.raises(InputError, match=r"^study\.toml: 100 candidates, about \d s at 0\.01\d? s each \(the fastest "
                                          r"of the first 3\) on 1 worker: more than the 0 s a sweep runs without --yes"):
         sweep.run(candidates, None, None, workers=1, where="study.toml")
     said = []
     rows = sweep.run(candidates, None, None, workers=1, yes=True, progress=said.append)
     assert [r["name"] for r in rows] == candidates, "the timed first rows are kept, in order"
-    assert said[0].startswith("100 candidates, about 1 s at 0.01 s each")
+    assert re.match(r"100 candidates, about [12] s at 0\.01\d? s each", said[0]), said[0]
     assert re.fullmatch(r"measured 10/100 candidates, about \d s left", said[1]) and said[-1] == "measured 100/100 candidates"
     assert len(said) == 1 + 10
 
