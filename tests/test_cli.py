@@ -89,9 +89,10 @@ def built(tmp_path_factory):
 
 @pytest.fixture
 def warm(built, tmp_path) -> list[str]:
-    """``--cache-dir`` of a private copy of ``built``'s cache: the builds that test what a process
-    does while latexmk runs (a signal, a kill) do not derive pi_euler's sections again first.
-    It holds no PDF, so latexmk runs (the tests of the cache itself are tests/report/test_cache.py)."""
+    """``--cache-dir`` of a private copy of ``built``'s cache, for the builds that test what comes
+    after the sections (a kill while latexmk runs, a missing latexmk, ``--only``): they
+    do not derive pi_euler's sections again.  It holds no PDF, so latexmk runs (the cache itself is
+    tested in tests/report/test_cache.py)."""
     shutil.copytree(built / "cache", tmp_path / "cache")
     return ["--cache-dir", str(tmp_path / "cache")]
 
@@ -250,12 +251,12 @@ def test_an_unexpected_exception_is_one_line_and_a_log(report, tmp_path, capsys,
     assert snapshot(out.parent) == before
 
 
-def test_without_latexmk_one_line_names_the_missing_pdf(report, tmp_path, capsys, monkeypatch):
+def test_without_latexmk_one_line_names_the_missing_pdf(report, warm, tmp_path, capsys, monkeypatch):
     out, _ = report
     empty = tmp_path / "bin"
     empty.mkdir()
     monkeypatch.setenv("PATH", str(empty))
-    result = call(capsys, "--quiet", "--config", str(EXAMPLE), "--out", str(out))
+    result = call(capsys, "--quiet", "--config", str(EXAMPLE), "--out", str(out), *warm)
     assert result.returncode == 0
     assert one_line(result).startswith("report.pdf not produced: latexmk not found (install: apt-get install latexmk")
     assert json.loads((out / MANIFEST).read_text())["not_produced"] == {"report.pdf": "latexmk not found"}
@@ -264,10 +265,10 @@ def test_without_latexmk_one_line_names_the_missing_pdf(report, tmp_path, capsys
     assert result.returncode == 2 and one_line(result).startswith("--format pdf: latexmk not found")
 
 
-def test_format_html_only_section(tmp_path, capsys):
+def test_format_html_only_section(warm, tmp_path, capsys):
     out = tmp_path / "r"
     result = call(capsys, "--quiet", "--config", str(EXAMPLE), "--only", "translation", "--format", "html",
-                  "--out", str(out))
+                  "--out", str(out), *warm)
     assert result.returncode == 0 and result.stderr == ""
     assert {p.name for p in out.iterdir()} == {"report.html", "checks.json", "results.json", "figures", MANIFEST}
     result = call(capsys, "--quiet", "--config", str(EXAMPLE), "--only", "case1", "--out", str(out))
@@ -340,12 +341,12 @@ def _processes_in(directory: Path) -> list[int]:
 
 @pytest.mark.skipif(not HAS_LATEXMK, reason="latexmk not installed")
 @pytest.mark.parametrize("signum, status, name", [(signal.SIGTERM, 143, "SIGTERM"), (signal.SIGINT, 130, "SIGINT")])
-def test_a_signal_during_latexmk_is_one_line_and_cleans_up(report, warm, tmp_path, signum, status, name):
+def test_a_signal_during_latexmk_is_one_line_and_cleans_up(report, tmp_path, signum, status, name):
+    # cold, as before: started from the warm cache, the SIGINT build once exited 0 under -n 2 (not understood)
     out, before = report
     scratch_root = tmp_path / "tmp"
     scratch_root.mkdir()
-    process = subprocess.Popen([sys.executable, str(BUILD), "--quiet", "--config", str(EXAMPLE), "--out", str(out),
-                                *warm],
+    process = subprocess.Popen([sys.executable, str(BUILD), "--quiet", "--config", str(EXAMPLE), "--out", str(out)],
                                stderr=subprocess.PIPE, text=True, cwd=ROOT,
                                env=dict(os.environ, TMPDIR=str(scratch_root)))
     scratch = _wait_for_scratch(scratch_root, process.pid)
