@@ -90,21 +90,33 @@ def built(tmp_path_factory):
 @pytest.fixture
 def warm(built, tmp_path) -> list[str]:
     """``--cache-dir`` of a private copy of ``built``'s cache, for the builds that test what comes
-    after the sections (a kill while latexmk runs, a missing latexmk, ``--only``): they
+    after the sections (a kill while latexmk runs, a missing latexmk, ``--only``, a quiet terminal): they
     do not derive pi_euler's sections again.  It holds no PDF, so latexmk runs (the cache itself is
     tested in tests/report/test_cache.py)."""
     shutil.copytree(built / "cache", tmp_path / "cache")
     return ["--cache-dir", str(tmp_path / "cache")]
 
 
-@pytest.fixture
-def changed(tmp_path):
-    """examples/pi_euler with another title: a build whose report differs from ``built``'s."""
-    project = tmp_path / "project"
-    shutil.copytree(EXAMPLE.parent, project)
-    config = project / "system.toml"
+@pytest.fixture(scope="module")
+def changed_project(tmp_path_factory) -> tuple[Path, Path]:
+    """examples/pi_euler with another title (a build whose report differs from ``built``'s), and
+    a cache of its sections from one cold in-process build."""
+    base = tmp_path_factory.mktemp("changed")
+    shutil.copytree(EXAMPLE.parent, base / "project")
+    config = base / "project" / "system.toml"
     config.write_text(config.read_text().replace('title = "Example:', 'title = "Changed:'))
-    return config
+    assert cli.main(["--quiet", "--config", str(config), "--format", "html", "--out", str(base / "report"),
+                     "--cache-dir", str(base / "cache")]) == 0
+    return config, base / "cache"
+
+
+@pytest.fixture
+def changed(changed_project, tmp_path) -> tuple[Path, list[str]]:
+    """``changed_project``'s configuration and ``--cache-dir`` of a private copy of its cache: the
+    tests of a failed write do not derive the sections again before the write fails."""
+    config, cache = changed_project
+    shutil.copytree(cache, tmp_path / "changed-cache")
+    return config, ["--cache-dir", str(tmp_path / "changed-cache")]
 
 
 @pytest.fixture
@@ -196,7 +208,8 @@ def test_a_full_or_read_only_output_directory_is_one_line(report, changed, fault
         return _mkdir(path, *args, **kwargs)
     monkeypatch.setattr(os, "write", write)
     monkeypatch.setattr(os, "mkdir", mkdir)
-    result = call(capsys, "--quiet", "--config", str(changed), "--format", "html", "--out", str(out))
+    config, cache = changed
+    result = call(capsys, "--quiet", "--config", str(config), "--format", "html", "--out", str(out), *cache)
     monkeypatch.undo()
     assert result.returncode == 2 and one_line(result) == f"{out}: cannot write the report: {os.strerror(code)}"
     assert snapshot(out.parent) == before
@@ -207,7 +220,8 @@ def test_a_file_size_limit_is_a_real_write_failure(report, changed):
 
     out, before = report
     limit = 20000                           # report.html is larger; the kernel refuses the write (EFBIG)
-    result = run("--quiet", "--config", str(changed), "--format", "html", "--out", str(out),
+    config, cache = changed
+    result = run("--quiet", "--config", str(config), "--format", "html", "--out", str(out), *cache,
                  preexec_fn=lambda: resource.setrlimit(resource.RLIMIT_FSIZE, (limit, limit)))
     assert result.returncode == 2 and one_line(result) == f"{out}: cannot write the report: File too large"
     assert snapshot(out.parent) == before
@@ -218,7 +232,7 @@ def test_a_read_only_directory_is_one_line(report, changed):
     out, before = report
     os.chmod(out.parent, 0o555)
     try:
-        result = run("--quiet", "--config", str(changed), "--format", "html", "--out", str(out))
+        result = run("--quiet", "--config", str(changed[0]), "--format", "html", "--out", str(out), *changed[1])
     finally:
         os.chmod(out.parent, 0o755)
     assert result.returncode == 2 and "permission denied" in one_line(result).lower()
@@ -289,9 +303,12 @@ def _read_pty(fd) -> str:
 
 
 @pytest.mark.parametrize("quiet", [False, True])
-def test_progress_lines_on_a_terminal_unless_quiet(tmp_path, quiet):
+def test_progress_lines_on_a_terminal_unless_quiet(tmp_path, quiet, warm):
+    # the lines of a cold build; --quiet from the warm cache (that the sections say nothing under
+    # --quiet is the ``built`` fixture's cold build, stderr empty; here it is the terminal that must not)
     master, slave = os.openpty()
-    args = ["--config", str(EXAMPLE), "--format", "html", "--out", str(tmp_path / "r")] + (["--quiet"] if quiet else [])
+    args = ["--config", str(EXAMPLE), "--format", "html", "--out", str(tmp_path / "r")] + (
+        ["--quiet", *warm] if quiet else [])
     process = subprocess.Popen([sys.executable, str(BUILD), *args], stderr=slave, stdout=subprocess.DEVNULL, cwd=ROOT)
     os.close(slave)
     text = _read_pty(master)
