@@ -78,28 +78,52 @@ def snapshot(base: Path) -> dict:
 
 @pytest.fixture(scope="module")
 def built(tmp_path_factory):
-    """A published pi_euler report (HTML only, fast): ``base/report``."""
+    """A published pi_euler report (HTML only, fast): ``base/report``; a cold build, which stores
+    pi_euler's sections (and no PDF) in ``base/cache``."""
     base = tmp_path_factory.mktemp("built")
-    result = run("--quiet", "--config", str(EXAMPLE), "--format", "html", "--out", str(base / "report"))
+    result = run("--quiet", "--config", str(EXAMPLE), "--format", "html", "--out", str(base / "report"),
+                 "--cache-dir", str(base / "cache"))
     assert result.returncode == 0 and result.stderr == "", result.stderr
     return base
 
 
 @pytest.fixture
-def changed(tmp_path):
-    """examples/pi_euler with another title: a build whose report differs from ``built``'s."""
-    project = tmp_path / "project"
-    shutil.copytree(EXAMPLE.parent, project)
-    config = project / "system.toml"
+def warm(built, tmp_path) -> list[str]:
+    """``--cache-dir`` of a private copy of ``built``'s cache, for the builds that test what comes
+    after the sections (a kill while latexmk runs, a missing latexmk, ``--only``, a quiet terminal): they
+    do not derive pi_euler's sections again.  It holds no PDF, so latexmk runs (the cache itself is
+    tested in tests/report/test_cache.py)."""
+    shutil.copytree(built / "cache", tmp_path / "cache")
+    return ["--cache-dir", str(tmp_path / "cache")]
+
+
+@pytest.fixture(scope="module")
+def changed_project(tmp_path_factory) -> tuple[Path, Path]:
+    """examples/pi_euler with another title (a build whose report differs from ``built``'s), and
+    a cache of its sections from one cold in-process build."""
+    base = tmp_path_factory.mktemp("changed")
+    shutil.copytree(EXAMPLE.parent, base / "project")
+    config = base / "project" / "system.toml"
     config.write_text(config.read_text().replace('title = "Example:', 'title = "Changed:'))
-    return config
+    assert cli.main(["--quiet", "--config", str(config), "--format", "html", "--out", str(base / "report"),
+                     "--cache-dir", str(base / "cache")]) == 0
+    return config, base / "cache"
+
+
+@pytest.fixture
+def changed(changed_project, tmp_path) -> tuple[Path, list[str]]:
+    """``changed_project``'s configuration and ``--cache-dir`` of a private copy of its cache: the
+    tests of a failed write do not derive the sections again before the write fails."""
+    config, cache = changed_project
+    shutil.copytree(cache, tmp_path / "changed-cache")
+    return config, ["--cache-dir", str(tmp_path / "changed-cache")]
 
 
 @pytest.fixture
 def report(built, tmp_path):
     """A private copy of the published report: (out, snapshot of its directory)."""
     base = tmp_path / "base"
-    shutil.copytree(built, base, symlinks=True)
+    shutil.copytree(built, base, symlinks=True, ignore=lambda where, names: ["cache"] if Path(where) == built else [])
     return base / "report", snapshot(base)
 
 
@@ -184,7 +208,8 @@ def test_a_full_or_read_only_output_directory_is_one_line(report, changed, fault
         return _mkdir(path, *args, **kwargs)
     monkeypatch.setattr(os, "write", write)
     monkeypatch.setattr(os, "mkdir", mkdir)
-    result = call(capsys, "--quiet", "--config", str(changed), "--format", "html", "--out", str(out))
+    config, cache = changed
+    result = call(capsys, "--quiet", "--config", str(config), "--format", "html", "--out", str(out), *cache)
     monkeypatch.undo()
     assert result.returncode == 2 and one_line(result) == f"{out}: cannot write the report: {os.strerror(code)}"
     assert snapshot(out.parent) == before
@@ -195,7 +220,8 @@ def test_a_file_size_limit_is_a_real_write_failure(report, changed):
 
     out, before = report
     limit = 20000                           # report.html is larger; the kernel refuses the write (EFBIG)
-    result = run("--quiet", "--config", str(changed), "--format", "html", "--out", str(out),
+    config, cache = changed
+    result = run("--quiet", "--config", str(config), "--format", "html", "--out", str(out), *cache,
                  preexec_fn=lambda: resource.setrlimit(resource.RLIMIT_FSIZE, (limit, limit)))
     assert result.returncode == 2 and one_line(result) == f"{out}: cannot write the report: File too large"
     assert snapshot(out.parent) == before
@@ -206,7 +232,7 @@ def test_a_read_only_directory_is_one_line(report, changed):
     out, before = report
     os.chmod(out.parent, 0o555)
     try:
-        result = run("--quiet", "--config", str(changed), "--format", "html", "--out", str(out))
+        result = run("--quiet", "--config", str(changed[0]), "--format", "html", "--out", str(out), *changed[1])
     finally:
         os.chmod(out.parent, 0o755)
     assert result.returncode == 2 and "permission denied" in one_line(result).lower()
@@ -239,12 +265,12 @@ def test_an_unexpected_exception_is_one_line_and_a_log(report, tmp_path, capsys,
     assert snapshot(out.parent) == before
 
 
-def test_without_latexmk_one_line_names_the_missing_pdf(report, tmp_path, capsys, monkeypatch):
+def test_without_latexmk_one_line_names_the_missing_pdf(report, warm, tmp_path, capsys, monkeypatch):
     out, _ = report
     empty = tmp_path / "bin"
     empty.mkdir()
     monkeypatch.setenv("PATH", str(empty))
-    result = call(capsys, "--quiet", "--config", str(EXAMPLE), "--out", str(out))
+    result = call(capsys, "--quiet", "--config", str(EXAMPLE), "--out", str(out), *warm)
     assert result.returncode == 0
     assert one_line(result).startswith("report.pdf not produced: latexmk not found (install: apt-get install latexmk")
     assert json.loads((out / MANIFEST).read_text())["not_produced"] == {"report.pdf": "latexmk not found"}
@@ -253,10 +279,10 @@ def test_without_latexmk_one_line_names_the_missing_pdf(report, tmp_path, capsys
     assert result.returncode == 2 and one_line(result).startswith("--format pdf: latexmk not found")
 
 
-def test_format_html_only_section(tmp_path, capsys):
+def test_format_html_only_section(warm, tmp_path, capsys):
     out = tmp_path / "r"
     result = call(capsys, "--quiet", "--config", str(EXAMPLE), "--only", "translation", "--format", "html",
-                  "--out", str(out))
+                  "--out", str(out), *warm)
     assert result.returncode == 0 and result.stderr == ""
     assert {p.name for p in out.iterdir()} == {"report.html", "checks.json", "results.json", "figures", MANIFEST}
     result = call(capsys, "--quiet", "--config", str(EXAMPLE), "--only", "case1", "--out", str(out))
@@ -277,9 +303,12 @@ def _read_pty(fd) -> str:
 
 
 @pytest.mark.parametrize("quiet", [False, True])
-def test_progress_lines_on_a_terminal_unless_quiet(tmp_path, quiet):
+def test_progress_lines_on_a_terminal_unless_quiet(tmp_path, quiet, warm):
+    # the lines of a cold build; --quiet from the warm cache (that the sections say nothing under
+    # --quiet is the ``built`` fixture's cold build, stderr empty; here it is the terminal that must not)
     master, slave = os.openpty()
-    args = ["--config", str(EXAMPLE), "--format", "html", "--out", str(tmp_path / "r")] + (["--quiet"] if quiet else [])
+    args = ["--config", str(EXAMPLE), "--format", "html", "--out", str(tmp_path / "r")] + (
+        ["--quiet", *warm] if quiet else [])
     process = subprocess.Popen([sys.executable, str(BUILD), *args], stderr=slave, stdout=subprocess.DEVNULL, cwd=ROOT)
     os.close(slave)
     text = _read_pty(master)
@@ -330,6 +359,7 @@ def _processes_in(directory: Path) -> list[int]:
 @pytest.mark.skipif(not HAS_LATEXMK, reason="latexmk not installed")
 @pytest.mark.parametrize("signum, status, name", [(signal.SIGTERM, 143, "SIGTERM"), (signal.SIGINT, 130, "SIGINT")])
 def test_a_signal_during_latexmk_is_one_line_and_cleans_up(report, tmp_path, signum, status, name):
+    # cold, as before: started from the warm cache, the SIGINT build once exited 0 under -n 2 (not understood)
     out, before = report
     scratch_root = tmp_path / "tmp"
     scratch_root.mkdir()
@@ -347,13 +377,13 @@ def test_a_signal_during_latexmk_is_one_line_and_cleans_up(report, tmp_path, sig
 
 
 @pytest.mark.skipif(not HAS_LATEXMK, reason="latexmk not installed")
-def test_a_killed_build_leaves_scratch_that_the_next_build_removes(report, tmp_path):
+def test_a_killed_build_leaves_scratch_that_the_next_build_removes(report, warm, tmp_path):
     out, before = report
     scratch_root = tmp_path / "tmp"
     scratch_root.mkdir()
     env = dict(os.environ, TMPDIR=str(scratch_root))
-    process = subprocess.Popen([sys.executable, str(BUILD), "--quiet", "--config", str(EXAMPLE), "--out", str(out)],
-                               cwd=ROOT, env=env)
+    process = subprocess.Popen([sys.executable, str(BUILD), "--quiet", "--config", str(EXAMPLE), "--out", str(out),
+                                *warm], cwd=ROOT, env=env)
     scratch = _wait_for_scratch(scratch_root, process.pid)
     process.kill()
     process.wait()
@@ -361,7 +391,7 @@ def test_a_killed_build_leaves_scratch_that_the_next_build_removes(report, tmp_p
     while _processes_in(scratch) and time.monotonic() < deadline:   # the orphaned latexmk finishes
         time.sleep(0.1)
     assert scratch.exists() and snapshot(out.parent) == before
-    result = run("--quiet", "--config", str(EXAMPLE), "--out", str(out), tmp=scratch_root)
+    result = run("--quiet", "--config", str(EXAMPLE), "--out", str(out), *warm, tmp=scratch_root)
     assert result.returncode == 0 and not scratch.exists()
     assert list(scratch_root.glob("delay-report-*")) == []
 
