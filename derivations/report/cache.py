@@ -212,6 +212,7 @@ class Cache:
         self._per_unit = tuple(per_unit)
         self._code: dict[tuple | None, str] = {}
         self._index_read = False
+        self._index_stale = False   # the directory has no readable index: write one
         self.computed: list[str] = []
         self.reused: list[str] = []
         if self.directory is not None:
@@ -227,8 +228,11 @@ class Cache:
             self._read_index()
             parsed = len(_IMPORTS)
             self._code[modules] = code_digest(self._per_unit, modules)
-            if len(_IMPORTS) > parsed:
+            # a new cache directory gets the index even when this process parsed its sources for
+            # another one before (a test run, a library user with two caches)
+            if len(_IMPORTS) > parsed or (self._index_stale and modules):
                 self._write_index()
+                self._index_stale = False
         digest = hashlib.sha256(f"{self._code[modules]}\0{name}\0".encode())
         _hash_files(digest, sorted(Path(p) for p in inputs))
         digest.update(extra)
@@ -293,6 +297,7 @@ class Cache:
         try:
             index = _load(path, _INDEX, key)
         except Exception:  # noqa: BLE001 - absent, corrupt or foreign: the sources are parsed
+            self._index_stale = True
             return
         if type(index) is dict:
             for known, names in index.items():

@@ -152,6 +152,16 @@ def test_the_imports_index_spares_a_second_process_the_parsing(tmp_path, monkeyp
     assert Cache(tmp_path / "c").key("formulation", code=unit) == key and len(parsed) == len(module_closure(unit))
 
 
+def test_a_second_cache_in_the_same_process_gets_the_index(tmp_path, monkeypatch):
+    """A process that parsed its sources for one cache still writes the index into a new one, so
+    the next process using that one parses nothing (a test run, a library user with two caches)."""
+    unit = ("derivations.seed.formulation",)
+    monkeypatch.setattr(cache_module, "_IMPORTS", {})
+    Cache(tmp_path / "first").key("formulation", code=unit)
+    Cache(tmp_path / "second").key("formulation", code=unit)
+    assert len(list((tmp_path / "second").glob(f"{cache_module._INDEX}--*{cache_module.SUFFIX}"))) == 1
+
+
 def test_templates_are_in_no_units_key(monkeypatch, tmp_path):
     from derivations.report import render
 
