@@ -1,5 +1,6 @@
 """Shared test set-up: a headless matplotlib, figures closed after each test."""
 import os
+import signal
 
 import matplotlib
 import pytest
@@ -8,6 +9,12 @@ matplotlib.use("Agg")
 # builds in tests are cold (a test that patches a derivation must see it run); tests of the
 # cache name their own --cache-dir
 os.environ["DERIVATIONS_CACHE"] = "off"
+# a test run started in the background by a shell without job control (``pytest &`` in a script)
+# inherits SIGINT ignored, and Python then never raises KeyboardInterrupt: the interrupt tests
+# need it delivered, here and (a handled signal is reset to the default by exec) in every build
+# they start
+if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:
+    signal.signal(signal.SIGINT, signal.default_int_handler)
 
 
 @pytest.fixture(autouse=True)
